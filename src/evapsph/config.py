@@ -1,0 +1,350 @@
+"""Validated case configuration (TOML <-> pydantic models).
+
+A case is a TOML file with the sections below; every key has a default, a unit and a
+description (``evapsph show-config CASE`` prints them all). SI units throughout.
+Unknown keys, wrong types and unphysical values raise :class:`ConfigError` with a
+one-line message that names the key and the fix.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+
+class ConfigError(ValueError):
+    """A configuration problem, with a one-line message naming the key and the fix."""
+
+
+def _f(default, unit: str, desc: str, **kw):
+    return Field(default, description=desc, json_schema_extra={"unit": unit}, **kw)
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class Domain(_Section):
+    width: float = _f(2.4e-3, "m", "width of the fluid domain (walls lie outside it)", gt=0)
+    height: float = _f(2.4e-3, "m", "height of the fluid domain", gt=0)
+    dx: float = _f(4.0e-5, "m", "initial particle spacing", gt=0)
+    h_factor: float = _f(1.3, "-", "smoothing length h = h_factor * dx", ge=0.8, le=3.0)
+    boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
+    gravity: tuple[float, float] = _f((0.0, 0.0), "m/s^2", "gravitational acceleration (gx, gy); zero in every paper case")
+
+
+class Liquid(_Section):
+    rho: float = _f(1000.0, "kg/m^3", "reference density", gt=0)
+    mu: float = _f(1.0e-3, "Pa s", "dynamic viscosity", ge=0)
+    k: float = _f(0.6, "W/(m K)", "thermal conductivity", ge=0)
+    cp: float = _f(4180.0, "J/(kg K)", "specific heat", gt=0)
+    sigma: float = _f(0.0728, "N/m", "surface tension (water at 20 C; missing from the paper's Table 1)", ge=0)
+    T0: float = _f(353.0, "K", "initial temperature", gt=0)
+
+
+class Gas(_Section):
+    rho: float = _f(1.2, "kg/m^3", "reference density", gt=0)
+    mu: float = _f(2.0e-5, "Pa s", "dynamic viscosity", ge=0)
+    k: float = _f(0.046, "W/(m K)", "thermal conductivity", ge=0)
+    cp: float = _f(1000.0, "J/(kg K)", "specific heat", gt=0)
+    D: float = _f(2.0e-5, "m^2/s", "vapour mass diffusivity", ge=0)
+    T0: float = _f(373.0, "K", "initial (and wall) temperature", gt=0)
+    Y0: float = _f(0.0, "-", "initial (and wall) vapour mass fraction", ge=0, lt=1)
+
+
+class Droplet(_Section):
+    x: float = _f(1.2e-3, "m", "centre x")
+    y: float = _f(1.2e-3, "m", "centre y")
+    radius: float | None = _f(None, "m", "radius of a circular drop (give radius or side)", gt=0)
+    side: float | None = _f(None, "m", "side of a square drop (give radius or side)", gt=0)
+    velocity: tuple[float, float] = _f((0.0, 0.0), "m/s", "initial velocity of the drop")
+    mode: int = _f(0, "-", "surface-oscillation mode n of an initial velocity perturbation (0 = none)", ge=0, le=20)
+    amplitude: float = _f(0.0, "m/s", "velocity amplitude of the mode-n perturbation at the surface", ge=0)
+
+    @model_validator(mode="after")
+    def _one_shape(self):
+        if (self.radius is None) == (self.side is None):
+            raise ValueError("give exactly one of 'radius' (circle) or 'side' (square)")
+        return self
+
+    @property
+    def shape(self) -> str:
+        return "circle" if self.radius is not None else "square"
+
+    @property
+    def half_extent(self) -> float:
+        return self.radius if self.radius is not None else 0.5 * self.side
+
+    @property
+    def equivalent_radius(self) -> float:
+        return self.radius if self.radius is not None else self.side / math.sqrt(math.pi)
+
+
+class Numerics(_Section):
+    kernel: Literal["hyperbolic", "cubic", "quintic"] = _f("hyperbolic", "-", "smoothing kernel (paper eq. 2 = hyperbolic)")
+    cfl: float = _f(0.2, "-", "acoustic CFL number", gt=0, le=1)
+    sound_speed_liquid: float = _f(5.0, "m/s", "numerical sound speed of the liquid", gt=0)
+    sound_speed_gas: float = _f(20.0, "m/s", "numerical sound speed of the gas; stable only if rho_g c_g^2 > 2 p_r", gt=0)
+    p_ref: float = _f(150.0, "Pa", "background pressure p_r of eq. 8", ge=0)
+    shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
+    xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
+    surface_tension: bool = _f(True, "-", "CSF surface tension (eqs. 13-16)")
+    colour_normalised: bool = _f(True, "-", "divide eq. 13 by sum V_j W_ij (removes the lattice bias; false = the paper)")
+    curvature: Literal["corrected", "paper"] = _f(
+        "corrected", "-", "eq. 15 with the reproducing (Adami) normalisation, or as printed")
+    normal_threshold: float = _f(1.0e-4, "-", "xi * h: normals with |n| <= xi are dropped (paper 1e-4; Morris 0.01)", ge=0)
+    artificial_stress_eps: float = _f(0.3, "-", "eps1 = eps2 of eq. 19 (0 = off)", ge=0)
+    artificial_stress_pressure: Literal["gauge", "absolute"] = _f(
+        "gauge", "-", "pressure in S_k of eq. 19: p - p_r (default) or p as in the paper")
+    artificial_stress_n: int = _f(4, "-", "exponent n of f_ij in eq. 17", ge=1, le=12)
+    eta: float = _f(0.1, "-", "eta / h in the viscous term's regularisation", gt=0)
+    initial_pressure: Literal["laplace", "reference"] = _f(
+        "laplace", "-", "initial liquid pressure: p_r + sigma/R_eq (at rest) or p_r")
+
+
+class Run(_Section):
+    end_time: float = _f(5.0e-3, "s", "simulated end time", gt=0)
+    output_interval: float = _f(2.5e-4, "s", "interval between particle frames", gt=0)
+    max_steps: int = _f(0, "-", "stop after this many steps (0 = no limit)", ge=0)
+    name: str = _f("custom", "-", "case name shown in outputs")
+
+
+class Output(_Section):
+    history_interval: float = _f(0.0, "s", "interval between history.csv rows (0 = output_interval/10)", ge=0)
+    vtk: bool = _f(True, "-", "write the ParaView time series (paraview/*.vtu + particles.pvd)")
+    figures: bool = _f(True, "-", "write figures/ at the end of the run")
+
+
+class Config(_Section):
+    domain: Domain = Field(default_factory=Domain)
+    liquid: Liquid = Field(default_factory=Liquid)
+    gas: Gas = Field(default_factory=Gas)
+    droplets: list[Droplet] = Field(default_factory=list)
+    numerics: Numerics = Field(default_factory=Numerics)
+    run: Run = Field(default_factory=Run)
+    output: Output = Field(default_factory=Output)
+
+    @model_validator(mode="after")
+    def _geometry(self):
+        d = self.domain
+        for name, length in (("width", d.width), ("height", d.height)):
+            cells = length / d.dx
+            if abs(cells - round(cells)) > 1e-6 * max(cells, 1.0):
+                raise ValueError(f"[domain] {name} = {length:g} m is not a whole number of dx = {d.dx:g} m; "
+                                 f"choose dx so that {name}/dx is an integer")
+            if round(cells) < 8:
+                raise ValueError(f"[domain] {name}/dx = {cells:g} is below 8 particles; reduce [domain] dx "
+                                 f"(lengths are in metres: 0.04 mm is 4e-5)")
+        for n, drop in enumerate(self.droplets):
+            a = drop.half_extent
+            if drop.x - a < 0 or drop.x + a > d.width or drop.y - a < 0 or drop.y + a > d.height:
+                raise ValueError(f"[[droplets]] #{n + 1} at ({drop.x:g}, {drop.y:g}) m with half-size {a:g} m lies "
+                                 f"outside the {d.width:g} x {d.height:g} m domain; move it or shrink it (SI units)")
+            if 2 * a < 2 * d.dx:
+                raise ValueError(f"[[droplets]] #{n + 1} is smaller than 2 dx; refine [domain] dx or enlarge the drop")
+        if self.run.output_interval > self.run.end_time:
+            self.run.output_interval = self.run.end_time
+        return self
+
+    # --- derived quantities -------------------------------------------------------
+    @property
+    def h(self) -> float:
+        return self.domain.h_factor * self.domain.dx
+
+    @property
+    def history_interval(self) -> float:
+        return self.output.history_interval or self.run.output_interval / 10.0
+
+
+# ----------------------------------------------------------------------------------
+# loading
+
+
+def builtin_cases() -> dict[str, Path]:
+    """Built-in case names and their TOML files."""
+    root = resources.files("evapsph") / "cases"
+    return {Path(p.name).stem: Path(str(p)) for p in root.iterdir() if p.name.endswith(".toml")}
+
+
+def _loc_text(loc) -> str:
+    parts = [p for p in loc if not (isinstance(p, str) and p in ("function-after", "tuple"))]
+    if not parts:
+        return "config"
+    head = parts[0]
+    if head == "droplets":
+        text = "[[droplets]]"
+        if len(parts) > 1 and isinstance(parts[1], int):
+            text += f" #{parts[1] + 1}"
+            rest = parts[2:]
+        else:
+            rest = parts[1:]
+    else:
+        text = f"[{head}]"
+        rest = parts[1:]
+    if rest:
+        text += " " + ".".join(str(p) for p in rest)
+    return text
+
+
+def _first_error(err: ValidationError, data: dict) -> str:
+    e = err.errors()[0]
+    loc = e.get("loc", ())
+    where = _loc_text(loc)
+    kind = e.get("type", "")
+    msg = e.get("msg", "invalid value")
+    if kind == "extra_forbidden":
+        section = loc[0] if loc else ""
+        model = {"droplets": Droplet}.get(section) or Config.model_fields.get(section, None)
+        fields = model.model_fields if isinstance(model, type) else (
+            model.annotation.model_fields if model is not None and hasattr(model.annotation, "model_fields")
+            else Config.model_fields)
+        valid = ", ".join(fields)
+        return f"unknown key {where}: valid keys here are {valid}; fix the spelling or remove it"
+    if msg.startswith("Value error, "):
+        return msg[len("Value error, "):]
+    inp = e.get("input")
+    got = f" (got {inp!r})" if not isinstance(inp, dict | list) else ""
+    fix = "; see `evapsph show-config` for the expected value and unit"
+    return f"{where}: {msg.lower()}{got}{fix}"
+
+
+def from_dict(data: dict) -> Config:
+    """Validate a nested dict (as read from TOML) into a :class:`Config`."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"config must be a table of sections, got {type(data).__name__}")
+    try:
+        return Config.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(_first_error(err, data)) from None
+
+
+def read_toml(path: str | Path) -> dict:
+    path = Path(path)
+    if not path.is_file():
+        names = ", ".join(sorted(builtin_cases()))
+        raise ConfigError(f"case file '{path}' not found; give a TOML path or a built-in case ({names})")
+    try:
+        with open(path, "rb") as fh:
+            return tomllib.load(fh)
+    except tomllib.TOMLDecodeError as err:
+        raise ConfigError(f"{path}: not valid TOML ({err}); fix the syntax") from None
+    except OSError as err:
+        raise ConfigError(f"cannot read case file '{path}': {err.strerror}") from None
+
+
+def case_dict(case: str | Path) -> dict:
+    """Raw dict of a built-in case name or a TOML path."""
+    cases = builtin_cases()
+    if isinstance(case, str) and case in cases:
+        return read_toml(cases[case])
+    return read_toml(case)
+
+
+def parse_override(text: str) -> tuple[list[str | int], Any]:
+    """Parse ``section.key=value`` (value in TOML syntax; bare words are strings)."""
+    if "=" not in text:
+        raise ConfigError(f"--set '{text}': expected section.key=value, e.g. --set domain.dx=2e-5")
+    key, raw = text.split("=", 1)
+    path: list[str | int] = []
+    for part in key.strip().split("."):
+        if not part:
+            raise ConfigError(f"--set '{text}': empty key part; expected section.key=value")
+        path.append(int(part) if part.isdigit() else part)
+    if len(path) < 2:
+        raise ConfigError(f"--set '{text}': name the section too, e.g. --set liquid.{path[0]}={raw}")
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return path, value
+
+
+def apply_overrides(data: dict, overrides: list[str] | None) -> dict:
+    for text in overrides or []:
+        path, value = parse_override(text)
+        node: Any = data
+        for n, part in enumerate(path[:-1]):
+            if isinstance(part, int):
+                if not isinstance(node, list) or part >= len(node):
+                    raise ConfigError(f"--set '{text}': there is no entry #{part} in {path[n - 1]}")
+                node = node[part]
+            else:
+                if not isinstance(node, dict):
+                    raise ConfigError(f"--set '{text}': '{part}' is not a section")
+                node = node.setdefault(part, {})
+        last = path[-1]
+        if isinstance(last, int) or not isinstance(node, dict):
+            raise ConfigError(f"--set '{text}': expected section.key=value")
+        node[last] = value
+    return data
+
+
+def load_config(source: "str | Path | dict | Config", overrides: list[str] | None = None) -> Config:
+    """A :class:`Config` from a case name, a TOML path, a dict or a Config, with overrides."""
+    if isinstance(source, Config):
+        data = source.model_dump()
+    elif isinstance(source, dict):
+        data = _deepcopy(source)
+    else:
+        data = case_dict(source)
+        if isinstance(source, str) and source in builtin_cases():
+            data.setdefault("run", {}).setdefault("name", source)
+    return from_dict(apply_overrides(data, overrides))
+
+
+def _deepcopy(d):
+    if isinstance(d, dict):
+        return {k: _deepcopy(v) for k, v in d.items()}
+    if isinstance(d, list):
+        return [_deepcopy(v) for v in d]
+    return d
+
+
+# ----------------------------------------------------------------------------------
+# writing
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, tuple | list):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(v)
+
+
+def _section_lines(model: BaseModel) -> list[str]:
+    lines = []
+    for name, field in type(model).model_fields.items():
+        value = getattr(model, name)
+        unit = (field.json_schema_extra or {}).get("unit", "")
+        comment = f"  # [{unit}] {field.description}" if unit else f"  # {field.description}"
+        if value is None:
+            lines.append(f"# {name} ={comment}")
+        else:
+            lines.append(f"{name} = {_toml_value(value)}{comment}")
+    return lines
+
+
+def to_toml(cfg: Config) -> str:
+    """The complete resolved configuration as TOML, every default written, units in comments."""
+    out = ["# evapsph resolved configuration (SI units)", ""]
+    for name in ("domain", "liquid", "gas", "numerics", "run", "output"):
+        out.append(f"[{name}]")
+        out += _section_lines(getattr(cfg, name))
+        out.append("")
+    for drop in cfg.droplets:
+        out.append("[[droplets]]")
+        out += _section_lines(drop)
+        out.append("")
+    return "\n".join(out)

@@ -1,0 +1,103 @@
+"""Scalar diagnostics of a particle state: the columns of ``history.csv`` and the
+shape measures that the verification cases check (interface radius, penetration)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .state import BOUNDARY, GAS, LIQUID
+
+HISTORY_COLUMNS = (
+    "t", "step", "dt", "n_liquid", "n_gas", "liquid_mass", "total_mass", "equivalent_radius",
+    "kinetic_energy", "max_speed", "liquid_pressure_mean", "gas_pressure_mean",
+    "liquid_density_dev", "gas_density_dev", "momentum_x", "momentum_y", "momentum_error",
+)
+
+
+def history_row(sim) -> dict[str, float]:
+    s = sim.state
+    liq = s.phase == LIQUID
+    gas = s.phase == GAS
+    fluid = s.phase != BOUNDARY
+    area = float((s.m[liq] / s.rho[liq]).sum())
+    speed2 = (s.v[fluid] ** 2).sum(axis=1)
+    mom = sim.fluid_momentum()
+    err = sim.momentum_error()
+    rho_ref = sim.props.rho_ref
+    return {
+        "t": sim.t,
+        "step": sim.step_count,
+        "dt": sim.dt,
+        "n_liquid": int(liq.sum()),
+        "n_gas": int(gas.sum()),
+        "liquid_mass": float(s.m[liq].sum()),
+        "total_mass": float(s.m[fluid].sum()),
+        "equivalent_radius": math.sqrt(area / math.pi),
+        "kinetic_energy": float(0.5 * (s.m[fluid] * speed2).sum()),
+        "max_speed": float(np.sqrt(speed2.max())) if speed2.size else 0.0,
+        "liquid_pressure_mean": float(s.p[liq].mean()) if liq.any() else float("nan"),
+        "gas_pressure_mean": float(s.p[gas].mean()) if gas.any() else float("nan"),
+        "liquid_density_dev": float(np.abs(s.rho[liq] / rho_ref[LIQUID] - 1).max()) if liq.any() else 0.0,
+        "gas_density_dev": float(np.abs(s.rho[gas] / rho_ref[GAS] - 1).max()) if gas.any() else 0.0,
+        "momentum_x": float(mom[0]),
+        "momentum_y": float(mom[1]),
+        "momentum_error": float(np.hypot(*err)),
+    }
+
+
+def liquid_centroid(x, phase, m):
+    liq = phase == LIQUID
+    return (m[liq, None] * x[liq]).sum(axis=0) / m[liq].sum()
+
+
+def interface_radii(x, phase, m, dx, n_bins: int = 36, centre=None):
+    """Outermost liquid radius in each of ``n_bins`` angular sectors about the centroid
+    (plus dx/2, the half-spacing that the outer particle represents). Empty sectors
+    give NaN."""
+    c = liquid_centroid(x, phase, m) if centre is None else np.asarray(centre)
+    liq = phase == LIQUID
+    d = x[liq] - c
+    r = np.hypot(d[:, 0], d[:, 1])
+    b = ((np.arctan2(d[:, 1], d[:, 0]) + math.pi) / (2 * math.pi) * n_bins).astype(int) % n_bins
+    out = np.full(n_bins, np.nan)
+    np.fmax.at(out, b, r + 0.5 * dx)
+    return out
+
+
+def roundness(x, phase, m, dx, n_bins: int = 36) -> float:
+    """max/min of the interface radius over angular sectors (1 for a circle)."""
+    r = interface_radii(x, phase, m, dx, n_bins)
+    return float(np.nanmax(r) / np.nanmin(r))
+
+
+def gas_penetration(x, phase, m, dx, n_bins: int = 72, centre=None) -> float:
+    """Deepest gas particle inside the liquid, measured from the interface along its ray
+    from the centre (for liquid bodies star-shaped about that centre; 0 if none)."""
+    c = liquid_centroid(x, phase, m) if centre is None else np.asarray(centre)
+    r_int = interface_radii(x, phase, m, dx, n_bins, centre=c)
+    gas = phase == GAS
+    d = x[gas] - c
+    r = np.hypot(d[:, 0], d[:, 1])
+    b = ((np.arctan2(d[:, 1], d[:, 0]) + math.pi) / (2 * math.pi) * n_bins).astype(int) % n_bins
+    depth = r_int[b] - r
+    depth = depth[np.isfinite(depth)]
+    return float(max(depth.max(), 0.0)) if depth.size else 0.0
+
+
+def pressure_jump(x, phase, p, centre, radius, margin):
+    """Mean liquid minus mean gas pressure, each over particles at least ``margin`` from
+    the interface r = radius (the gas also ``margin`` from the box walls is not
+    required: walls are far in the verification cases)."""
+    r = np.hypot(x[:, 0] - centre[0], x[:, 1] - centre[1])
+    inner = (phase == LIQUID) & (r < radius - margin)
+    outer = (phase == GAS) & (r > radius + margin)
+    return float(p[inner].mean() - p[outer].mean())
+
+
+def second_moment_difference(x, phase, m):
+    """I_xx - I_yy of the liquid about its centroid (the mode-2 oscillation signal)."""
+    liq = phase == LIQUID
+    c = liquid_centroid(x, phase, m)
+    d = x[liq] - c
+    return float((m[liq] * (d[:, 0] ** 2 - d[:, 1] ** 2)).sum() / m[liq].sum())

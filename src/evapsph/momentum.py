@@ -1,0 +1,46 @@
+"""Momentum, paper eq. (4), in the inter-particle-averaged form for large density
+ratios (Hu & Adams), physics.md section 4:
+
+    du_i/dt = (1/m_i) sum_j (V_i^2 + V_j^2) [ -p~_ij grad_i W_ij + mu~_ij F_ij u_ij ] + g
+
+    p~_ij  = (rho_j p_i + rho_i p_j) / (rho_i + rho_j)       (density-weighted pressure)
+    mu~_ij = 2 mu_i mu_j / (mu_i + mu_j)                       (harmonic viscosity)
+    F_ij   = r_ij . grad_i W_ij / (|r_ij|^2 + eta^2),  eta^2 = 0.01 h^2
+
+The pair force is antisymmetric, so momentum is conserved pair by pair.
+
+The background pressure p_r is not inert in this volume-weighted form: a uniform p_r
+pushes each particle like a pressure proportional to V^2, i.e. with the negative
+stiffness -2 p_r / rho, so a phase is stable only if rho c^2 > 2 p_r. It also keeps the
+particles ordered. For the gas (rho_g = 1.2, p_r = 150 Pa) this needs c_g > 15.8 m/s:
+measured on the static drop, c_g = 5 and 12 m/s blow up within 2 ms, 15 m/s is
+marginal, 20 m/s (the default) is stable. Dropping p_r from the momentum equation
+instead removes the ordering, and the interface then disorders under the CSF noise.
+"""
+from __future__ import annotations
+
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p_j, mu_t, g, rx, ry,
+                          uijx, uijy, eta2):
+    """Force (times m_i) on i from j: returns (fx, fy); mu_t from :func:`harmonic_mean`."""
+    p_t = (rho_j * p_i + rho_i * p_j) / (rho_i + rho_j)
+    r2 = rx * rx + ry * ry
+    F = g * r2 / (r2 + eta2)
+    c = Vi2 + Vj2
+    return c * (-p_t * g * rx + mu_t * F * uijx), c * (-p_t * g * ry + mu_t * F * uijy)
+
+
+def harmonic_mean(a, b):
+    """2ab/(a+b), 0 if both vanish: mu~_ij per pair of phases (a 3 x 3 table)."""
+    return 2.0 * a * b / (a + b) if a + b > 0 else 0.0
+
+
+def pair_table(values):
+    """Harmonic means of a per-phase property for every pair of phases."""
+    import numpy as np
+
+    n = len(values)
+    return np.array([[harmonic_mean(values[a], values[b]) for b in range(n)] for a in range(n)])

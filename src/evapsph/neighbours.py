@@ -1,0 +1,225 @@
+"""Cell-linked-list neighbour search and the per-step pair list.
+
+Every step the particles are binned into square cells of side = kernel support
+(counting sort by cell index, so the order is deterministic), and one pass builds the
+neighbour list with a fixed row stride ``K`` per particle: particle i's neighbours are
+the entries ``start[i] <= k < end[i]`` (``start[i] = i K``) of the flat arrays
+(rows are Verlet lists, see :class:`NeighbourList`)
+
+* ``nbr`` the neighbour index j (j != i, r_ij < support),
+* ``w``   W(r_ij, h),
+* ``g``   (1/r) dW/dr, so that grad_i W_ij = g * r_ij.
+
+r_ij itself is recomputed from the positions in each pass: storing it would double the
+list's memory traffic, which is what bounds these loops (measured: the fill pass took
+1.1 ms for 84k pairs with r_ij stored, on 2 cores).
+
+The neighbours of i are listed in cell order, then in particle order within a cell, so
+every sum over them is deterministic. All later passes (colour, normals, curvature,
+forces, continuity, Shepard) read this list instead of recomputing distances. Loops are
+gather-style: particle i only writes its own entries, so they run in parallel without
+atomics and give the same result with any number of threads. If a row overflows, the
+stride grows and the list is rebuilt.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .kernels import w_and_dwdr
+
+
+@njit(cache=True)
+def bin_particles(x, origin_x, origin_y, cell, ncx, ncy):
+    """Counting sort of particles by cell. Returns (order, cell_start, cell_of, xs), xs
+    the positions in sorted order, so that the candidate scans read memory in sequence."""
+    n = x.shape[0]
+    ncell = ncx * ncy
+    cell_of = np.empty(n, np.int64)
+    counts = np.zeros(ncell + 1, np.int64)
+    for i in range(n):
+        cx = int((x[i, 0] - origin_x) / cell)
+        cy = int((x[i, 1] - origin_y) / cell)
+        cx = min(max(cx, 0), ncx - 1)
+        cy = min(max(cy, 0), ncy - 1)
+        c = cy * ncx + cx
+        cell_of[i] = c
+        counts[c + 1] += 1
+    for c in range(ncell):
+        counts[c + 1] += counts[c]
+    fill = counts[:-1].copy()
+    order = np.empty(n, np.int64)
+    xs = np.empty((n, 2))
+    for i in range(n):
+        c = cell_of[i]
+        a = fill[c]
+        order[a] = i
+        xs[a, 0] = x[i, 0]
+        xs[a, 1] = x[i, 1]
+        fill[c] += 1
+    return order, counts, cell_of, xs
+
+
+@njit(cache=True, parallel=True)
+def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, end, nbr):
+    """Fill each particle's row with the candidates within ``radius`` (support + skin);
+    returns the largest count (> stride: overflow, rebuild with a larger stride)."""
+    n = xs.shape[0]
+    r2max = radius * radius
+    counts = np.zeros(n, np.int64)
+    for ai in prange(n):
+        i = order[ai]
+        ci = cell_of[i]
+        cx = ci % ncx
+        cy = ci // ncx
+        xi = xs[ai, 0]
+        yi = xs[ai, 1]
+        k0 = i * stride
+        k = k0
+        kmax = k0 + stride
+        for ny in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for nx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = ny * ncx + nx
+                for a in range(cell_start[c], cell_start[c + 1]):
+                    dx = xi - xs[a, 0]
+                    dy = yi - xs[a, 1]
+                    if dx * dx + dy * dy < r2max and a != ai:
+                        if k < kmax:
+                            nbr[k] = order[a]
+                        k += 1
+        counts[i] = k - k0
+        end[i] = min(k, kmax)
+    return counts.max()
+
+
+@njit(cache=True, parallel=True)
+def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
+                   V, field, w0, normalise, smoothed):
+    """W_ij and g_ij = W'/r for every listed pair at the current positions (zero beyond
+    the support), and, while W_ij is at hand, the kernel sum of a particle field (the
+    smoothed colour of eq. 13): smoothed_i = sum_j V_j f_j W_ij (self included),
+    divided by sum_j V_j W_ij if ``normalise``."""
+    r2max = support * support
+    for i in prange(x.shape[0]):
+        xi = x[i, 0]
+        yi = x[i, 1]
+        sf = V[i] * field[i] * w0
+        sv = V[i] * w0
+        for k in range(start[i], end[i]):
+            j = nbr[k]
+            dx = xi - x[j, 0]
+            dy = yi - x[j, 1]
+            r2 = dx * dx + dy * dy
+            if r2 < r2max:
+                r = math.sqrt(r2)
+                wij, dwij = w_and_dwdr(kernel_id, r, h, norm)
+                w[k] = wij
+                g[k] = dwij / r if r > 0.0 else 0.0
+                sf += V[j] * field[j] * wij
+                sv += V[j] * wij
+            else:
+                w[k] = 0.0
+                g[k] = 0.0
+        smoothed[i] = sf / sv if normalise else sf
+
+
+@njit(cache=True)
+def max_displacement2(x, x_ref):
+    d2 = 0.0
+    for i in range(x.shape[0]):
+        dx = x[i, 0] - x_ref[i, 0]
+        dy = x[i, 1] - x_ref[i, 1]
+        d2 = max(d2, dx * dx + dy * dy)
+    return d2
+
+
+class NeighbourList:
+    """Verlet pair list over a fixed bounding box.
+
+    The candidate rows (all pairs within support + skin) are rebuilt by the cell search
+    only when some particle has moved more than skin/2 since the last rebuild; every
+    step :meth:`update` recomputes W and g for the listed pairs (entries beyond the
+    support get W = g = 0 and contribute nothing). With skin = 0.25 dx the list carries
+    ~20 % more entries but the cell search runs every ~10-50 steps instead of every step.
+
+    Parameters
+    ----------
+    lo, hi : bounding box (2-vectors) that contains every particle, walls included.
+    radius : kernel support radius.
+    dx : initial spacing (first guess of the row stride, and the unit of ``skin``).
+    """
+
+    def __init__(self, lo, hi, radius, kernel_id, h, norm, dx, skin=0.25):
+        self.radius = float(radius)
+        self.skin = float(skin) * dx
+        self.list_radius = self.radius + self.skin
+        self.kernel_id = int(kernel_id)
+        self.h = float(h)
+        self.norm = float(norm)
+        self.origin = np.asarray(lo, dtype=np.float64) - self.list_radius
+        span = np.asarray(hi, dtype=np.float64) + self.list_radius - self.origin
+        self.ncx = max(int(np.ceil(span[0] / self.list_radius)), 1)
+        self.ncy = max(int(np.ceil(span[1] / self.list_radius)), 1)
+        self.stride = int(1.6 * math.pi * (self.list_radius / dx) ** 2) + 8
+        self.n = -1
+        self.rebuilds = 0
+        self.w0 = w_and_dwdr(self.kernel_id, 0.0, self.h, self.norm)[0]
+
+    def _allocate(self, n):
+        size = n * self.stride
+        self.nbr = np.empty(size, np.int32)
+        self.w = np.empty(size)
+        self.g = np.empty(size)
+        self.start = np.arange(n, dtype=np.int64) * self.stride
+        self.end = np.empty(n, np.int64)
+        self.n = n
+
+    def rebuild(self, x):
+        """Cell search for the candidate rows."""
+        n = x.shape[0]
+        if n != self.n:
+            self._allocate(n)
+        order, cell_start, cell_of, xs = bin_particles(
+            x, self.origin[0], self.origin[1], self.list_radius, self.ncx, self.ncy)
+        while True:
+            most = fill_neighbours(xs, order, cell_start, cell_of, self.ncx, self.ncy,
+                                   self.list_radius, self.stride, self.end, self.nbr)
+            if most <= self.stride:
+                break
+            self.stride = int(most * 1.25) + 4
+            self._allocate(n)
+        self.x_ref = x.copy()
+        self.rebuilds += 1
+
+    def needs_rebuild(self, x) -> bool:
+        return self.n != x.shape[0] or 4.0 * max_displacement2(x, self.x_ref) >= self.skin * self.skin
+
+    def update(self, x, V, field, normalise, smoothed):
+        """Kernel values at positions x (rebuilding the rows if needed); fills ``smoothed``
+        (see :func:`refresh_kernel`)."""
+        if self.needs_rebuild(x):
+            self.rebuild(x)
+        refresh_kernel(x, self.start, self.end, self.nbr, self.kernel_id, self.h, self.norm, self.radius,
+                       self.w, self.g, V, field, self.w0, normalise, smoothed)
+        return self
+
+    def invalidate(self):
+        """Force a cell search at the next update (after particles were added or moved)."""
+        self.n = -1
+
+    @property
+    def count(self) -> np.ndarray:
+        return self.end - self.start
+
+    def pairs(self):
+        """(i, j) arrays of every pair within the support (for tests and tools)."""
+        i_all = np.repeat(np.arange(self.n), self.count)
+        sel = np.concatenate([np.arange(s, e) for s, e in zip(self.start, self.end)]) if self.n else np.empty(0, np.int64)
+        keep = self.w[sel] > 0
+        return i_all[keep], self.nbr[sel][keep].astype(np.int64)
+
+    @property
+    def n_pairs(self) -> int:
+        return int(self.pairs()[0].size)

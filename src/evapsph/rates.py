@@ -1,0 +1,143 @@
+"""The fused pair loops: each gather pass over the neighbour list evaluates the pair
+functions of several models for every particle i (physics.md section 10).
+
+1. :func:`normals_pass`  -- colour gradient and unit normal, eq. (14)
+   (the smoothed colour of eq. 13 is summed during the neighbour build);
+2. :func:`force_pass`    -- before the velocity kick:
+   curvature and CSF (eqs. 15-16, :mod:`evapsph.surface_tension`),
+   pressure and viscosity (eq. 4, :mod:`evapsph.momentum`),
+   artificial stress (eqs. 17-19, same phase, :mod:`evapsph.artificial_stress`);
+3. :func:`kinematic_pass` -- after the kick, with the new velocities:
+   continuity (eq. 3, :mod:`evapsph.continuity`) and XSPH (eq. 21, :mod:`evapsph.xsph`).
+
+Evaluating the continuity equation with the kicked velocity makes the pressure-density
+(acoustic) coupling a symplectic Euler step, stable up to the CFL limit; evaluating it
+with the old velocity would be forward Euler, which amplifies sound waves every step.
+Fusing reads each pair once per pass instead of once per model. Wall particles are
+evaluated in the force pass too (their rates are not integrated): the force on the walls
+is what the momentum audit needs.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit, prange
+
+from .artificial_stress import artificial_stress_pair, stress_coefficient
+from .continuity import density_rate_pair
+from .momentum import pressure_viscous_pair
+from .state import BOUNDARY
+from .surface_tension import csf_acceleration, curvature_pair, normal_pair
+from .xsph import xsph_pair
+
+
+@njit(cache=True, parallel=True)
+def normals_pass(start, end, nbr, g, x, V, cbar, xi, normal, unit_normal):
+    """Eq. (14): colour gradient n_i and the thresholded unit normal."""
+    for i in prange(V.size):
+        nx = 0.0
+        ny = 0.0
+        ci = cbar[i]
+        xi = x[i, 0]
+        yi = x[i, 1]
+        for k in range(start[i], end[i]):
+            j = nbr[k]
+            a, b = normal_pair(V[j], ci, cbar[j], g[k], xi - x[j, 0], yi - x[j, 1])
+            nx += a
+            ny += b
+        normal[i, 0] = nx
+        normal[i, 1] = ny
+        mag = math.sqrt(nx * nx + ny * ny)
+        if mag > xi:
+            unit_normal[i, 0] = nx / mag
+            unit_normal[i, 1] = ny / mag
+        else:
+            unit_normal[i, 0] = 0.0
+            unit_normal[i, 1] = 0.0
+
+
+@njit(cache=True, parallel=True)
+def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2,
+               as_eps, as_n, as_p0, inv_w_dx,
+               csf, sigma, rho_liquid, rho_gas, corrected, normal, unit_normal,
+               acc, acc_st, kappa):
+    """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration."""
+    use_as = as_eps > 0.0
+    for i in prange(rho.size):
+        rho_i = rho[i]
+        p_i = p[i]
+        ph_i = phase[i]
+        Vi2 = V[i] * V[i]
+        S_i = stress_coefficient(p_i - as_p0, as_eps, as_eps)
+        vix = v[i, 0]
+        viy = v[i, 1]
+        xi = x[i, 0]
+        yi = x[i, 1]
+        nix = unit_normal[i, 0]
+        niy = unit_normal[i, 1]
+        do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0)
+        fx = 0.0
+        fy = 0.0
+        kap = 0.0
+        mom = 0.0
+        for k in range(start[i], end[i]):
+            j = nbr[k]
+            rho_j = rho[j]
+            gk = g[k]
+            rxk = xi - x[j, 0]
+            ryk = yi - x[j, 1]
+            Vj2 = V[j] * V[j]
+            ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p[j], mu_pair[ph_i, phase[j]],
+                                           gk, rxk, ryk, vix - v[j, 0], viy - v[j, 1], eta2)
+            fx += ax
+            fy += ay
+            if use_as and phase[j] == ph_i:
+                sx, sy = artificial_stress_pair(Vi2, Vj2, rho_i, rho_j, S_i,
+                                                stress_coefficient(p[j] - as_p0, as_eps, as_eps),
+                                                w[k], inv_w_dx, as_n, gk, rxk, ryk)
+                fx += sx
+                fy += sy
+            if do_csf:
+                njx = unit_normal[j, 0]
+                njy = unit_normal[j, 1]
+                if not (corrected and njx == 0.0 and njy == 0.0):
+                    dk, dm = curvature_pair(V[j], gk, rxk, ryk, nix, niy, njx, njy)
+                    kap += dk
+                    mom += dm
+        acc[i, 0] = fx / m[i]
+        acc[i, 1] = fy / m[i]
+        if do_csf:
+            if corrected:
+                kap = 2.0 * kap / mom if mom > 0.0 else 0.0
+            kappa[i] = kap
+            acc_st[i, 0], acc_st[i, 1] = csf_acceleration(sigma, kap, normal[i, 0], normal[i, 1],
+                                                          rho_liquid, rho_gas)
+        else:
+            kappa[i] = 0.0
+            acc_st[i, 0] = 0.0
+            acc_st[i, 1] = 0.0
+
+
+@njit(cache=True, parallel=True)
+def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph):
+    """Density rate (eq. 3) and the XSPH position-velocity correction (eq. 21)."""
+    for i in prange(rho.size):
+        rho_i = rho[i]
+        vix = v[i, 0]
+        viy = v[i, 1]
+        xi = x[i, 0]
+        yi = x[i, 1]
+        dr = 0.0
+        xx = 0.0
+        xy = 0.0
+        for k in range(start[i], end[i]):
+            j = nbr[k]
+            uijx = vix - v[j, 0]
+            uijy = viy - v[j, 1]
+            dr += density_rate_pair(rho_i, V[j], g[k], xi - x[j, 0], yi - x[j, 1], uijx, uijy)
+            cx, cy = xsph_pair(xsph_eps, m[j], rho_i, rho[j], w[k], uijx, uijy)
+            xx += cx
+            xy += cy
+        drho[i] = dr
+        xsph[i, 0] = xx
+        xsph[i, 1] = xy

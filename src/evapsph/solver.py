@@ -1,0 +1,209 @@
+"""The solver: orders the models of one step (physics.md section 10) and integrates.
+
+One step:
+
+1. neighbour search: cell-linked list and the CSR pair list with W and grad W;
+2. surface tension: smoothed colour (eq. 13) -> normals (eq. 14) -> curvature and CSF
+   force (eqs. 15-16);
+3. forces in one fused pass: momentum (eq. 4) and artificial stress (eqs. 17-19);
+4. time step from every limit of section 9;
+5. symplectic (semi-implicit) Euler: kick u <- u + dt a; then, with the new velocity,
+   the continuity (eq. 3) and XSPH (eq. 21) pass; drift rho <- rho + dt drho/dt and
+   r <- r + dt (u + XSPH); p from eq. (8);
+6. every ``shepard_every`` steps the same-phase Shepard filter (eq. 20).
+
+The pair forces are antisymmetric and the walls' share is tallied in
+``wall_impulse``, so fluid momentum + wall impulse is conserved to round-off (the CSF
+force, which is not pairwise, is tallied separately in ``csf_impulse``).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import kernels
+from .config import Config
+from .equation_of_state import update_pressure
+from .geometry import Layout, build_particles
+from .neighbours import NeighbourList
+from .momentum import pair_table
+from .rates import force_pass, kinematic_pass, normals_pass
+from .shepard import shepard_filter
+from .state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
+from .timestep import fixed_limits, force_limit, max_acceleration
+
+
+class SimulationUnstable(RuntimeError):
+    """The state went non-finite or left its physical range; the message names where."""
+
+
+@njit(cache=True)
+def kick(dt, v, phase, acc, acc_st, gx, gy):
+    for i in range(phase.size):
+        if phase[i] != BOUNDARY:
+            v[i, 0] += dt * (acc[i, 0] + acc_st[i, 0] + gx)
+            v[i, 1] += dt * (acc[i, 1] + acc_st[i, 1] + gy)
+
+
+@njit(cache=True)
+def drift(dt, x, v, rho, phase, drho, xsph):
+    for i in range(phase.size):
+        if phase[i] != BOUNDARY:
+            rho[i] += dt * drho[i]
+            x[i, 0] += dt * (v[i, 0] + xsph[i, 0])
+            x[i, 1] += dt * (v[i, 1] + xsph[i, 1])
+
+
+@njit(cache=True)
+def force_sums(m, acc, acc_st, phase):
+    """Net pair force on the walls and net CSF force on the fluid (for the momentum audit)."""
+    wall = np.zeros(2)
+    csf = np.zeros(2)
+    for i in range(m.size):
+        if phase[i] == BOUNDARY:
+            wall[0] += m[i] * acc[i, 0]
+            wall[1] += m[i] * acc[i, 1]
+        else:
+            csf[0] += m[i] * acc_st[i, 0]
+            csf[1] += m[i] * acc_st[i, 1]
+    return wall, csf
+
+
+class Simulation:
+    """A configured particle system that can be stepped.
+
+    >>> sim = Simulation(load_config("static-droplet"))
+    >>> sim.advance(1e-4)
+    """
+
+    def __init__(self, cfg: Config, particles: Particles | None = None, layout: Layout | None = None):
+        self.cfg = cfg
+        if particles is None:
+            particles, layout = build_particles(cfg)
+        self.state = particles
+        self.layout = layout
+        self.props = PhaseTable.from_config(cfg)
+        num = cfg.numerics
+        self.kernel_id = kernels.KERNEL_IDS[num.kernel]
+        self.h = cfg.h
+        self.norm = kernels.normalisation(self.kernel_id, self.h, 2)
+        self.support = kernels.support_radius(self.kernel_id, self.h)
+        self.w0 = kernels.w_and_dwdr(self.kernel_id, 0.0, self.h, self.norm)[0]
+        self.w_dx = kernels.w_and_dwdr(self.kernel_id, cfg.domain.dx, self.h, self.norm)[0]
+        self.neighbours = NeighbourList(layout.lo, layout.hi, self.support, self.kernel_id, self.h, self.norm,
+                                        cfg.domain.dx)
+        n = particles.n
+        self.V = np.empty(n)
+        self.colour = (particles.phase == LIQUID).astype(np.float64)
+        self.cbar = np.zeros(n)
+        self.normal = np.zeros((n, 2))
+        self.unit_normal = np.zeros((n, 2))
+        self.kappa = np.zeros(n)
+        self.acc_st = np.zeros((n, 2))
+        self.acc = np.zeros((n, 2))
+        self.drho = np.zeros(n)
+        self.xsph = np.zeros((n, 2))
+        self._rho_tmp = np.empty(n)
+        self.mu_pair = pair_table(self.props.mu)
+        self.csf_on = bool(num.surface_tension and cfg.liquid.sigma > 0)
+        self.limits = fixed_limits(cfg, self.h)
+        self.dt_fixed = min(self.limits.values())
+        self.gravity = tuple(float(g) for g in cfg.domain.gravity)
+        self.t = 0.0
+        self.step_count = 0
+        self.dt = 0.0
+        self.wall_impulse = np.zeros(2)
+        self.csf_impulse = np.zeros(2)
+        self.momentum0 = self.fluid_momentum()
+
+    # --- the models, in order -------------------------------------------------------
+    def compute_rates(self):
+        """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
+        s, nl, num, cfg = self.state, self.neighbours, self.cfg.numerics, self.cfg
+        np.divide(s.m, s.rho, out=self.V)
+        nl.update(s.x, self.V, self.colour, num.colour_normalised, self.cbar)
+        csf = self.csf_on
+        if csf:
+            normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar,
+                         num.normal_threshold / self.h, self.normal, self.unit_normal)
+        p0 = num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0
+        force_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V, s.p,
+                   s.phase, self.mu_pair, (num.eta * self.h) ** 2,
+                   num.artificial_stress_eps, num.artificial_stress_n, p0, 1.0 / self.w_dx,
+                   csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, num.curvature == "corrected",
+                   self.normal, self.unit_normal, self.acc, self.acc_st, self.kappa)
+
+    def choose_dt(self, dt_max: float = math.inf) -> float:
+        a_max = max_acceleration(self.acc, self.acc_st, self.state.phase, *self.gravity)
+        return min(self.dt_fixed, force_limit(a_max, self.h), dt_max)
+
+    def step(self, dt_max: float = math.inf) -> float:
+        """Advance one step (at most ``dt_max``); returns the step taken."""
+        s, num = self.state, self.cfg.numerics
+        self.compute_rates()
+        dt = self.choose_dt(dt_max)
+        wall, csf = force_sums(s.m, self.acc, self.acc_st, s.phase)
+        self.wall_impulse += dt * wall
+        self.csf_impulse += dt * csf
+        kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
+        nl = self.neighbours
+        kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
+                       num.xsph_eps, self.drho, self.xsph)
+        drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
+        self.step_count += 1
+        self.t += dt
+        self.dt = dt
+        if num.shepard_every and self.step_count % num.shepard_every == 0:
+            nl = self.neighbours
+            shepard_filter(nl.start, nl.end, nl.nbr, nl.w, s.m, s.rho, s.phase, self.w0, self._rho_tmp)
+            s.rho[:] = self._rho_tmp
+        update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
+        return dt
+
+    def advance(self, t_end: float, max_steps: int = 0) -> None:
+        """Step until ``t_end`` (exactly) or ``max_steps`` steps."""
+        n0 = self.step_count
+        while self.t < t_end * (1 - 1e-12):
+            self.step(t_end - self.t)
+            if max_steps and self.step_count - n0 >= max_steps:
+                break
+
+    # --- audits ---------------------------------------------------------------------
+    def fluid_momentum(self) -> np.ndarray:
+        s = self.state
+        f = s.phase != BOUNDARY
+        return (s.m[f, None] * s.v[f]).sum(axis=0)
+
+    def momentum_error(self) -> np.ndarray:
+        """P_fluid + wall impulse - CSF impulse - P_0: zero to round-off."""
+        return self.fluid_momentum() + self.wall_impulse - self.csf_impulse - self.momentum0
+
+    def check(self) -> None:
+        """Raise :class:`SimulationUnstable` naming the step, quantity and particle."""
+        s = self.state
+        fluid = np.flatnonzero(s.phase != BOUNDARY)
+        for name, arr in (("position", s.x), ("velocity", s.v), ("density", s.rho)):
+            a = arr[fluid]
+            bad = ~np.isfinite(a.reshape(fluid.size, -1)).all(axis=1)
+            if bad.any():
+                i = int(fluid[np.argmax(bad)])
+                raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): {name} of particle {i} "
+                                         f"is not finite; reduce numerics.cfl or raise the sound speeds")
+        lo, hi = self.layout.lo, self.layout.hi
+        out = ((s.x[fluid] < lo) | (s.x[fluid] > hi)).any(axis=1)
+        if out.any():
+            i = int(fluid[np.argmax(out)])
+            raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): particle {i} left the domain "
+                                     f"at ({s.x[i, 0]:.4g}, {s.x[i, 1]:.4g}) m; reduce numerics.cfl")
+        for ph, name in ((LIQUID, "liquid"), (GAS, "gas")):
+            sel = fluid[s.phase[fluid] == ph]
+            if sel.size == 0:
+                continue
+            dev = np.abs(s.rho[sel] / self.props.rho_ref[ph] - 1.0)
+            if dev.max() > 0.5:
+                i = int(sel[np.argmax(dev)])
+                raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): {name} density of particle {i} "
+                                         f"is {s.rho[i]:.4g} kg/m^3, over 50 % off its reference; raise "
+                                         f"numerics.sound_speed_{name}")

@@ -1,0 +1,50 @@
+"""Time-step limits, physics.md section 9.
+
+dt = min( CFL h / c_max,                       acoustic (the paper's only limit)
+          0.125 h^2 / nu_max,                  viscous
+          0.125 h^2 / alpha_max,               conduction  (when heat transfer is on)
+          0.125 h^2 / D,                       vapour diffusion (when transfer is on)
+          0.25 sqrt(rho_bar h^3 / (2 pi sigma)),  capillary, rho_bar = (rho_l + rho_g)/2
+          0.25 sqrt(h / |a|_max) )             body force
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from .state import BOUNDARY
+
+
+def fixed_limits(cfg, h: float, transport: bool = False) -> dict[str, float]:
+    """The limits that do not change during a run, by name."""
+    liq, gas, num = cfg.liquid, cfg.gas, cfg.numerics
+    c_max = max(num.sound_speed_liquid, num.sound_speed_gas)
+    lim = {"acoustic": num.cfl * h / c_max}
+    nu = max(liq.mu / liq.rho, gas.mu / gas.rho)
+    if nu > 0:
+        lim["viscous"] = 0.125 * h * h / nu
+    if transport:
+        alpha = max(liq.k / (liq.rho * liq.cp), gas.k / (gas.rho * gas.cp))
+        lim["conduction"] = 0.125 * h * h / alpha
+        if gas.D > 0:
+            lim["diffusion"] = 0.125 * h * h / gas.D
+    if num.surface_tension and liq.sigma > 0:
+        rho_bar = 0.5 * (liq.rho + gas.rho)
+        lim["capillary"] = 0.25 * math.sqrt(rho_bar * h**3 / (2 * math.pi * liq.sigma))
+    return lim
+
+
+@njit(cache=True)
+def max_acceleration(acc, acc_st, phase, gx, gy):
+    a2 = 0.0
+    for i in range(phase.size):
+        if phase[i] != BOUNDARY:
+            ax = acc[i, 0] + acc_st[i, 0] + gx
+            ay = acc[i, 1] + acc_st[i, 1] + gy
+            a2 = max(a2, ax * ax + ay * ay)
+    return math.sqrt(a2)
+
+
+def force_limit(a_max: float, h: float) -> float:
+    return 0.25 * math.sqrt(h / a_max) if a_max > 0 else math.inf
