@@ -32,7 +32,7 @@ from .xsph import xsph_pair
 
 
 @njit(cache=True, parallel=True)
-def normals_pass(start, end, nbr, g, x, V, cbar, xi, normal, unit_normal):
+def normals_pass(start, end, nbr, g, x, V, cbar, threshold, normal, unit_normal):
     """Eq. (14): colour gradient n_i and the thresholded unit normal."""
     for i in prange(V.size):
         nx = 0.0
@@ -48,7 +48,7 @@ def normals_pass(start, end, nbr, g, x, V, cbar, xi, normal, unit_normal):
         normal[i, 0] = nx
         normal[i, 1] = ny
         mag = math.sqrt(nx * nx + ny * ny)
-        if mag > xi:
+        if mag > threshold:
             unit_normal[i, 0] = nx / mag
             unit_normal[i, 1] = ny / mag
         else:

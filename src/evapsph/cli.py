@@ -1,0 +1,117 @@
+"""Command line: ``evapsph run | cases | show-config | validate | plot``.
+
+Errors in the input (unknown keys, wrong types, unphysical values, missing files) print
+one line naming the key and the fix and exit with status 2, before anything is written.
+A run that goes unstable exits with status 3 and keeps what it had written.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _threading_defaults() -> None:
+    """Unless the user chose a threading layer, use OpenMP with a bounded spin: threads
+    spin ~0.1 ms between the back-to-back parallel loops of a step, then sleep, so an
+    idle or shared machine is not held (see benchmarks/README.md for the measurements)."""
+    import os
+
+    if "NUMBA_THREADING_LAYER" not in os.environ:
+        os.environ["NUMBA_THREADING_LAYER"] = "omp"
+        os.environ.setdefault("GOMP_SPINCOUNT", "100000")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="evapsph", description="2D multiphase SPH for evaporating droplets")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    r = sub.add_parser("run", help="run a built-in case or a TOML case file")
+    r.add_argument("case", help="built-in case name (see `evapsph cases`) or path to a TOML file")
+    r.add_argument("--out", help="output directory (default runs/<case name>)")
+    r.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                   help="override a config value, e.g. --set domain.dx=2e-5 (repeatable)")
+    r.add_argument("--end-time", type=float, help="simulated end time [s]")
+    r.add_argument("--max-steps", type=int, help="stop after this many steps")
+    r.add_argument("--force", action="store_true", help="overwrite an existing run in --out")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    sub.add_parser("cases", help="list the built-in cases")
+
+    s = sub.add_parser("show-config", help="print the complete resolved TOML of a case")
+    s.add_argument("case")
+    s.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
+
+    v = sub.add_parser("validate", help="run the verification cases and write a report with plots")
+    v.add_argument("--out", default="validation", help="report directory (default validation/)")
+    v.add_argument("--quick", action="store_true", help="shorter runs (a few minutes)")
+
+    pl = sub.add_parser("plot", help="(re)make the figures of a run directory")
+    pl.add_argument("dir")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    _threading_defaults()
+    args = _parser().parse_args(argv)
+    from .config import ConfigError
+
+    try:
+        return _dispatch(args)
+    except ConfigError as err:
+        print(f"evapsph: error: {err}", file=sys.stderr)
+        return 2
+    except FileNotFoundError as err:
+        print(f"evapsph: error: {err.filename or err}: not found", file=sys.stderr)
+        return 2
+
+
+def _dispatch(args) -> int:
+    from .config import builtin_cases, case_dict, load_config, to_toml
+
+    if args.command == "cases":
+        for name, path in sorted(builtin_cases().items()):
+            first = next((ln[1:].strip() for ln in path.read_text().splitlines() if ln.startswith("#")), "")
+            print(f"{name:26s} {first}")
+        return 0
+    if args.command == "show-config":
+        print(to_toml(load_config(args.case, args.set)))
+        return 0
+    if args.command == "run":
+        from .runner import run
+        from .solver import SimulationUnstable
+
+        try:
+            data = run(args.case, args.out, overrides=args.set, end_time=args.end_time, max_steps=args.max_steps,
+                       progress=not args.quiet, force=args.force)
+        except SimulationUnstable as err:
+            print(f"evapsph: unstable: {err}", file=sys.stderr)
+            return 3
+        except KeyboardInterrupt as err:
+            print(f"evapsph: {err}", file=sys.stderr)
+            return 130
+        h = data.history
+        print(f"{data.config.run.name}: {data.status}, t = {h['t'][-1]:.6g} s in {int(h['step'][-1])} steps, "
+              f"{data.n_frames} frames -> {data.path}")
+        if data.message:
+            print(data.message)
+        return 0
+    if args.command == "validate":
+        from .validation import validate
+
+        report = validate(Path(args.out), quick=args.quick)
+        print(f"report: {report}")
+        return 0
+    if args.command == "plot":
+        from .output import load
+        from .plotting import run_figures
+
+        load(args.dir)
+        for p in run_figures(args.dir):
+            print(p)
+        return 0
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,27 @@
+import os
+
+os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
+
+import numpy as np
+import pytest
+
+from evapsph.config import load_config
+
+
+@pytest.fixture
+def small_drop_config():
+    """A coarse drop in a small box: cheap, for plumbing tests."""
+    def make(*overrides):
+        base = ["domain.width=8e-4", "domain.height=8e-4", "domain.dx=4e-5",
+                "droplets.0.x=4e-4", "droplets.0.y=4e-4", "droplets.0.radius=2e-4",
+                "run.end_time=1e-4", "run.output_interval=5e-5", "output.figures=false"]
+        return load_config("static-droplet", base + list(overrides))
+    return make
+
+
+def lattice_points(n, dx, jitter=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    i = np.arange(n)
+    X, Y = np.meshgrid((i + 0.5) * dx, (i + 0.5) * dx)
+    pts = np.column_stack([X.ravel(), Y.ravel()])
+    return pts + jitter * dx * rng.uniform(-1, 1, pts.shape)

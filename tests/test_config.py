@@ -1,0 +1,83 @@
+import subprocess
+import sys
+import tomllib
+
+import pytest
+
+from evapsph.config import ConfigError, builtin_cases, from_dict, load_config, to_toml
+
+BAD = [
+    (["liquid.rhoo=3"], "unknown key [liquid] rhoo"),
+    (["numerics.kernell=1"], "unknown key [numerics] kernell"),
+    (["liquid.rho=-1"], "[liquid] rho"),
+    (["gas.rho=0"], "[gas] rho"),
+    (['liquid.rho="heavy"'], "[liquid] rho"),
+    (["domain.dx=0.04"], "whole number of dx"),
+    (["domain.dx=7e-5"], "whole number of dx"),
+    (["droplets.0.x=0.01"], "outside"),
+    (['numerics.kernel="gaussian"'], "[numerics] kernel"),
+    (["run.end_time=-1"], "[run] end_time"),
+    (["numerics.cfl=3"], "[numerics] cfl"),
+]
+
+
+@pytest.mark.parametrize("overrides,needle", BAD)
+def test_bad_input_gives_one_line_naming_the_key(overrides, needle):
+    with pytest.raises(ConfigError) as err:
+        load_config("square-droplet", overrides)
+    msg = str(err.value)
+    assert needle in msg
+    assert "\n" not in msg
+
+
+def test_droplet_needs_exactly_one_shape():
+    with pytest.raises(ConfigError, match="exactly one of 'radius'"):
+        from_dict({"droplets": [{"x": 1e-3, "y": 1e-3, "radius": 1e-4, "side": 1e-4}]})
+
+
+def test_missing_file_is_a_config_error(tmp_path):
+    with pytest.raises(ConfigError, match="not found"):
+        load_config(str(tmp_path / "nope.toml"))
+
+
+def test_invalid_toml_is_a_config_error(tmp_path):
+    p = tmp_path / "bad.toml"
+    p.write_text("[domain\nwidth = 1")
+    with pytest.raises(ConfigError, match="not valid TOML"):
+        load_config(str(p))
+
+
+@pytest.mark.parametrize("case", sorted(builtin_cases()))
+def test_resolved_toml_round_trips(case, tmp_path):
+    cfg = load_config(case)
+    text = to_toml(cfg)
+    assert "# [m]" in text  # units in comments
+    again = from_dict(tomllib.loads(text))
+    assert again == cfg
+
+
+def test_overrides_reach_nested_entries():
+    cfg = load_config("droplet-coalescence", ["droplets.1.radius=2e-4", "numerics.shepard_every=0"])
+    assert cfg.droplets[1].radius == 2e-4 and cfg.numerics.shepard_every == 0
+    with pytest.raises(ConfigError, match="no entry #5"):
+        load_config("droplet-coalescence", ["droplets.5.radius=2e-4"])
+
+
+def test_cli_bad_input_exits_2_and_writes_nothing(tmp_path):
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-m", "evapsph", "run", "square-droplet", "--out", str(out),
+                        "--set", "liquid.rho=-5"], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert r.stderr.strip().count("\n") == 0 and "[liquid] rho" in r.stderr
+    assert "Traceback" not in r.stderr
+    assert not out.exists()
+
+
+def test_cli_cases_and_show_config():
+    r = subprocess.run([sys.executable, "-m", "evapsph", "cases"], capture_output=True, text=True)
+    assert r.returncode == 0 and "square-droplet" in r.stdout and "droplet-coalescence" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "evapsph", "show-config", "square-droplet"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0
+    cfg = from_dict(tomllib.loads(r.stdout))
+    assert cfg.droplets[0].side == 6e-4 and cfg.numerics.p_ref == 150.0
