@@ -3,11 +3,12 @@ functions of several models for every particle i (physics.md section 10).
 
 1. :func:`normals_pass`  -- colour gradient and unit normal, eq. (14)
    (the smoothed colour of eq. 13 is summed during the neighbour build);
-2. :func:`force_pass`    -- before the velocity kick:
-   curvature and CSF (eqs. 15-16, :mod:`evapsph.surface_tension`),
+2. :func:`curvature_pass` -- eq. (15);
+3. :func:`force_pass`    -- before the velocity kick:
+   CSF (eq. 16, with the band-smoothed curvature, :mod:`evapsph.surface_tension`),
    pressure and viscosity (eq. 4, :mod:`evapsph.momentum`),
    artificial stress (eqs. 17-19, same phase, :mod:`evapsph.artificial_stress`);
-3. :func:`kinematic_pass` -- after the kick, with the new velocities:
+4. :func:`kinematic_pass` -- after the kick, with the new velocities:
    continuity (eq. 3, :mod:`evapsph.continuity`) and XSPH (eq. 21, :mod:`evapsph.xsph`).
 
 Evaluating the continuity equation with the kicked velocity makes the pressure-density
@@ -26,7 +27,7 @@ from numba import njit, prange
 from .artificial_stress import artificial_stress_pair, stress_coefficient
 from .continuity import density_rate_pair
 from .momentum import pressure_viscous_pair
-from .state import BOUNDARY
+from .state import BOUNDARY, LIQUID
 from .surface_tension import csf_acceleration, curvature_pair, normal_pair
 from .xsph import xsph_pair
 
@@ -57,10 +58,37 @@ def normals_pass(start, end, nbr, g, x, V, cbar, threshold, normal, unit_normal)
 
 
 @njit(cache=True, parallel=True)
+def curvature_pass(start, end, nbr, g, x, V, phase, unit_normal, corrected, kappa):
+    """Eq. (15), with the reproducing normalisation if ``corrected``; zero off the band."""
+    for i in prange(V.size):
+        nix = unit_normal[i, 0]
+        niy = unit_normal[i, 1]
+        if phase[i] == BOUNDARY or (nix == 0.0 and niy == 0.0):
+            kappa[i] = 0.0
+            continue
+        xi = x[i, 0]
+        yi = x[i, 1]
+        kap = 0.0
+        mom = 0.0
+        for k in range(start[i], end[i]):
+            j = nbr[k]
+            njx = unit_normal[j, 0]
+            njy = unit_normal[j, 1]
+            if corrected and njx == 0.0 and njy == 0.0:
+                continue
+            dk, dm = curvature_pair(V[j], g[k], xi - x[j, 0], yi - x[j, 1], nix, niy, njx, njy)
+            kap += dk
+            mom += dm
+        if corrected:
+            kap = 2.0 * kap / mom if mom > 0.0 else 0.0
+        kappa[i] = kap
+
+
+@njit(cache=True, parallel=True)
 def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2,
                as_eps, as_n, as_p0, inv_w_dx,
-               csf, sigma, rho_liquid, rho_gas, corrected, normal, unit_normal,
-               acc, acc_st, kappa):
+               csf, csf_gas, sigma, rho_liquid, rho_gas, smooth, w0, normal, unit_normal, kappa,
+               acc, acc_st):
     """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration."""
     use_as = as_eps > 0.0
     for i in prange(rho.size):
@@ -75,11 +103,12 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2,
         yi = x[i, 1]
         nix = unit_normal[i, 0]
         niy = unit_normal[i, 1]
-        do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0)
+        do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0) and (csf_gas or ph_i == LIQUID)
         fx = 0.0
         fy = 0.0
-        kap = 0.0
-        mom = 0.0
+        nmag_i = math.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2)
+        ksum = V[i] * nmag_i * w0 * kappa[i]
+        kw = V[i] * nmag_i * w0
         for k in range(start[i], end[i]):
             j = nbr[k]
             rho_j = rho[j]
@@ -97,23 +126,17 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2,
                                                 w[k], inv_w_dx, as_n, gk, rxk, ryk)
                 fx += sx
                 fy += sy
-            if do_csf:
-                njx = unit_normal[j, 0]
-                njy = unit_normal[j, 1]
-                if not (corrected and njx == 0.0 and njy == 0.0):
-                    dk, dm = curvature_pair(V[j], gk, rxk, ryk, nix, niy, njx, njy)
-                    kap += dk
-                    mom += dm
+            if do_csf and smooth and (unit_normal[j, 0] != 0.0 or unit_normal[j, 1] != 0.0):
+                wgt = V[j] * math.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2) * w[k]
+                ksum += wgt * kappa[j]
+                kw += wgt
         acc[i, 0] = fx / m[i]
         acc[i, 1] = fy / m[i]
         if do_csf:
-            if corrected:
-                kap = 2.0 * kap / mom if mom > 0.0 else 0.0
-            kappa[i] = kap
+            kap = ksum / kw if smooth and kw > 0.0 else kappa[i]
             acc_st[i, 0], acc_st[i, 1] = csf_acceleration(sigma, kap, normal[i, 0], normal[i, 1],
                                                           rho_liquid, rho_gas)
         else:
-            kappa[i] = 0.0
             acc_st[i, 0] = 0.0
             acc_st[i, 1] = 0.0
 

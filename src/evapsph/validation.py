@@ -1,0 +1,232 @@
+"""Verification against solutions nobody tuned (validation.md), and the report.
+
+Each check is a function that runs the solver and returns a :class:`Check` with the
+measured figures, the reference value and the pass criterion of the capillary issue.
+``evapsph validate`` runs the long versions and writes ``validation/report.md`` with
+plots; the test suite runs the same functions with shorter settings.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import diagnostics as dg
+from .config import load_config
+from .solver import Simulation
+from .state import LIQUID
+
+
+@dataclass
+class Check:
+    name: str
+    measured: float
+    reference: float
+    tolerance: float
+    unit: str = ""
+    kind: str = "relative"  # relative error, or "max" (measured <= tolerance)
+    details: dict = field(default_factory=dict)
+    series: dict = field(default_factory=dict)
+
+    @property
+    def error(self) -> float:
+        if self.kind == "relative":
+            return abs(self.measured - self.reference) / abs(self.reference)
+        return self.measured
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.error <= self.tolerance)
+
+
+def _advance_sampling(sim: Simulation, end: float, every: float, sample) -> list:
+    out = [sample(sim)]
+    k = 1
+    while sim.t < end * (1 - 1e-12):
+        sim.advance(min(k * every, end))
+        sim.check()
+        out.append(sample(sim))
+        k += 1
+    return out
+
+
+# ----------------------------------------------------------------------------------
+# capillarity
+
+
+def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4, **over) -> list[Check]:
+    """A drop at rest: Laplace jump sigma/R and spurious currents (validation.md)."""
+    dx = radius / r_over_dx
+    box = 2 * round(0.8e-3 / dx) * dx
+    sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
+            f"droplets.0.x={box / 2!r}", f"droplets.0.y={box / 2!r}", f"droplets.0.radius={radius!r}"]
+    sets += [f"{k}={v}" for k, v in over.items()]
+    cfg = load_config("static-droplet", sets)
+    sim = Simulation(cfg)
+    sigma, rho_l = cfg.liquid.sigma, cfg.liquid.rho
+    centre = (box / 2, box / 2)
+
+    def sample(s):
+        st = s.state
+        return (s.t, dg.pressure_jump(st.x, st.phase, st.p, centre, radius, 2 * s.support / 2 * 2),
+                float(np.hypot(*st.v[st.phase != 2].T).max()))
+
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 50, sample))
+    t, jump, vmax = rows.T
+    late = t >= 0.5 * end_time
+    dp = float(jump[late].mean())
+    u_cap = math.sqrt(sigma / (rho_l * radius))
+    series = {"t": t, "jump": jump, "vmax": vmax}
+    return [
+        Check(f"static drop R/dx={r_over_dx:g}: Laplace jump", dp, sigma / radius,
+              0.10 if r_over_dx < 15 else 0.05, "Pa", details={"R/dx": r_over_dx}, series=series),
+        Check(f"static drop R/dx={r_over_dx:g}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
+              0.0, 0.05, "", kind="max", details={"u_cap": u_cap}, series=series),
+    ]
+
+
+def rayleigh_period(n: int, sigma: float, rho_l: float, rho_g: float, radius: float) -> float:
+    """2D drop oscillation: omega_n^2 = n (n^2 - 1) sigma / ((rho_l + rho_g) R^3)."""
+    return 2 * math.pi / math.sqrt(n * (n * n - 1) * sigma / ((rho_l + rho_g) * radius**3))
+
+
+def oscillation_period(t: np.ndarray, signal: np.ndarray) -> float:
+    """Mean period from the upward and downward zero crossings of a (mean-removed) signal."""
+    s = signal - signal.mean()
+    idx = np.flatnonzero(np.diff(np.sign(s)) != 0)
+    crossings = t[idx] - s[idx] * (t[idx + 1] - t[idx]) / (s[idx + 1] - s[idx])
+    if crossings.size < 3:
+        return float("nan")
+    return float(2 * np.mean(np.diff(crossings)))
+
+
+def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4,
+                     amplitude: float = 0.1, **over) -> list[Check]:
+    dx = radius / r_over_dx
+    box = 2 * round(0.8e-3 / dx) * dx
+    sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
+            f"droplets.0.x={box / 2!r}", f"droplets.0.y={box / 2!r}", f"droplets.0.radius={radius!r}",
+            f"droplets.0.amplitude={amplitude!r}"]
+    sets += [f"{k}={v}" for k, v in over.items()]
+    cfg = load_config("oscillating-droplet", sets)
+    sim = Simulation(cfg)
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 200,
+                                      lambda s: (s.t, dg.second_moment_difference(s.state.x, s.state.phase,
+                                                                                  s.state.m))))
+    t, d = rows.T
+    T = oscillation_period(t, d)
+    ref = rayleigh_period(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
+    return [Check(f"mode-2 oscillation R/dx={r_over_dx:g}: period", T, ref, 0.10, "s",
+                  series={"t": t, "Ixx-Iyy": d})]
+
+
+def _shape_case(case: str, end_time: float, overrides: list[str], r_eq: float):
+    cfg = load_config(case, overrides)
+    sim = Simulation(cfg)
+    s = sim.state
+    liq = s.phase == LIQUID
+    area0 = float((s.m[liq] / s.rho[liq]).sum())
+    dx = cfg.domain.dx
+    centre = np.array([np.mean([d.x for d in cfg.droplets]), np.mean([d.y for d in cfg.droplets])])
+
+    def sample(sm):
+        st = sm.state
+        lq = st.phase == LIQUID
+        area = float((st.m[lq] / st.rho[lq]).sum())
+        return (sm.t, dg.roundness(st.x, st.phase, st.m, dx), area / area0 - 1,
+                dg.gas_penetration(st.x, st.phase, st.m, dx, centre=centre if sm.t < 1e-3 else None) / sm.h)
+
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 25, sample))
+    return sim, rows, area0
+
+
+def square_drop(kernel: str = "hyperbolic", end_time: float = 5e-3, dx: float | None = None) -> list[Check]:
+    over = [f'numerics.kernel="{kernel}"'] + ([f"domain.dx={dx!r}"] if dx else [])
+    sim, rows, area0 = _shape_case("square-droplet", end_time, over, 0.0)
+    return _shape_checks(f"square drop ({kernel})", sim, rows, area0, math.sqrt(area0 / math.pi))
+
+
+def coalescence(end_time: float = 5e-3, dx: float | None = None) -> list[Check]:
+    over = [f"domain.dx={dx!r}"] if dx else []
+    sim, rows, area0 = _shape_case("droplet-coalescence", end_time, over, 0.0)
+    return _shape_checks("coalescence", sim, rows, area0, math.sqrt(2) * sim.cfg.droplets[0].radius)
+
+
+def _shape_checks(name, sim, rows, area0, r_expected):
+    t, rnd, darea, pen = rows.T
+    s = sim.state
+    r_final = dg.interface_radii(s.x, s.phase, s.m, sim.cfg.domain.dx)
+    series = {"t": t, "roundness": rnd, "area_change": darea, "penetration_h": pen}
+    return [
+        Check(f"{name}: max/min interface radius at end", float(rnd[-1]), 1.0, 0.10, "", series=series),
+        Check(f"{name}: liquid area change", float(abs(darea[-1])), 0.0, 0.02, "", kind="max", series=series),
+        Check(f"{name}: deepest gas particle inside liquid / h (any output)", float(pen.max()), 0.0, 1.0, "",
+              kind="max", series=series),
+        Check(f"{name}: mean interface radius vs expected", float(np.nanmean(r_final)), r_expected, 0.05, "m"),
+    ]
+
+
+# ----------------------------------------------------------------------------------
+# report
+
+
+def validate(out: Path, quick: bool = False) -> Path:
+    """Run the verification cases and write ``out/report.md`` with plots."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    end = 2e-3 if quick else 5e-3
+    groups = []
+    t0 = time.perf_counter()
+    groups.append(("Static drop", static_drop(7.5, end) + static_drop(15, end)))
+    groups.append(("Mode-2 oscillation", oscillating_drop(15, 3.2e-3 if quick else 5e-3)))
+    groups.append(("Square drop (Figs. 3, 4)", square_drop("hyperbolic", end) + square_drop("quintic", end)))
+    groups.append(("Coalescence (Fig. 5)", coalescence(end)))
+    elapsed = time.perf_counter() - t0
+    lines = ["# evapsph validation report", "",
+             f"Generated by `evapsph validate{' --quick' if quick else ''}` in {elapsed:.0f} s. "
+             "Reference values from validation.md; every number below was measured by this run.", ""]
+    for title, checks in groups:
+        lines += [f"## {title}", "", "| check | measured | reference | error | tolerance | result |",
+                  "|---|---|---|---|---|---|"]
+        for c in checks:
+            lines.append(f"| {c.name} | {c.measured:.5g} {c.unit} | {c.reference:.5g} | {c.error:.3g} | "
+                         f"{c.tolerance:g} | {'pass' if c.passed else '**FAIL**'} |")
+        lines.append("")
+        png = _plot_group(out, title, checks)
+        if png:
+            lines += [f"![{title}]({png.name})", ""]
+    path = out / "report.md"
+    path.write_text("\n".join(lines))
+    return path
+
+
+def _plot_group(out: Path, title: str, checks: list[Check]):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    seen = []
+    for c in checks:
+        if c.series and not any(c.series is s for s in seen):
+            seen.append(c.series)
+    if not seen:
+        return None
+    keys = [k for k in seen[0] if k != "t"]
+    fig, axes = plt.subplots(1, len(keys), figsize=(4.2 * len(keys), 3.4), squeeze=False)
+    for series, c in zip(seen, [c for c in checks if c.series][:: max(1, len(checks) // len(seen))]):
+        for ax, k in zip(axes[0], keys):
+            if k in series:
+                ax.plot(series["t"] * 1e3, series[k], label=c.name.split(":")[0])
+                ax.set_xlabel("t [ms]")
+                ax.set_ylabel(k)
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = out / (title.split(" (")[0].lower().replace(" ", "_").replace("-", "") + ".png")
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
