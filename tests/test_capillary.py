@@ -59,5 +59,5 @@ def test_rayleigh_period_formula():
 
 def test_period_from_zero_crossings():
     import numpy as np
-    t = np.linspace(0, 5e-3, 400)
+    t = np.linspace(0, 5.2e-3, 800)  # four whole periods
     assert abs(V.oscillation_period(t, 0.3 + np.cos(2 * np.pi * t / 1.3e-3)) / 1.3e-3 - 1) < 1e-3
