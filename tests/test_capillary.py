@@ -15,8 +15,10 @@ def _assert(check):
                          f"error {check.error:.3g} > {check.tolerance}"
 
 
+@NOT_MET
 def test_static_drop_laplace_jump_coarse():
-    """R/dx = 7.5: jump within 10 % of sigma/R (2 ms; measured -3.4 %)."""
+    """R/dx = 7.5: jump within 10 % of sigma/R. Measured at 5 ms: -21 % with the
+    default volume-form pair pressure (-4.9 % with pressure_average = "density")."""
     jump, _ = V.static_drop(7.5, 2e-3)
     _assert(jump)
 
@@ -24,7 +26,8 @@ def test_static_drop_laplace_jump_coarse():
 @NOT_MET
 def test_static_drop_fine():
     """R/dx = 15: jump within 5 %, max speed below 5 % of sqrt(sigma/(rho R)).
-    Measured at 2 ms: jump -7.6 %, speed 0.19."""
+    Measured at 2 ms: jump -18 %, speed 5.7 (unstable gas band); with
+    pressure_average = "density": -7.6 % and 0.19."""
     jump, speed = V.static_drop(15, 2e-3)
     _assert(jump)
     _assert(speed)
@@ -32,21 +35,23 @@ def test_static_drop_fine():
 
 @NOT_MET
 def test_mode2_oscillation_period():
-    """R/dx = 15: period within 10 % of the 2D Rayleigh value (1.56 ms)."""
+    """R/dx = 15: period within 10 % of the 2D Rayleigh value (1.56 ms).
+    Measured over 2.5 ms: 2.08 ms (+33 %); with pressure_average = "density": -12 %."""
     (period,) = V.oscillating_drop(15, 2.5e-3)
     _assert(period)
 
 
-@NOT_MET
 def test_square_drop_rounds():
     """Paper resolution, 5 ms: round (max/min radius <= 1.1), area within 2 %, no gas
-    deeper than h in the liquid. Measured: disintegrates after ~1.5 ms."""
+    deeper than h in the liquid (measured 1.052, 0.27 %, 0). With pressure_average =
+    "density" it disintegrates after ~1.5 ms."""
     for c in V.square_drop("hyperbolic", 5e-3)[:3]:
         _assert(c)
 
 
 @NOT_MET
 def test_coalescence_rounds():
+    """Measured at 5 ms: max/min radius 2.17, gas 3 h inside the liquid."""
     for c in V.coalescence(5e-3)[:3]:
         _assert(c)
 

@@ -92,6 +92,8 @@ class Numerics(_Section):
     p_ref: float = _f(150.0, "Pa", "background pressure p_r of eq. 8", ge=0)
     shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
+    pressure_average: Literal["volume", "density"] = _f(
+        "volume", "-", "pair pressure of eq. 4: V_i^2 p_i + V_j^2 p_j (Hu & Adams 2006) or the density-weighted p~_ij (physics.md)")
     surface_tension: bool = _f(True, "-", "CSF surface tension (eqs. 13-16)")
     colour_normalised: bool = _f(True, "-", "divide eq. 13 by sum V_j W_ij (removes the lattice bias; false = the paper)")
     curvature: Literal["corrected", "paper"] = _f(

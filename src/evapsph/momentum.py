@@ -9,6 +9,14 @@ ratios (Hu & Adams), physics.md section 4:
 
 The pair force is antisymmetric, so momentum is conserved pair by pair.
 
+Pair pressure (``numerics.pressure_average``). The default is Hu & Adams' (2006) volume
+form V_i^2 p_i + V_j^2 p_j in place of (V_i^2 + V_j^2) p~_ij. With the density-weighted
+p~_ij of physics.md a gas-liquid pair feels almost only the gas pressure
+(p~ = p_g + (rho_g/rho_l) p_l), so nothing keeps gas out of the liquid: measured on the
+square drop at the paper's resolution, the drop disintegrates within 1.5 ms at density
+ratio 1000 (and at 100), while the volume form keeps it round (max/min radius 1.096 at
+3 ms, no gas inside). At density ratio 10 both forms work. ``"density"`` stays available.
+
 The background pressure p_r is not inert in this volume-weighted form: a uniform p_r
 pushes each particle like a pressure proportional to V^2, i.e. with the negative
 stiffness -2 p_r / rho, so a phase is stable only if rho c^2 > 2 p_r. It also keeps the
@@ -24,13 +32,19 @@ from numba import njit
 
 @njit(cache=True, inline="always")
 def pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p_j, mu_t, g, rx, ry,
-                          uijx, uijy, eta2):
-    """Force (times m_i) on i from j: returns (fx, fy); mu_t from :func:`harmonic_mean`."""
-    p_t = (rho_j * p_i + rho_i * p_j) / (rho_i + rho_j)
+                          uijx, uijy, eta2, density_weighted):
+    """Force (times m_i) on i from j: returns (fx, fy); mu_t from :func:`harmonic_mean`.
+
+    ``density_weighted``: (V_i^2 + V_j^2) p~_ij (physics.md); otherwise Hu & Adams'
+    2006 form V_i^2 p_i + V_j^2 p_j."""
+    c = Vi2 + Vj2
+    if density_weighted:
+        pp = c * (rho_j * p_i + rho_i * p_j) / (rho_i + rho_j)
+    else:
+        pp = Vi2 * p_i + Vj2 * p_j
     r2 = rx * rx + ry * ry
     F = g * r2 / (r2 + eta2)
-    c = Vi2 + Vj2
-    return c * (-p_t * g * rx + mu_t * F * uijx), c * (-p_t * g * ry + mu_t * F * uijy)
+    return -pp * g * rx + c * mu_t * F * uijx, -pp * g * ry + c * mu_t * F * uijy
 
 
 def harmonic_mean(a, b):

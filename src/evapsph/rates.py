@@ -85,7 +85,7 @@ def curvature_pass(start, end, nbr, g, x, V, phase, unit_normal, corrected, kapp
 
 
 @njit(cache=True, parallel=True)
-def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2,
+def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
                as_eps, as_n, as_p0, inv_w_dx,
                csf, csf_gas, sigma, rho_liquid, rho_gas, smooth, w0, normal, unit_normal, kappa,
                acc, acc_st):
@@ -117,7 +117,8 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2,
             ryk = yi - x[j, 1]
             Vj2 = V[j] * V[j]
             ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p[j], mu_pair[ph_i, phase[j]],
-                                           gk, rxk, ryk, vix - v[j, 0], viy - v[j, 1], eta2)
+                                           gk, rxk, ryk, vix - v[j, 0], viy - v[j, 1], eta2,
+                                           density_weighted)
             fx += ax
             fy += ay
             if use_as and phase[j] == ph_i:

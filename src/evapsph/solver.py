@@ -132,7 +132,7 @@ class Simulation:
                            num.curvature == "corrected", self.kappa)
         p0 = num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0
         force_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V, s.p,
-                   s.phase, self.mu_pair, (num.eta * self.h) ** 2,
+                   s.phase, self.mu_pair, (num.eta * self.h) ** 2, num.pressure_average == "density",
                    num.artificial_stress_eps, num.artificial_stress_n, p0, 1.0 / self.w_dx,
                    csf, num.csf_phases == "both", cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
                    num.curvature_smoothing, self.w0, self.normal, self.unit_normal, self.kappa,
