@@ -66,3 +66,11 @@ def test_period_from_zero_crossings():
     import numpy as np
     t = np.linspace(0, 5.2e-3, 800)  # four whole periods
     assert abs(V.oscillation_period(t, 0.3 + np.cos(2 * np.pi * t / 1.3e-3)) / 1.3e-3 - 1) < 1e-3
+
+
+def test_static_drop_fine_jump_with_capillary_cross_pressure():
+    """The experimental cross_phase_pressure = "capillary" option: R/dx = 15, 2 ms,
+    Laplace jump within 5 % (measured -4.6 %); its spurious speed (0.31) is not yet met."""
+    jump, speed = V.static_drop(15, 2e-3, **{"numerics.cross_phase_pressure": '"capillary"'})
+    _assert(jump)
+    assert speed.measured < 1.0  # stays bounded, unlike the default form (5.7)

@@ -94,6 +94,8 @@ class Numerics(_Section):
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
     pressure_average: Literal["volume", "density"] = _f(
         "volume", "-", "pair pressure of eq. 4: V_i^2 p_i + V_j^2 p_j (Hu & Adams 2006) or the density-weighted p~_ij (physics.md)")
+    cross_phase_pressure: Literal["plain", "capillary"] = _f(
+        "plain", "-", "liquid pressure in gas-liquid pairs: p_l, or p_l - sigma kappa (experimental: better static drop, square drop unstable)")
     surface_tension: bool = _f(True, "-", "CSF surface tension (eqs. 13-16)")
     colour_normalised: bool = _f(True, "-", "divide eq. 13 by sum V_j W_ij (removes the lattice bias; false = the paper)")
     curvature: Literal["corrected", "paper"] = _f(

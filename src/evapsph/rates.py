@@ -3,7 +3,7 @@ functions of several models for every particle i (physics.md section 10).
 
 1. :func:`normals_pass`  -- colour gradient and unit normal, eq. (14)
    (the smoothed colour of eq. 13 is summed during the neighbour build);
-2. :func:`curvature_pass` -- eq. (15);
+2. :func:`curvature_pass` -- eq. (15), then :func:`smooth_curvature_pass` (band average);
 3. :func:`force_pass`    -- before the velocity kick:
    CSF (eq. 16, with the band-smoothed curvature, :mod:`evapsph.surface_tension`),
    pressure and viscosity (eq. 4, :mod:`evapsph.momentum`),
@@ -27,7 +27,7 @@ from numba import njit, prange
 from .artificial_stress import artificial_stress_pair, stress_coefficient
 from .continuity import density_rate_pair
 from .momentum import pressure_viscous_pair
-from .state import BOUNDARY, LIQUID
+from .state import BOUNDARY, LIQUID, LIQUID
 from .surface_tension import csf_acceleration, curvature_pair, normal_pair
 from .xsph import xsph_pair
 
@@ -85,9 +85,29 @@ def curvature_pass(start, end, nbr, g, x, V, phase, unit_normal, corrected, kapp
 
 
 @njit(cache=True, parallel=True)
+def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0, out):
+    """|n|-weighted kernel average of kappa over the band (zero off the band)."""
+    for i in prange(V.size):
+        if unit_normal[i, 0] == 0.0 and unit_normal[i, 1] == 0.0:
+            out[i] = 0.0
+            continue
+        wi = V[i] * math.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2) * w0
+        ks = wi * kappa[i]
+        kw = wi
+        for k in range(start[i], end[i]):
+            j = nbr[k]
+            if unit_normal[j, 0] != 0.0 or unit_normal[j, 1] != 0.0:
+                wgt = V[j] * math.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2) * w[k]
+                ks += wgt * kappa[j]
+                kw += wgt
+        out[i] = ks / kw
+
+
+@njit(cache=True, parallel=True)
 def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
+               cross_shift,
                as_eps, as_n, as_p0, inv_w_dx,
-               csf, csf_gas, sigma, rho_liquid, rho_gas, smooth, w0, normal, unit_normal, kappa,
+               csf, csf_gas, sigma, rho_liquid, rho_gas, normal, unit_normal, kappa,
                acc, acc_st):
     """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration."""
     use_as = as_eps > 0.0
@@ -106,9 +126,6 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
         do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0) and (csf_gas or ph_i == LIQUID)
         fx = 0.0
         fy = 0.0
-        nmag_i = math.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2)
-        ksum = V[i] * nmag_i * w0 * kappa[i]
-        kw = V[i] * nmag_i * w0
         for k in range(start[i], end[i]):
             j = nbr[k]
             rho_j = rho[j]
@@ -116,7 +133,15 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
             rxk = xi - x[j, 0]
             ryk = yi - x[j, 1]
             Vj2 = V[j] * V[j]
-            ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p[j], mu_pair[ph_i, phase[j]],
+            p_a = p_i
+            p_b = p[j]
+            if cross_shift and phase[j] != ph_i and ph_i != BOUNDARY and phase[j] != BOUNDARY:
+                # capillary-corrected liquid pressure in gas-liquid pairs
+                if ph_i == LIQUID:
+                    p_a -= sigma * kappa[i]
+                else:
+                    p_b -= sigma * kappa[j]
+            ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a, p_b, mu_pair[ph_i, phase[j]],
                                            gk, rxk, ryk, vix - v[j, 0], viy - v[j, 1], eta2,
                                            density_weighted)
             fx += ax
@@ -127,14 +152,10 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
                                                 w[k], inv_w_dx, as_n, gk, rxk, ryk)
                 fx += sx
                 fy += sy
-            if do_csf and smooth and (unit_normal[j, 0] != 0.0 or unit_normal[j, 1] != 0.0):
-                wgt = V[j] * math.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2) * w[k]
-                ksum += wgt * kappa[j]
-                kw += wgt
         acc[i, 0] = fx / m[i]
         acc[i, 1] = fy / m[i]
         if do_csf:
-            kap = ksum / kw if smooth and kw > 0.0 else kappa[i]
+            kap = kappa[i]
             acc_st[i, 0], acc_st[i, 1] = csf_acceleration(sigma, kap, normal[i, 0], normal[i, 1],
                                                           rho_liquid, rho_gas)
         else:

@@ -29,7 +29,7 @@ from .equation_of_state import update_pressure
 from .geometry import Layout, build_particles
 from .neighbours import NeighbourList
 from .momentum import pair_table
-from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass
+from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass
 from .shepard import shepard_filter
 from .state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
 from .timestep import fixed_limits, force_limit, max_acceleration
@@ -101,6 +101,7 @@ class Simulation:
         self.normal = np.zeros((n, 2))
         self.unit_normal = np.zeros((n, 2))
         self.kappa = np.zeros(n)
+        self.kappa_raw = np.zeros(n)
         self.acc_st = np.zeros((n, 2))
         self.acc = np.zeros((n, 2))
         self.drho = np.zeros(n)
@@ -129,13 +130,19 @@ class Simulation:
             normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar,
                          num.normal_threshold / self.h, self.normal, self.unit_normal)
             curvature_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, s.phase, self.unit_normal,
-                           num.curvature == "corrected", self.kappa)
+                           num.curvature == "corrected", self.kappa_raw)
+            if num.curvature_smoothing:
+                smooth_curvature_pass(nl.start, nl.end, nl.nbr, nl.w, self.V, self.normal, self.unit_normal,
+                                      self.kappa_raw, self.w0, self.kappa)
+            else:
+                self.kappa[:] = self.kappa_raw
         p0 = num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0
         force_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V, s.p,
                    s.phase, self.mu_pair, (num.eta * self.h) ** 2, num.pressure_average == "density",
+                   csf and num.cross_phase_pressure == "capillary",
                    num.artificial_stress_eps, num.artificial_stress_n, p0, 1.0 / self.w_dx,
                    csf, num.csf_phases == "both", cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
-                   num.curvature_smoothing, self.w0, self.normal, self.unit_normal, self.kappa,
+                   self.normal, self.unit_normal, self.kappa,
                    self.acc, self.acc_st)
 
     def choose_dt(self, dt_max: float = math.inf) -> float:
