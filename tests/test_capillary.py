@@ -51,7 +51,8 @@ def test_square_drop_rounds():
 
 @NOT_MET
 def test_coalescence_rounds():
-    """Measured at 5 ms: max/min radius 2.17, gas 3 h inside the liquid."""
+    """Measured at 5 ms: max/min radius 2.17, gas 3 h inside the liquid. The merged drop
+    is still in its mode-2 oscillation (physical viscous decay time 45 ms)."""
     for c in V.coalescence(5e-3)[:3]:
         _assert(c)
 
