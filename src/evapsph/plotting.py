@@ -15,6 +15,13 @@ from .state import BOUNDARY, GAS, LIQUID
 
 PHASE_COLOURS = {GAS: "#9ecae1", LIQUID: "#08306b", BOUNDARY: "#bdbdbd"}
 
+#: snapshot times of the paper's figures, by case name (s), and the figure they reproduce
+PAPER_SNAPSHOTS = {
+    "square-droplet": ((2e-4, 6e-4, 1e-3, 5e-3), "Fig. 3"),
+    "square-droplet-quintic": ((2e-4, 6e-4, 1e-3, 5e-3), "Fig. 4"),
+    "droplet-coalescence": ((5e-4, 1e-3, 2e-3, 5e-3), "Fig. 5"),
+}
+
 
 def _plt():
     import matplotlib
@@ -98,8 +105,15 @@ def run_figures(out: "str | Path") -> list[Path]:
     run = load(out)
     fig_dir = Path(out) / "figures"
     fig_dir.mkdir(exist_ok=True)
-    paths = [snapshot_figure(run, "phase", fig_dir / "phase.png", "phase (dark: liquid)"),
-             snapshot_figure(run, "p", fig_dir / "pressure.png", "pressure [Pa]", cmap="coolwarm")]
+    frames, title = None, None
+    paper = PAPER_SNAPSHOTS.get(run.config.run.name)
+    if paper and run.n_frames and run.times[-1] >= paper[0][-1] * (1 - 1e-9):
+        frames = sorted({int(np.argmin(np.abs(run.times - t))) for t in paper[0]})
+        title = f"{run.config.run.name} (the paper's {paper[1]})"
+    paths = [snapshot_figure(run, "phase", fig_dir / "phase.png", "phase (dark: liquid)", frames=frames,
+                             title=title and title + ": phase"),
+             snapshot_figure(run, "p", fig_dir / "pressure.png", "pressure [Pa]", frames=frames, cmap="coolwarm",
+                             title=title and title + ": pressure [Pa]")]
     if run.history:
         paths.append(history_figure(run, fig_dir / "history.png"))
     return paths
