@@ -63,7 +63,6 @@ def test_load_gives_the_same_data_as_run(run_dir):
 def test_paraview_series_reads_back_with_vtk(run_dir):
     vtk = pytest.importorskip("vtk")
     out, data = run_dir
-    reader = vtk.vtkPVDReader() if hasattr(vtk, "vtkPVDReader") else None
     import xml.etree.ElementTree as ET
     files = [d.get("file") for d in ET.parse(out / "particles.pvd").getroot().iter("DataSet")]
     assert len(files) == data.n_frames

@@ -67,7 +67,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _dispatch(args) -> int:
-    from .config import builtin_cases, case_dict, load_config, to_toml
+    from .config import builtin_cases, load_config, to_toml
 
     if args.command == "cases":
         for name, path in sorted(builtin_cases().items()):

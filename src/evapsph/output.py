@@ -14,14 +14,13 @@ from __future__ import annotations
 
 import csv
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import h5py
 import numpy as np
 
 from .config import Config, ConfigError, from_dict, read_toml, to_toml
-from .diagnostics import HISTORY_COLUMNS
 
 FRAME_FIELDS = ("x", "v", "rho", "p", "m", "phase", "T", "Y", "M")
 
@@ -123,7 +122,6 @@ class RunData:
     times: np.ndarray
     status: str = "complete"
     message: str = ""
-    extra: dict = field(default_factory=dict)
 
     @property
     def n_frames(self) -> int:

@@ -27,7 +27,7 @@ from numba import njit, prange
 from .artificial_stress import artificial_stress_pair, stress_coefficient
 from .continuity import density_rate_pair
 from .momentum import pressure_viscous_pair
-from .state import BOUNDARY, LIQUID, LIQUID
+from .state import BOUNDARY, LIQUID
 from .surface_tension import csf_acceleration, curvature_pair, normal_pair
 from .xsph import xsph_pair
 

@@ -71,7 +71,7 @@ def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3
 
     def sample(s):
         st = s.state
-        return (s.t, dg.pressure_jump(st.x, st.phase, st.p, centre, radius, 2 * s.support / 2 * 2),
+        return (s.t, dg.pressure_jump(st.x, st.phase, st.p, centre, radius, 2 * s.support),
                 float(np.hypot(*st.v[st.phase != 2].T).max()))
 
     rows = np.array(_advance_sampling(sim, end_time, end_time / 50, sample))
@@ -123,7 +123,7 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
                   series={"t": t, "Ixx-Iyy": d})]
 
 
-def _shape_case(case: str, end_time: float, overrides: list[str], r_eq: float):
+def _shape_case(case: str, end_time: float, overrides: list[str]):
     cfg = load_config(case, overrides)
     sim = Simulation(cfg)
     s = sim.state
@@ -145,13 +145,13 @@ def _shape_case(case: str, end_time: float, overrides: list[str], r_eq: float):
 
 def square_drop(kernel: str = "hyperbolic", end_time: float = 5e-3, dx: float | None = None) -> list[Check]:
     over = [f'numerics.kernel="{kernel}"'] + ([f"domain.dx={dx!r}"] if dx else [])
-    sim, rows, area0 = _shape_case("square-droplet", end_time, over, 0.0)
+    sim, rows, area0 = _shape_case("square-droplet", end_time, over)
     return _shape_checks(f"square drop ({kernel})", sim, rows, area0, math.sqrt(area0 / math.pi))
 
 
 def coalescence(end_time: float = 5e-3, dx: float | None = None) -> list[Check]:
     over = [f"domain.dx={dx!r}"] if dx else []
-    sim, rows, area0 = _shape_case("droplet-coalescence", end_time, over, 0.0)
+    sim, rows, area0 = _shape_case("droplet-coalescence", end_time, over)
     return _shape_checks("coalescence", sim, rows, area0, math.sqrt(2) * sim.cfg.droplets[0].radius)
 
 
