@@ -102,8 +102,6 @@ class Numerics(_Section):
         "corrected", "-", "eq. 15 with the reproducing (Adami) normalisation, or as printed")
     curvature_smoothing: bool = _f(
         True, "-", "use the |n|-weighted kernel average of kappa over the band in eq. 16 (false = pointwise, the paper)")
-    csf_phases: Literal["both", "liquid"] = _f(
-        "both", "-", "particles that feel eq. 16: both phases of the band (physics.md) or the liquid only")
     normal_threshold: float = _f(1.0e-4, "-", "xi * h: normals with |n| <= xi are dropped (paper 1e-4; Morris 0.01)", ge=0)
     artificial_stress_eps: float = _f(0.3, "-", "eps1 = eps2 of eq. 19 (0 = off)", ge=0)
     artificial_stress_pressure: Literal["gauge", "absolute"] = _f(

@@ -21,8 +21,8 @@ The background pressure p_r is not inert in this volume-weighted form: a uniform
 pushes each particle like a pressure proportional to V^2, i.e. with the negative
 stiffness -2 p_r / rho, so a phase is stable only if rho c^2 > 2 p_r. It also keeps the
 particles ordered. For the gas (rho_g = 1.2, p_r = 150 Pa) this needs c_g > 15.8 m/s:
-measured on the static drop, c_g = 5 and 12 m/s blow up within 2 ms, 15 m/s is
-marginal, 20 m/s (the default) is stable. Dropping p_r from the momentum equation
+measured on a mode-2 drop (then with the density-weighted pair pressure), c_g = 5
+and 12 m/s blow up within 2 ms, 15 m/s is marginal, 20 m/s (the default) is stable. Dropping p_r from the momentum equation
 instead removes the ordering, and the interface then disorders under the CSF noise.
 """
 from __future__ import annotations

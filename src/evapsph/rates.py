@@ -107,7 +107,7 @@ def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0,
 def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
                cross_shift,
                as_eps, as_n, as_p0, inv_w_dx,
-               csf, csf_gas, sigma, rho_liquid, rho_gas, normal, unit_normal, kappa,
+               csf, sigma, rho_liquid, rho_gas, normal, unit_normal, kappa,
                acc, acc_st):
     """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration."""
     use_as = as_eps > 0.0
@@ -123,7 +123,7 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
         yi = x[i, 1]
         nix = unit_normal[i, 0]
         niy = unit_normal[i, 1]
-        do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0) and (csf_gas or ph_i == LIQUID)
+        do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0)
         fx = 0.0
         fy = 0.0
         for k in range(start[i], end[i]):

@@ -141,7 +141,7 @@ class Simulation:
                    s.phase, self.mu_pair, (num.eta * self.h) ** 2, num.pressure_average == "density",
                    csf and num.cross_phase_pressure == "capillary",
                    num.artificial_stress_eps, num.artificial_stress_n, p0, 1.0 / self.w_dx,
-                   csf, num.csf_phases == "both", cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
+                   csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
                    self.normal, self.unit_normal, self.kappa,
                    self.acc, self.acc_st)
 

@@ -130,14 +130,13 @@ def _shape_case(case: str, end_time: float, overrides: list[str]):
     liq = s.phase == LIQUID
     area0 = float((s.m[liq] / s.rho[liq]).sum())
     dx = cfg.domain.dx
-    centre = np.array([np.mean([d.x for d in cfg.droplets]), np.mean([d.y for d in cfg.droplets])])
 
     def sample(sm):
         st = sm.state
         lq = st.phase == LIQUID
         area = float((st.m[lq] / st.rho[lq]).sum())
         return (sm.t, dg.roundness(st.x, st.phase, st.m, dx), area / area0 - 1,
-                dg.gas_penetration(st.x, st.phase, st.m, dx, centre=centre if sm.t < 1e-3 else None) / sm.h)
+                dg.gas_penetration(st.x, st.phase, st.m, dx) / sm.h)
 
     rows = np.array(_advance_sampling(sim, end_time, end_time / 25, sample))
     return sim, rows, area0
