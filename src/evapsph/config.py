@@ -44,6 +44,9 @@ class Liquid(_Section):
     cp: float = _f(4180.0, "J/(kg K)", "specific heat", gt=0)
     sigma: float = _f(0.0728, "N/m", "surface tension (water at 20 C; missing from the paper's Table 1)", ge=0)
     T0: float = _f(353.0, "K", "initial temperature", gt=0)
+    latent_heat: float = _f(2.3e6, "J/kg", "latent heat of vaporisation h_v", gt=0)
+    molar_mass: float = _f(0.018, "kg/mol", "molar mass of the vapour M_v", gt=0)
+    boiling_point: float = _f(373.0, "K", "boiling point T_b at the ambient pressure (Clausius-Clapeyron reference)", gt=0)
 
 
 class Gas(_Section):
@@ -54,6 +57,8 @@ class Gas(_Section):
     D: float = _f(2.0e-5, "m^2/s", "vapour mass diffusivity", ge=0)
     T0: float = _f(373.0, "K", "initial (and wall) temperature", gt=0)
     Y0: float = _f(0.0, "-", "initial (and wall) vapour mass fraction", ge=0, lt=1)
+    molar_mass: float = _f(0.029, "kg/mol", "molar mass of the carrier gas M_a", gt=0)
+    pressure: float = _f(101325.0, "Pa", "ambient pressure p (Clausius-Clapeyron: X_s ~ p_atm / p)", gt=0)
 
 
 class Droplet(_Section):
@@ -112,6 +117,22 @@ class Numerics(_Section):
         "laplace", "-", "initial liquid pressure: p_r + sigma/R_eq (at rest) or p_r")
 
 
+class Evaporation(_Section):
+    """Heat and mass transfer, physics.md sections 5-8 (off: the capillary engine only)."""
+    enabled: bool = _f(False, "-", "heat and mass transfer (eqs. 5-7, 9-12) and merging/splitting")
+    heat_transfer: bool = _f(True, "-", "conduction with the latent-heat sink (eq. 5); false: T stays fixed")
+    mass_transfer: bool = _f(True, "-", "gas-liquid (eq. 10) and gas-gas (eq. 12) transfer")
+    frozen: bool = _f(False, "-", "verification mode: particles do not move, only T, Y and mass evolve")
+    stefan_Y: Literal["mean", "interface", "gas"] = _f(
+        "mean", "-", "Y* in the Stefan factor 1/(1-Y*) of eq. 10: pair mean (default), interface Y_s, or gas Y (paper)")
+    saturation_cap: float = _f(0.95, "-", "upper bound of Y_s (Clausius-Clapeyron gives Y_s -> 1 at T_b)", gt=0, lt=1)
+    vapour_enthalpy: bool = _f(False, "-", "gas particles also receive the vapour's sensible heat (T_l - T_g) mdot/m_g")
+    merge_split: bool = _f(True, "-", "merge liquid particles below merge_ratio m_ref, split as many heavy gas particles")
+    merge_ratio: float = _f(0.5, "-", "gamma = m/m_ref below which a liquid particle merges", gt=0, lt=1)
+    split_distance: float = _f(0.6, "dx", "separation of the two daughters of a split (the paper: 0.5)", ge=0.2, le=1.0)
+    split_min_distance: float = _f(0.3, "dx", "daughters are never placed closer than this to another particle", ge=0, le=1.0)
+
+
 class Run(_Section):
     end_time: float = _f(5.0e-3, "s", "simulated end time", gt=0)
     output_interval: float = _f(2.5e-4, "s", "interval between particle frames", gt=0)
@@ -131,6 +152,7 @@ class Config(_Section):
     gas: Gas = Field(default_factory=Gas)
     droplets: list[Droplet] = Field(default_factory=list)
     numerics: Numerics = Field(default_factory=Numerics)
+    evaporation: Evaporation = Field(default_factory=Evaporation)
     run: Run = Field(default_factory=Run)
     output: Output = Field(default_factory=Output)
 
@@ -345,7 +367,7 @@ def _section_lines(model: BaseModel) -> list[str]:
 def to_toml(cfg: Config) -> str:
     """The complete resolved configuration as TOML, every default written, units in comments."""
     out = ["# evapsph resolved configuration (SI units)", ""]
-    for name in ("domain", "liquid", "gas", "numerics", "run", "output"):
+    for name in ("domain", "liquid", "gas", "numerics", "evaporation", "run", "output"):
         out.append(f"[{name}]")
         out += _section_lines(getattr(cfg, name))
         out.append("")

@@ -12,6 +12,8 @@ HISTORY_COLUMNS = (
     "t", "step", "dt", "n_liquid", "n_gas", "liquid_mass", "total_mass", "equivalent_radius",
     "kinetic_energy", "max_speed", "liquid_pressure_mean", "gas_pressure_mean",
     "liquid_density_dev", "gas_density_dev", "momentum_x", "momentum_y", "momentum_error",
+    "liquid_T_mean", "liquid_T_min", "liquid_T_max", "interface_T_mean", "interface_Y_mean", "evaporation_rate",
+    "d2", "absorbed_vapour_mass", "gas_vapour_mass", "energy_total", "mass_error", "merges",
 )
 
 
@@ -43,6 +45,34 @@ def history_row(sim) -> dict[str, float]:
         "momentum_x": float(mom[0]),
         "momentum_y": float(mom[1]),
         "momentum_error": float(np.hypot(*err)),
+        **transfer_row(sim, liq),
+    }
+
+
+def transfer_row(sim, liq) -> dict[str, float]:
+    """The evaporation columns: liquid and interface temperature, rate, d^2 and budgets.
+
+    ``d2`` is the square of the mass-equivalent diameter, d = 2 sqrt(m_l / (pi rho_l)),
+    and ``evaporation_rate`` = -sum of the liquid's mdot [kg/(m s)] at this step. The
+    interface is the liquid particles with a gas neighbour."""
+    s = sim.state
+    T = s.T[liq]
+    iface = liq & (sim.interface == 1)
+    evap = sim.evaporation
+    nan = float("nan")
+    return {
+        "liquid_T_mean": float(T.mean()) if T.size else nan,
+        "liquid_T_min": float(T.min()) if T.size else nan,
+        "liquid_T_max": float(T.max()) if T.size else nan,
+        "interface_T_mean": float(s.T[iface].mean()) if evap and iface.any() else nan,
+        "interface_Y_mean": float(s.Y[iface].mean()) if evap and iface.any() else nan,
+        "evaporation_rate": float(-sim.mdot[liq].sum()),
+        "d2": 4.0 * float(s.m[liq].sum()) / (math.pi * sim.cfg.liquid.rho),
+        "absorbed_vapour_mass": sim.absorbed_mass,
+        "gas_vapour_mass": float(s.M[s.phase == GAS].sum()),
+        "energy_total": sim.energy_total(),
+        "mass_error": sim.mass_error(),
+        "merges": sim.merges,
     }
 
 

@@ -6,7 +6,8 @@ A run directory holds
 * ``history.csv``   -- one row of scalar diagnostics every ``history_interval``;
 * ``particles.h5``  -- one group per output frame (``frame_00000`` ...), datasets
   ``x`` (N x 2), ``v`` (N x 2), ``rho``, ``p``, ``m``, ``phase`` (0 gas, 1 liquid,
-  2 boundary), ``T``, ``Y``, ``M`` and attributes ``t`` and ``step``;
+  2 boundary), ``T``, ``Y``, ``vapour_mass`` (M = m Y, gas) and attributes ``t``
+  and ``step``;
 * ``particles.pvd`` + ``paraview/frame_*.vtu`` -- the ParaView time series;
 * ``figures/``      -- particle snapshots coloured by phase and by pressure.
 """
@@ -22,7 +23,9 @@ import numpy as np
 
 from .config import Config, ConfigError, from_dict, read_toml, to_toml
 
-FRAME_FIELDS = ("x", "v", "rho", "p", "m", "phase", "T", "Y", "M")
+# dataset name -> Particles attribute
+FRAME_FIELDS = {"x": "x", "v": "v", "rho": "rho", "p": "p", "m": "m", "phase": "phase", "T": "T", "Y": "Y",
+                "vapour_mass": "M"}
 
 
 def _atomic_write_text(path: Path, text: str) -> None:
@@ -74,8 +77,8 @@ class RunWriter:
             if name in f:
                 del f[name]
             g = f.create_group(name)
-            for key in FRAME_FIELDS:
-                g.create_dataset(key, data=getattr(s, key))
+            for key, attr in FRAME_FIELDS.items():
+                g.create_dataset(key, data=getattr(s, attr))
             g.attrs["t"] = sim.t
             g.attrs["step"] = sim.step_count
             f.attrs["n_frames"] = self.n_frames + 1
@@ -90,7 +93,7 @@ class RunWriter:
         z = np.zeros(s.n)
         data = {
             "phase": s.phase.astype(np.int32), "rho": s.rho.copy(), "p": s.p.copy(), "m": s.m.copy(),
-            "T": s.T.copy(), "Y": s.Y.copy(),
+            "T": s.T.copy(), "Y": s.Y.copy(), "vapour_mass": s.M.copy(),
             "velocity": (s.v[:, 0].copy(), s.v[:, 1].copy(), z.copy()),
         }
         pointsToVTK(str(self.out / "paraview" / name), s.x[:, 0].copy(), s.x[:, 1].copy(), z, data=data)

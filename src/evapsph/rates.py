@@ -9,7 +9,10 @@ functions of several models for every particle i (physics.md section 10).
    pressure and viscosity (eq. 4, :mod:`evapsph.momentum`),
    artificial stress (eqs. 17-19, same phase, :mod:`evapsph.artificial_stress`);
 4. :func:`kinematic_pass` -- after the kick, with the new velocities:
-   continuity (eq. 3, :mod:`evapsph.continuity`) and XSPH (eq. 21, :mod:`evapsph.xsph`).
+   continuity (eq. 3, :mod:`evapsph.continuity`) and XSPH (eq. 21, :mod:`evapsph.xsph`);
+5. :func:`transport_pass` -- heat and mass transfer (evaporation only): conduction and
+   the latent-heat sink (eq. 5, :mod:`evapsph.energy`), gas-liquid and gas-gas transfer
+   (eqs. 6, 10, 12, :mod:`evapsph.mass_transfer`).
 
 Evaluating the continuity equation with the kicked velocity makes the pressure-density
 (acoustic) coupling a symplectic Euler step, stable up to the CFL limit; evaluating it
@@ -26,8 +29,10 @@ from numba import njit, prange
 
 from .artificial_stress import artificial_stress_pair, stress_coefficient
 from .continuity import density_rate_pair
+from .energy import conduction_pair, latent_rate
+from .mass_transfer import stefan_Y, transfer_pair
 from .momentum import pressure_viscous_pair
-from .state import BOUNDARY, LIQUID
+from .state import BOUNDARY, GAS, LIQUID
 from .surface_tension import csf_acceleration, curvature_pair, normal_pair
 from .xsph import xsph_pair
 
@@ -186,3 +191,69 @@ def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph)
         drho[i] = dr
         xsph[i, 0] = xx
         xsph[i, 1] = xy
+
+
+@njit(cache=True, parallel=True)
+def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, eta2,
+                   heat, mass, stefan_mode, h_v, vapour_enthalpy, qdot, mdot, dT, interface):
+    """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
+    [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy) and the
+    interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour).
+    Wall particles get their qdot and mdot too: what the Dirichlet walls absorb."""
+    for i in prange(m.size):
+        ph_i = phase[i]
+        m_i = m[i]
+        rho_i = rho[i]
+        T_i = T[i]
+        Y_i = Y[i]
+        xi = x[i, 0]
+        yi = x[i, 1]
+        q = 0.0
+        md = 0.0
+        hs = 0.0
+        flag = 0
+        for k in range(start[i], end[i]):
+            gk = g[k]
+            if gk == 0.0:
+                continue
+            j = nbr[k]
+            ph_j = phase[j]
+            rx = xi - x[j, 0]
+            ry = yi - x[j, 1]
+            r2 = rx * rx + ry * ry
+            F = gk * r2 / (r2 + eta2)
+            if heat:
+                q += m_i * conduction_pair(m[j], rho_i, rho[j], k_pair[ph_i, ph_j], T_i, T[j], F)
+            if ph_i == ph_j and ph_i != GAS:
+                continue
+            if ph_i == LIQUID or ph_j == LIQUID:
+                if ph_i == BOUNDARY or ph_j == BOUNDARY:
+                    continue
+                flag = 1 if ph_i == LIQUID else 2
+                if not mass:
+                    continue
+                # gas-liquid (eq. 10); rho D of the pair from the gas side
+                if ph_i == GAS:
+                    ys = stefan_Y(stefan_mode, Y_i, Y[j])
+                    rd = 2.0 * D[GAS] * rho_i
+                else:
+                    ys = stefan_Y(stefan_mode, Y[j], Y_i)
+                    rd = 2.0 * D[GAS] * rho[j]
+                dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
+                md += dm
+                if vapour_enthalpy and ph_i == GAS:
+                    hs += dm * (T[j] - T_i)
+            elif mass:
+                # gas-gas and gas-wall (eq. 12, pair-mean Stefan factor)
+                dm = transfer_pair(m_i, m[j], rho_i, rho[j], D[ph_i] * rho_i + D[ph_j] * rho[j],
+                                   Y_i, Y[j], 0.5 * (Y_i + Y[j]), F)
+                md += dm
+        qdot[i] = q
+        mdot[i] = md
+        interface[i] = flag
+        d = q / (m_i * cp[ph_i])
+        if ph_i == LIQUID:
+            d += latent_rate(h_v, md, m_i, cp[ph_i])
+        elif ph_i == GAS:
+            d += hs / m_i
+        dT[i] = d if heat else 0.0

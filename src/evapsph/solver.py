@@ -12,6 +12,20 @@ One step:
    r <- r + dt (u + XSPH); p from eq. (8);
 6. every ``shepard_every`` steps the same-phase Shepard filter (eq. 20).
 
+With ``[evaporation] enabled`` the step also sets Y_s(T_l) on the liquid
+(:mod:`evapsph.saturation`), evaluates the transport pass (conduction and latent heat,
+eq. 5; gas-liquid and gas-gas transfer, eqs. 6, 10, 12) before the kick, adds the mass
+source to the continuity rate, integrates T, m and the vapour mass M, and after the
+Shepard filter merges light liquid particles and splits as many heavy gas particles
+(section 3.2). The walls are Dirichlet in T and Y; the heat and vapour they absorb are
+tallied (``absorbed_mass``, ``wall_heat``), so liquid + gas + absorbed mass and the
+energy budget (:meth:`Simulation.energy_total`) are constant to round-off. With
+``frozen`` nothing moves: only T, Y and the masses evolve (verification mode); frozen gas
+particles are fixed cells of stagnant gas at rho_g, so their mass and density stay put
+and only their vapour mass M changes (the vapour displaces air, as the Stefan flow
+would carry it away; trapping the air instead raises rho_g to rho_g/(1 - Y) and the
+rate by B/ln(1+B), +25 % at Y_s = 0.354).
+
 The pair forces are antisymmetric and the walls' share is tallied in
 ``wall_impulse``, so fluid momentum + wall impulse is conserved to round-off (the CSF
 force, which is not pairwise, is tallied separately in ``csf_impulse``).
@@ -29,7 +43,11 @@ from .equation_of_state import update_pressure
 from .geometry import Layout, build_particles
 from .neighbours import NeighbourList
 from .momentum import pair_table
-from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass
+from .energy import conductivity_table
+from .mass_transfer import STEFAN_Y
+from .merge_split import merge_and_split, split_candidates
+from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass, transport_pass
+from .saturation import Saturation
 from .shepard import shepard_filter
 from .state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
 from .timestep import fixed_limits, force_limit, max_acceleration
@@ -54,6 +72,50 @@ def drift(dt, x, v, rho, phase, drho, xsph):
             rho[i] += dt * drho[i]
             x[i, 0] += dt * (v[i, 0] + xsph[i, 0])
             x[i, 1] += dt * (v[i, 1] + xsph[i, 1])
+
+
+@njit(cache=True)
+def integrate_transfer(dt, m, rho, T, Y, M, phase, mdot, dT, cp, frozen, drho):
+    """T, m, M, Y of the fluid (walls are Dirichlet); the mass source of eq. (3) goes
+    into ``drho`` (or, frozen, straight into rho). Returns the budget increments
+    (absorbed by walls, evaporated, sum of mdot c_p T_new)."""
+    absorbed = 0.0
+    evaporated = 0.0
+    enthalpy = 0.0
+    for i in range(m.size):
+        ph = phase[i]
+        md = mdot[i]
+        if ph == BOUNDARY:
+            absorbed += dt * md
+            continue
+        T[i] += dt * dT[i]
+        if ph == GAS:
+            M[i] += dt * md
+            if frozen:
+                # a fixed cell of stagnant gas at rho_g: the vapour displaces air
+                Y[i] = M[i] / m[i]
+                continue
+        else:
+            evaporated -= dt * md
+        src = rho[i] * md / m[i]
+        if frozen:
+            rho[i] += dt * src
+        else:
+            drho[i] += src
+        m[i] += dt * md
+        enthalpy += dt * md * cp[ph] * T[i]
+        if ph == GAS:
+            Y[i] = M[i] / m[i]
+    return absorbed, evaporated, enthalpy
+
+
+@njit(cache=True)
+def wall_heat_rate(qdot, phase):
+    q = 0.0
+    for i in range(phase.size):
+        if phase[i] == BOUNDARY:
+            q += qdot[i]
+    return q
 
 
 @njit(cache=True)
@@ -118,6 +180,38 @@ class Simulation:
         self.wall_impulse = np.zeros(2)
         self.csf_impulse = np.zeros(2)
         self.momentum0 = self.fluid_momentum()
+        self._init_transfer()
+
+    def _init_transfer(self):
+        cfg, s = self.cfg, self.state
+        ev = cfg.evaporation
+        self.evaporation = bool(ev.enabled)
+        self.frozen = self.evaporation and ev.frozen
+        self.absorbed_mass = 0.0      # vapour taken up by the Dirichlet walls [kg/m]
+        self.evaporated_mass = 0.0    # liquid mass turned to vapour [kg/m]
+        self.wall_heat = 0.0          # heat conducted into the walls [J/m]
+        self.transfer_enthalpy = 0.0  # sum of mdot c_p T dt: sensible heat moved with mass [J/m]
+        self.merges = 0
+        self.mass0 = float(s.m[s.phase != BOUNDARY].sum())
+        n = s.n
+        self.qdot = np.zeros(n)
+        self.mdot = np.zeros(n)
+        self.dT = np.zeros(n)
+        self.interface = np.zeros(n, np.int8)
+        if not self.evaporation:
+            return
+        self.saturation = Saturation.from_config(cfg)
+        self.saturation.update(s)
+        self.k_pair = conductivity_table(self.props.k)
+        self.limits = fixed_limits(cfg, self.h, transport=True)
+        if self.frozen:
+            self.limits = {k: v for k, v in self.limits.items() if k in ("conduction", "diffusion")}
+        self.dt_fixed = min(self.limits.values())
+        dx2 = cfg.domain.dx ** 2
+        self.m_ref = (cfg.liquid.rho * dx2, cfg.gas.rho * dx2)
+        self.energy0 = self.energy_total()
+        self.liquid_mass0 = float(s.m[s.phase == LIQUID].sum())
+        self.vapour0 = float(s.M[s.phase == GAS].sum())
 
     # --- the models, in order -------------------------------------------------------
     def compute_rates(self):
@@ -145,23 +239,50 @@ class Simulation:
                    self.normal, self.unit_normal, self.kappa,
                    self.acc, self.acc_st)
 
+    def compute_transfer(self):
+        """Y_s(T_l), then the transport pass (eqs. 5, 6, 10, 12)."""
+        s, ev = self.state, self.cfg.evaporation
+        self.saturation.update(s)
+        nl = self.neighbours
+        transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.m, s.rho, s.phase, s.T, s.Y, self.k_pair,
+                       self.props.cp, self.props.D, (self.cfg.numerics.eta * self.h) ** 2, ev.heat_transfer,
+                       ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
+                       self.qdot, self.mdot, self.dT, self.interface)
+
     def choose_dt(self, dt_max: float = math.inf) -> float:
+        if self.frozen:
+            return min(self.dt_fixed, dt_max)
         a_max = max_acceleration(self.acc, self.acc_st, self.state.phase, *self.gravity)
         return min(self.dt_fixed, force_limit(a_max, self.h), dt_max)
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one step (at most ``dt_max``); returns the step taken."""
         s, num = self.state, self.cfg.numerics
-        self.compute_rates()
+        if self.frozen:
+            np.divide(s.m, s.rho, out=self.V)
+            self.neighbours.update(s.x, self.V, self.colour, num.colour_normalised, self.cbar)
+        else:
+            self.compute_rates()
+        if self.evaporation:
+            self.compute_transfer()
         dt = self.choose_dt(dt_max)
-        wall, csf = force_sums(s.m, self.acc, self.acc_st, s.phase)
-        self.wall_impulse += dt * wall
-        self.csf_impulse += dt * csf
-        kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
         nl = self.neighbours
-        kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
-                       num.xsph_eps, self.drho, self.xsph)
-        drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
+        if not self.frozen:
+            wall, csf = force_sums(s.m, self.acc, self.acc_st, s.phase)
+            self.wall_impulse += dt * wall
+            self.csf_impulse += dt * csf
+            kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
+            kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
+                           num.xsph_eps, self.drho, self.xsph)
+        if self.evaporation:
+            self.wall_heat += dt * wall_heat_rate(self.qdot, s.phase)
+            absorbed, evaporated, enthalpy = integrate_transfer(
+                dt, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.dT, self.props.cp, self.frozen, self.drho)
+            self.absorbed_mass += absorbed
+            self.evaporated_mass += evaporated
+            self.transfer_enthalpy += enthalpy
+        if not self.frozen:
+            drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
         self.step_count += 1
         self.t += dt
         self.dt = dt
@@ -169,8 +290,28 @@ class Simulation:
             nl = self.neighbours
             shepard_filter(nl.start, nl.end, nl.nbr, nl.w, s.m, s.rho, s.phase, self.w0, self._rho_tmp)
             s.rho[:] = self._rho_tmp
+        if self.evaporation and self.cfg.evaporation.merge_split:
+            self.merge_split()
         update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
         return dt
+
+    def merge_split(self) -> int:
+        """Section 3.2: merge light liquid particles, split as many heavy gas particles."""
+        s, ev = self.state, self.cfg.evaporation
+        below = ev.merge_ratio * self.m_ref[0]
+        light = (s.phase == LIQUID) & (s.m < below)
+        if not light.any():
+            return 0
+        order = split_candidates(s.m, s.phase, self.m_ref[1], int(light.sum()))
+        nl = self.neighbours
+        dx = self.cfg.domain.dx
+        n = merge_and_split(s.x, s.v, s.rho, s.m, s.T, s.Y, s.M, s.phase, nl.start, nl.end, nl.nbr, below, order,
+                            0.5 * ev.split_distance * dx, (ev.split_min_distance * dx) ** 2)
+        if n:
+            self.merges += n
+            self.colour[:] = s.phase == LIQUID
+            nl.invalidate()
+        return n
 
     def advance(self, t_end: float, max_steps: int = 0) -> None:
         """Step until ``t_end`` (exactly) or ``max_steps`` steps."""
@@ -185,6 +326,29 @@ class Simulation:
         s = self.state
         f = s.phase != BOUNDARY
         return (s.m[f, None] * s.v[f]).sum(axis=0)
+
+    def energy_total(self) -> float:
+        """sum m c_p T + heat into the walls + h_v x evaporated mass - sensible heat moved
+        with mass: constant to round-off (physics.md section 10's energy budget)."""
+        s = self.state
+        f = s.phase != BOUNDARY
+        sens = float((s.m[f] * self.props.cp[s.phase[f]] * s.T[f]).sum())
+        return sens + self.wall_heat + self.cfg.liquid.latent_heat * self.evaporated_mass - self.transfer_enthalpy
+
+    def mass_error(self) -> float:
+        """(fluid + absorbed mass) / initial - 1 (frozen: liquid + gas vapour + absorbed,
+        since a frozen gas cell gives up air to the vapour it receives)."""
+        s = self.state
+        if self.frozen:
+            now = float(s.m[s.phase == LIQUID].sum() + s.M[s.phase == GAS].sum())
+            return (now + self.absorbed_mass) / (self.liquid_mass0 + self.vapour0) - 1.0
+        return (float(s.m[s.phase != BOUNDARY].sum()) + self.absorbed_mass) / self.mass0 - 1.0
+
+    def vapour_error(self) -> float:
+        """(liquid + gas vapour + absorbed) / initial - 1: the vapour budget."""
+        s = self.state
+        now = float(s.m[s.phase == LIQUID].sum() + s.M[s.phase == GAS].sum())
+        return (now + self.absorbed_mass) / (self.liquid_mass0 + self.vapour0) - 1.0 if self.evaporation else 0.0
 
     def momentum_error(self) -> np.ndarray:
         """P_fluid + wall impulse - CSF impulse - P_0: zero to round-off."""
@@ -208,6 +372,8 @@ class Simulation:
             raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): particle {i} left the domain "
                                      f"at ({s.x[i, 0]:.4g}, {s.x[i, 1]:.4g}) m; reduce numerics.cfl")
         for ph, name in ((LIQUID, "liquid"), (GAS, "gas")):
+            if self.frozen:
+                break  # frozen particles keep their volume: density follows the transferred mass
             sel = fluid[s.phase[fluid] == ph]
             if sel.size == 0:
                 continue

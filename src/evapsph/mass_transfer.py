@@ -1,0 +1,45 @@
+"""Vapour transport and interfacial mass transfer, paper eqs. (6), (7), (9)-(12),
+physics.md section 6.
+
+Eq. (9) says a particle's mass changes at mdot = m/(1 - Y) dY/dt, with dY/dt from the
+Fick term of eq. (6). Written pairwise, gas-liquid (eq. 10) and gas-gas (eq. 12) in one
+form:
+
+    mdot_{i<-j} = m_i m_j (rhoD_i + rhoD_j) / (rho_i rho_j (1 - Y*_ij)) (Y_i - Y_j) F_ij
+
+* gas i, liquid j (eq. 10): rhoD_j := rho_i D_g (so the factor is 2 m_l D_g / rho_l),
+  Y_j = Y_s(T_l); Y* is ``evaporation.stefan_Y``: the pair mean (default), the
+  interface value Y_s, or the gas value Y_g (the paper);
+* gas i, gas j (eq. 12): Y* = (Y_i + Y_j)/2, the pair mean. As printed, eq. (12) uses
+  1/(1 - Y_i), which is not antisymmetric: its pair sum is <= 0 and it destroys mass;
+* gas i, wall j: as gas-gas with the wall's Dirichlet Y; the wall absorbs the vapour.
+
+The expression is symmetric in (i, j) apart from the sign of (Y_i - Y_j), and F_ij is
+computed from the same r_ij^2 on both sides, so mdot_{i<-j} = -mdot_{j<-i} exactly: a
+liquid particle loses what its gas neighbours gain. The transferred mass is pure
+vapour: a gas particle's vapour mass M changes with its mass, dM_i = dm_i, and
+Y_i = M_i/m_i. This is eq. (6) in conservative form: d(M/m)/dt = (1 - Y) mdot/m, the
+Fick rate of eq. (6) (exactly so with Y* = Y_i). A harmonic mean of rho D (D_l = 0)
+would switch evaporation off, hence the arithmetic form.
+"""
+from __future__ import annotations
+
+from numba import njit
+
+STEFAN_Y = {"mean": 0, "interface": 1, "gas": 2}
+
+
+@njit(cache=True, inline="always")
+def stefan_Y(mode, Y_gas, Y_liquid):
+    """Y* of the gas-liquid Stefan factor."""
+    if mode == 0:
+        return 0.5 * (Y_gas + Y_liquid)
+    if mode == 1:
+        return Y_liquid
+    return Y_gas
+
+
+@njit(cache=True, inline="always")
+def transfer_pair(m_i, m_j, rho_i, rho_j, rhoD_sum, Y_i, Y_j, Y_star, F):
+    """Mass gained by i from j per unit time (negative: i loses)."""
+    return m_i * m_j * rhoD_sum / (rho_i * rho_j * (1.0 - Y_star)) * (Y_i - Y_j) * F

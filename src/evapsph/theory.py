@@ -1,0 +1,127 @@
+"""Reference solutions that nobody tuned (``../shared/validation.md``), callable by users
+and drawn as lines on the evaporation plots.
+
+Evaporation of a drop in stagnant gas with a Spalding number B = (Y_s - Y_inf)/(1 - Y_s):
+
+* :func:`d2_law_rate`, :func:`d2_law_lifetime` -- the **3D** D^2 law (Turns) that the
+  paper compares with: d^2 = d0^2 - K t, K = 8 rho_g D ln(1+B)/rho_l.
+* :func:`rate_2d`, :func:`lifetime_2d`, :func:`radius_2d` -- the **2D** quasi-steady law
+  for a cylinder inside a Dirichlet circle of radius R_inf, the right reference for a
+  2D simulation: mdot' = 2 pi rho_g D ln(1+B) / ln(R_inf/R).
+* :func:`conformal_radius_square` -- R_inf of a square Dirichlet box (0.5902 a).
+
+Why the paper's comparison is 3D theory against a 2D simulation: the paper simulates a
+plane (a cylinder of infinite length) but compares with the spherical D^2 law. In 2D
+the diffusion field of a cylinder has no steady state in unbounded gas (the logarithm
+grows without limit), so the rate depends on the distance to the Dirichlet boundary,
+ln(R_inf/R), and d^2 is not linear in time. In the paper's 2.4 mm box the 2D lifetime
+is about twice the 3D one (8.79 s against 4.28 s at Y_s = 0.3545).
+
+Also: the wet-bulb temperature, the Stefan tube flux, transient 1D Stefan diffusion,
+the contact temperature of two media and the erf profiles.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.special import erf, erfc
+
+SQUARE_CONFORMAL = math.gamma(0.25) ** 2 / (4.0 * math.pi ** 1.5)  # 0.59017
+
+
+def spalding(Y_s: float, Y_inf: float = 0.0) -> float:
+    """B = (Y_s - Y_inf) / (1 - Y_s)."""
+    return (Y_s - Y_inf) / (1.0 - Y_s)
+
+
+# --- 3D D^2 law ------------------------------------------------------------------------
+def d2_law_rate(rho_l, rho_g, D, Y_s, Y_inf=0.0) -> float:
+    """K in d^2 = d0^2 - K t [m^2/s]."""
+    return 8.0 * rho_g * D * math.log1p(spalding(Y_s, Y_inf)) / rho_l
+
+
+def d2_law_lifetime(d0, rho_l, rho_g, D, Y_s, Y_inf=0.0) -> float:
+    return d0 * d0 / d2_law_rate(rho_l, rho_g, D, Y_s, Y_inf)
+
+
+def d2_law(t, d0, rho_l, rho_g, D, Y_s, Y_inf=0.0):
+    """d^2(t), clipped at zero."""
+    return np.maximum(d0 * d0 - d2_law_rate(rho_l, rho_g, D, Y_s, Y_inf) * np.asarray(t), 0.0)
+
+
+# --- 2D quasi-steady law -----------------------------------------------------------------
+def conformal_radius_square(side: float) -> float:
+    """The radius of the Dirichlet circle equivalent to a square of this side."""
+    return SQUARE_CONFORMAL * side
+
+
+def rate_2d(R, R_inf, rho_g, D, Y_s, Y_inf=0.0) -> float:
+    """Evaporation rate per unit depth [kg/(m s)] of a cylinder of radius R."""
+    return 2.0 * math.pi * rho_g * D * math.log1p(spalding(Y_s, Y_inf)) / math.log(R_inf / R)
+
+
+def lifetime_2d(R0, R_inf, rho_l, rho_g, D, Y_s, Y_inf=0.0) -> float:
+    """t = rho_l R0^2 (2 ln(R_inf/R0) + 1) / (4 rho_g D ln(1+B))."""
+    return rho_l * R0 * R0 * (2.0 * math.log(R_inf / R0) + 1.0) / (4.0 * rho_g * D * math.log1p(spalding(Y_s, Y_inf)))
+
+
+def radius_2d(t, R0, R_inf, rho_l, rho_g, D, Y_s, Y_inf=0.0):
+    """R(t) from d/dt [R^2 (ln(R_inf/R) + 1/2)] = -2 rho_g D ln(1+B)/rho_l (0 after the lifetime)."""
+    c = 2.0 * rho_g * D * math.log1p(spalding(Y_s, Y_inf)) / rho_l
+
+    def G(R):
+        return R * R * (math.log(R_inf / R) + 0.5)
+
+    G0 = G(R0)
+    out = []
+    for tk in np.atleast_1d(np.asarray(t, dtype=float)):
+        target = G0 - c * tk
+        out.append(0.0 if target <= 0 else brentq(lambda R: G(R) - target, 1e-12 * R0, R0 * (1 + 1e-12)))
+    out = np.array(out)
+    return out if np.ndim(t) else float(out[0])
+
+
+# --- surface temperature ---------------------------------------------------------------
+def wet_bulb(T_inf, cp_g, h_v, Le, Y_s_of_T, Y_inf=0.0) -> tuple[float, float]:
+    """(T_s, Y_s) solving ln(1 + cp_g (T_inf - T_s)/h_v) = ln(1 + B(T_s)) / Le."""
+    def f(T):
+        return math.log1p(cp_g * (T_inf - T) / h_v) - math.log1p(spalding(Y_s_of_T(T), Y_inf)) / Le
+    T_s = brentq(f, 200.0, T_inf - 1e-9)
+    return T_s, float(Y_s_of_T(T_s))
+
+
+# --- 1D transport ------------------------------------------------------------------------
+def stefan_tube_flux(L, rho_g, D, Y_s, Y_inf=0.0) -> float:
+    """Steady vapour flux [kg/(m^2 s)] through stagnant gas of length L."""
+    return rho_g * D / L * math.log((1.0 - Y_inf) / (1.0 - Y_s))
+
+
+def stefan_phi(Y_s, Y_inf=0.0) -> float:
+    """phi of transient 1D Stefan diffusion: sqrt(pi) phi exp(phi^2) erfc(-phi) = B."""
+    B = spalding(Y_s, Y_inf)
+    return brentq(lambda p: math.sqrt(math.pi) * p * math.exp(p * p) * erfc(-p) - B, 0.0, 5.0)
+
+
+def stefan_transient_flux(t, rho_g, D, Y_s, Y_inf=0.0):
+    return rho_g * stefan_phi(Y_s, Y_inf) * np.sqrt(D / np.asarray(t))
+
+
+def effusivity(k, rho, cp) -> float:
+    return math.sqrt(k * rho * cp)
+
+
+def contact_temperature(T1, e1, T2, e2) -> float:
+    """Interface temperature of two semi-infinite media in contact."""
+    return (e1 * T1 + e2 * T2) / (e1 + e2)
+
+
+def contact_profile(x, t, T_far, T_c, alpha):
+    """T(x) in one medium: T_c + (T_far - T_c) erf(|x| / (2 sqrt(alpha t)))."""
+    return T_c + (T_far - T_c) * erf(np.abs(x) / (2.0 * math.sqrt(alpha * t)))
+
+
+def diffusion_step(x, t, Y_left, Y_right, D):
+    """1D diffusion of a step at x = 0."""
+    return 0.5 * (Y_left + Y_right) + 0.5 * (Y_right - Y_left) * erf(np.asarray(x) / (2.0 * math.sqrt(D * t)))
