@@ -126,6 +126,11 @@ class Evaporation(_Section):
     stefan_Y: Literal["mean", "interface", "gas"] = _f(
         "mean", "-", "Y* in the Stefan factor 1/(1-Y*) of eq. 10: pair mean (default), interface Y_s, or gas Y (paper)")
     saturation_cap: float = _f(0.95, "-", "upper bound of Y_s (Clausius-Clapeyron gives Y_s -> 1 at T_b)", gt=0, lt=1)
+    laplacian_correction: bool = _f(
+        True, "-", "rescale the Cleary Laplacian of eqs. 5, 6 by its lattice moment, pair-averaged (false: as printed, 2.6 % low)")
+    reservoir_exchange: Literal["interface", "centre"] = _f(
+        "interface", "-", "Y_s (liquid) and the wall T, Y held at the interface: pair coefficient doubled, gas-side "
+        "resistance only, as harmonic k gives for k_l >> k_g (default); 'centre': at the particle centres (eq. 10 as printed)")
     vapour_enthalpy: bool = _f(False, "-", "gas particles also receive the vapour's sensible heat (T_l - T_g) mdot/m_g")
     merge_split: bool = _f(True, "-", "merge liquid particles below merge_ratio m_ref, split as many heavy gas particles")
     merge_ratio: float = _f(0.5, "-", "gamma = m/m_ref below which a liquid particle merges", gt=0, lt=1)

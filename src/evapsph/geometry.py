@@ -102,3 +102,23 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     lo = np.array([-(nb + 1) * dx, -(nb + 1) * dx])
     hi = np.array([d.width + (nb + 1) * dx, d.height + (nb + 1) * dx])
     return parts, Layout(n_layers=nb, lo=lo, hi=hi)
+
+
+def mirror_map(x: np.ndarray, phase: np.ndarray, width: float, height: float, dx: float,
+               sides: str = "x") -> np.ndarray:
+    """For each wall particle beyond the ``sides`` ("x": left/right, "y": bottom/top,
+    "xy": all) the index of the particle at its mirror image (-1 elsewhere). A wall that
+    copies T and Y from its image is a zero-flux (symmetry) boundary for the transport
+    pass; the others stay Dirichlet. Used by the 1D verification problems."""
+    key = {tuple(np.round(p / dx * 2).astype(np.int64)): i for i, p in enumerate(x)}
+    out = np.full(x.shape[0], -1, np.int64)
+    for i in np.flatnonzero(phase == BOUNDARY):
+        px, py = x[i]
+        mx, my = px, py
+        if "x" in sides:
+            mx = -px if px < 0 else (2 * width - px if px > width else px)
+        if "y" in sides:
+            my = -py if py < 0 else (2 * height - py if py > height else py)
+        if (mx, my) != (px, py):
+            out[i] = key.get(tuple(np.round(np.array([mx, my]) / dx * 2).astype(np.int64)), -1)
+    return out

@@ -14,6 +14,15 @@ form:
   1/(1 - Y_i), which is not antisymmetric: its pair sum is <= 0 and it destroys mass;
 * gas i, wall j: as gas-gas with the wall's Dirichlet Y; the wall absorbs the vapour.
 
+Reservoirs (``evaporation.reservoir_exchange``). The liquid holds Y_s and the walls hold
+T_inf, Y_inf: they are reservoirs, and all the resistance between a reservoir particle
+and a gas particle lies on the gas side. The default "interface" doubles the pair
+coefficient of gas-liquid and gas-wall pairs, which puts the imposed value at the
+interface (as the harmonic conductivity 4 k_l k_g/(k_l + k_g) -> 4 k_g does for heat);
+"centre" (eq. 10 as printed) puts it at the reservoir particles' centres, half a
+spacing inside. Measured on the frozen drop against the 2D law: "centre" reads 8.1 /
+5.7 / 4.3 % low at dx = 0.06 / 0.04 / 0.03 mm, "interface" 1.2 / 0.8 / 0.65 % high.
+
 The expression is symmetric in (i, j) apart from the sign of (Y_i - Y_j), and F_ij is
 computed from the same r_ij^2 on both sides, so mdot_{i<-j} = -mdot_{j<-i} exactly: a
 liquid particle loses what its gas neighbours gain. The transferred mass is pure

@@ -194,7 +194,28 @@ def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph)
 
 
 @njit(cache=True, parallel=True)
-def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, eta2,
+def laplacian_correction_pass(start, end, nbr, g, x, V, eta2, corr):
+    """c_i = -2 / sum_j V_j r_ij^2 F_ij: 1 in the continuum, 1.026 on the h/dx = 1.3
+    lattice, where the Cleary Laplacian reads 2.6 % low (validation.md). The transport
+    pass uses the pair mean (c_i + c_j)/2, which keeps every pair antisymmetric."""
+    for i in prange(V.size):
+        xi = x[i, 0]
+        yi = x[i, 1]
+        mom = 0.0
+        for k in range(start[i], end[i]):
+            gk = g[k]
+            if gk == 0.0:
+                continue
+            j = nbr[k]
+            rx = xi - x[j, 0]
+            ry = yi - x[j, 1]
+            r2 = rx * rx + ry * ry
+            mom += V[j] * r2 * gk * r2 / (r2 + eta2)
+        corr[i] = -2.0 / mom if mom < 0.0 else 1.0
+
+
+@njit(cache=True, parallel=True)
+def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
                    heat, mass, stefan_mode, h_v, vapour_enthalpy, qdot, mdot, dT, interface):
     """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
     [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy) and the
@@ -221,7 +242,7 @@ def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, et
             rx = xi - x[j, 0]
             ry = yi - x[j, 1]
             r2 = rx * rx + ry * ry
-            F = gk * r2 / (r2 + eta2)
+            F = 0.5 * (corr[i] + corr[j]) * gk * r2 / (r2 + eta2)
             if heat:
                 q += m_i * conduction_pair(m[j], rho_i, rho[j], k_pair[ph_i, ph_j], T_i, T[j], F)
             if ph_i == ph_j and ph_i != GAS:
@@ -235,18 +256,20 @@ def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, et
                 # gas-liquid (eq. 10); rho D of the pair from the gas side
                 if ph_i == GAS:
                     ys = stefan_Y(stefan_mode, Y_i, Y[j])
-                    rd = 2.0 * D[GAS] * rho_i
+                    rd = 2.0 * reservoir * D[GAS] * rho_i
                 else:
                     ys = stefan_Y(stefan_mode, Y[j], Y_i)
-                    rd = 2.0 * D[GAS] * rho[j]
+                    rd = 2.0 * reservoir * D[GAS] * rho[j]
                 dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
                 md += dm
                 if vapour_enthalpy and ph_i == GAS:
                     hs += dm * (T[j] - T_i)
             elif mass:
                 # gas-gas and gas-wall (eq. 12, pair-mean Stefan factor)
-                dm = transfer_pair(m_i, m[j], rho_i, rho[j], D[ph_i] * rho_i + D[ph_j] * rho[j],
-                                   Y_i, Y[j], 0.5 * (Y_i + Y[j]), F)
+                rd = D[ph_i] * rho_i + D[ph_j] * rho[j]
+                if ph_i == BOUNDARY or ph_j == BOUNDARY:
+                    rd *= reservoir
+                dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], 0.5 * (Y_i + Y[j]), F)
                 md += dm
         qdot[i] = q
         mdot[i] = md

@@ -46,7 +46,8 @@ from .momentum import pair_table
 from .energy import conductivity_table
 from .mass_transfer import STEFAN_Y
 from .merge_split import merge_and_split, split_candidates
-from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass, transport_pass
+from .rates import (curvature_pass, force_pass, kinematic_pass, laplacian_correction_pass, normals_pass,
+                    smooth_curvature_pass, transport_pass)
 from .saturation import Saturation
 from .shepard import shepard_filter
 from .state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
@@ -198,12 +199,19 @@ class Simulation:
         self.mdot = np.zeros(n)
         self.dT = np.zeros(n)
         self.interface = np.zeros(n, np.int8)
+        self.lap_corr = np.ones(n)
+        self.reservoir = 1.0
+        self.mirror = None            # optional symmetry walls (see geometry.mirror_map)
         if not self.evaporation:
             return
         self.saturation = Saturation.from_config(cfg)
         self.saturation.update(s)
         self.k_pair = conductivity_table(self.props.k)
-        self.limits = fixed_limits(cfg, self.h, transport=True)
+        self.reservoir = 2.0 if ev.reservoir_exchange == "interface" else 1.0
+        if self.reservoir != 1.0:
+            self.k_pair[GAS, BOUNDARY] = self.k_pair[BOUNDARY, GAS] = 4.0 * self.props.k[GAS]
+            self.k_pair[LIQUID, BOUNDARY] = self.k_pair[BOUNDARY, LIQUID] = 4.0 * self.props.k[LIQUID]
+        self.limits = fixed_limits(cfg, self.h, heat=ev.heat_transfer, mass=ev.mass_transfer)
         if self.frozen:
             self.limits = {k: v for k, v in self.limits.items() if k in ("conduction", "diffusion")}
         self.dt_fixed = min(self.limits.values())
@@ -243,9 +251,21 @@ class Simulation:
         """Y_s(T_l), then the transport pass (eqs. 5, 6, 10, 12)."""
         s, ev = self.state, self.cfg.evaporation
         self.saturation.update(s)
+        phase = s.phase
+        if self.mirror is not None:
+            # symmetry walls take the state and the phase of their image (transport only)
+            w = np.flatnonzero(self.mirror >= 0)
+            src = self.mirror[w]
+            for arr in (s.T, s.Y, s.m, s.rho):
+                arr[w] = arr[src]
+            phase = s.phase.copy()
+            phase[w] = s.phase[src]
         nl = self.neighbours
-        transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.m, s.rho, s.phase, s.T, s.Y, self.k_pair,
-                       self.props.cp, self.props.D, (self.cfg.numerics.eta * self.h) ** 2, ev.heat_transfer,
+        eta2 = (self.cfg.numerics.eta * self.h) ** 2
+        if ev.laplacian_correction:
+            laplacian_correction_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, eta2, self.lap_corr)
+        transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
+                       self.props.cp, self.props.D, eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
                        ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
                        self.qdot, self.mdot, self.dT, self.interface)
 

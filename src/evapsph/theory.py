@@ -28,7 +28,12 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import erf, erfc
 
-SQUARE_CONFORMAL = math.gamma(0.25) ** 2 / (4.0 * math.pi ** 1.5)  # 0.59017
+# inner conformal radius of a square of side a about its centre, from the Schwarz-
+# Christoffel map of the unit disk f(z) = C int dz / sqrt(1 + z^4): the corner
+# a/sqrt(2) = C K, K = int_0^1 dt/sqrt(1 - t^4) = Gamma(1/4)^2 / (4 sqrt(2 pi)), and
+# the conformal radius is |f'(0)| = C. (0.59017 a, in validation.md, is the square's
+# logarithmic capacity: the exterior problem, not a source inside the box.)
+SQUARE_CONFORMAL = 1.0 / (math.sqrt(2.0) * math.gamma(0.25) ** 2 / (4.0 * math.sqrt(2.0 * math.pi)))  # 0.53935
 
 
 def spalding(Y_s: float, Y_inf: float = 0.0) -> float:

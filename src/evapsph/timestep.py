@@ -16,7 +16,7 @@ from numba import njit
 from .state import BOUNDARY
 
 
-def fixed_limits(cfg, h: float, transport: bool = False) -> dict[str, float]:
+def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[str, float]:
     """The limits that do not change during a run, by name."""
     liq, gas, num = cfg.liquid, cfg.gas, cfg.numerics
     c_max = max(num.sound_speed_liquid, num.sound_speed_gas)
@@ -24,9 +24,10 @@ def fixed_limits(cfg, h: float, transport: bool = False) -> dict[str, float]:
     nu = max(liq.mu / liq.rho, gas.mu / gas.rho)
     if nu > 0:
         lim["viscous"] = 0.125 * h * h / nu
-    if transport:
+    if heat:
         alpha = max(liq.k / (liq.rho * liq.cp), gas.k / (gas.rho * gas.cp))
         lim["conduction"] = 0.125 * h * h / alpha
+    if mass:
         if gas.D > 0:
             lim["diffusion"] = 0.125 * h * h / gas.D
     if num.surface_tension and liq.sigma > 0:

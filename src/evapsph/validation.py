@@ -27,7 +27,7 @@ class Check:
     reference: float
     tolerance: float
     unit: str = ""
-    kind: str = "relative"  # relative error, or "max" (measured <= tolerance)
+    kind: str = "relative"  # relative error, "absolute" |measured - reference|, or "max" (measured <= tolerance)
     details: dict = field(default_factory=dict)
     series: dict = field(default_factory=dict)
 
@@ -35,6 +35,8 @@ class Check:
     def error(self) -> float:
         if self.kind == "relative":
             return abs(self.measured - self.reference) / abs(self.reference)
+        if self.kind == "absolute":
+            return abs(self.measured - self.reference)
         return self.measured
 
     @property

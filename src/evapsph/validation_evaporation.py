@@ -1,0 +1,175 @@
+"""Verification of heat and mass transfer against analytic solutions (validation.md).
+
+One-dimensional problems are strips of particles with symmetry (mirror) walls on the
+left and right and Dirichlet walls at the bottom and top, in the frozen mode (nothing
+moves): the contact of two media (harmonic conductivity), a diffusion step, the
+Stefan tube. Then the frozen drop in the Dirichlet box against the 2D quasi-steady
+law, and the moving drop with heat transfer against the wet-bulb limit and the 2D-law
+lifetimes. Each function returns :class:`evapsph.validation.Check` objects; the test
+suite calls them with short settings, ``evapsph validate`` with the long ones.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import theory as th
+from .config import load_config
+from .geometry import build_particles, mirror_map
+from .solver import Simulation
+from .state import BOUNDARY, GAS, LIQUID
+from .validation import Check
+
+
+def strip(nx: int, n_liquid: int, n_gas: int, dx: float, *, heat: bool, mass: bool, T_l: float = 353.0,
+          T_g: float = 373.0, Y_low: float = 0.0, liquid: bool = True, extra: list[str] | None = None) -> Simulation:
+    """A frozen 1D strip: ``n_liquid`` rows of liquid (or of gas at Y = ``Y_low`` if not
+    ``liquid``) below ``n_gas`` rows of gas; mirror walls left/right, Dirichlet walls below
+    (the lower medium's far state) and above (the gas's)."""
+    width, height = nx * dx, (n_liquid + n_gas) * dx
+    sets = [f"domain.dx={dx!r}", f"domain.width={width!r}", f"domain.height={height!r}",
+            "evaporation.enabled=true", "evaporation.frozen=true", "evaporation.merge_split=false",
+            f"evaporation.heat_transfer={'true' if heat else 'false'}",
+            f"evaporation.mass_transfer={'true' if mass else 'false'}",
+            f"liquid.T0={T_l!r}", f"gas.T0={T_g!r}", "run.name=\"strip\""] + (extra or [])
+    cfg = load_config({"run": {}}, sets)
+    parts, layout = build_particles(cfg)
+    y0 = n_liquid * dx
+    low = parts.x[:, 1] < y0
+    if liquid:
+        sel = low & (parts.phase == GAS)
+        parts.phase[sel] = LIQUID
+        parts.rho[sel] = cfg.liquid.rho
+        parts.m[sel] = cfg.liquid.rho * dx * dx
+        parts.M[sel] = 0.0
+        parts.p[sel] = cfg.numerics.p_ref
+    parts.T[low] = T_l
+    parts.Y[low] = Y_low if not liquid else 0.0
+    parts.M[low & (parts.phase != LIQUID)] = parts.m[low & (parts.phase != LIQUID)] * Y_low
+    sim = Simulation(cfg, parts, layout)
+    sim.mirror = mirror_map(parts.x, parts.phase, width, height, dx, "x")
+    sim.y0 = y0
+    return sim
+
+
+def _column_profile(sim, field):
+    """Row-averaged profile of a field (fluid only): (y, value)."""
+    s = sim.state
+    f = s.phase != BOUNDARY
+    y = np.round(s.x[f, 1] / sim.cfg.domain.dx, 6)
+    rows = np.unique(y)
+    vals = np.array([field[f][y == r].mean() for r in rows])
+    return rows * sim.cfg.domain.dx, vals
+
+
+def contact_temperature(dx: float = 1e-5, t_end: float = 2.8e-3) -> list[Check]:
+    """Liquid at 353 K against gas at 373 K: contact temperature and erf profiles."""
+    sim = strip(8, 30, 150, dx, heat=True, mass=False)
+    cfg = sim.cfg
+    liq, gas = cfg.liquid, cfg.gas
+    sim.advance(t_end)
+    e_l, e_g = th.effusivity(liq.k, liq.rho, liq.cp), th.effusivity(gas.k, gas.rho, gas.cp)
+    T_c = th.contact_temperature(liq.T0, e_l, gas.T0, e_g)
+    y, T = _column_profile(sim, sim.state.T)
+    s = y - sim.y0
+    exact = np.where(s < 0, th.contact_profile(s, sim.t, liq.T0, T_c, liq.k / (liq.rho * liq.cp)),
+                     th.contact_profile(s, sim.t, gas.T0, T_c, gas.k / (gas.rho * gas.cp)))
+    first = int(np.argmax(s > 0)) - 1  # the liquid row next to the interface
+    return [
+        Check("contact temperature (first liquid row)", float(T[first]), T_c, 0.2, "K", kind="absolute",
+              series={"y_mm": s * 1e3, "T": T, "T exact": exact}),
+        Check("contact: max |T - erf solution|", float(np.abs(T - exact).max()), 0.0, 0.5, "K", kind="max"),
+    ]
+
+
+def diffusion_step(dx: float = 4e-5, t_end: float = 5e-3, Y_low: float = 0.02) -> list[Check]:
+    """A step of vapour in stagnant gas: the profile and the mass crossing the midplane."""
+    n = 50
+    sim = strip(8, n, n, dx, heat=False, mass=True, liquid=False, Y_low=Y_low)
+    s = sim.state
+    upper = (s.phase == GAS) & (s.x[:, 1] > sim.y0)
+    sim.advance(t_end)
+    D, rho = sim.cfg.gas.D, sim.cfg.gas.rho
+    y, Y = _column_profile(sim, s.Y)
+    exact = th.diffusion_step(y - sim.y0, sim.t, Y_low, 0.0, D)
+    crossed = float(s.M[upper].sum()) / (8 * dx)
+    crossed_exact = rho * Y_low * math.sqrt(D * sim.t / math.pi)
+    return [
+        Check("diffusion step: vapour mass crossing the midplane", crossed, crossed_exact, 0.05, "kg/m^2",
+              series={"y_mm": (y - sim.y0) * 1e3, "Y": Y, "Y exact": exact}),
+        Check("diffusion step: max |Y - erf solution| / jump", float(np.abs(Y - exact).max() / Y_low), 0.0, 0.05,
+              kind="max"),
+    ]
+
+
+def stefan_tube(dx: float = 4e-5, n_gas: int = 40, t_end: float = 0.1) -> list[Check]:
+    """Steady evaporation through a column of stagnant gas onto a Dirichlet Y = 0 lid."""
+    sim = strip(8, 5, n_gas, dx, heat=False, mass=True)
+    sim.advance(t_end)
+    s = sim.state
+    flux = float(-sim.mdot[s.phase == LIQUID].sum()) / (8 * dx)
+    gas = sim.cfg.gas
+    ref = th.stefan_tube_flux(n_gas * dx, gas.rho, gas.D, float(sim.saturation(sim.cfg.liquid.T0)), gas.Y0)
+    return [Check("Stefan tube: steady vapour flux", flux, ref, 0.05, "kg/(m^2 s)")]
+
+
+def frozen_drop(dx: float = 4e-5, t_end: float = 0.05) -> Check:
+    """A frozen drop at fixed T in the Dirichlet box: steady rate against the 2D law."""
+    cfg = load_config("single-evaporation", ["evaporation.frozen=true", "evaporation.heat_transfer=false",
+                                             f"domain.dx={dx!r}"])
+    sim = Simulation(cfg)
+    s = sim.state
+    liq = s.phase == LIQUID
+    R = math.sqrt(liq.sum() * dx * dx / math.pi)  # radius of the liquid's lattice area
+    gas = cfg.gas
+    Y_s = float(sim.saturation(cfg.liquid.T0))
+    R_inf = th.conformal_radius_square(cfg.domain.width)
+    ref = th.rate_2d(R, R_inf, gas.rho, gas.D, Y_s, gas.Y0)
+    sim.advance(t_end)
+    rate = float(-sim.mdot[liq].sum())
+    absorbed = float(sim.mdot[s.phase == BOUNDARY].sum())
+    return Check(f"frozen drop dx={dx * 1e3:g} mm: steady rate vs 2D law", rate, ref, 0.05, "kg/(m s)",
+                 details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count})
+
+
+def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25) -> tuple[list[Check], dict]:
+    """The single-evaporation case with heat transfer, moving: d^2 falls, T_l falls
+    toward (and stays above) the wet bulb, and the lifetime extrapolated from the rate
+    lies between the 2D-law lifetimes at the extreme surface temperatures."""
+    cfg = load_config("single-evaporation", [f"domain.dx={dx!r}"])
+    sim = Simulation(cfg)
+    from .diagnostics import history_row
+
+    rows = [history_row(sim)]
+    for k in range(1, samples + 1):
+        sim.advance(t_end * k / samples)
+        sim.check()
+        rows.append(history_row(sim))
+    hist = {c: np.array([r[c] for r in rows]) for c in rows[0]}
+    liq, gas = cfg.liquid, cfg.gas
+    R_inf = th.conformal_radius_square(cfg.domain.width)
+    R = np.sqrt(hist["d2"]) / 2
+    G = R * R * (np.log(R_inf / R) + 0.5)
+    late = hist["t"] >= 0.6 * t_end
+    slope = -np.polyfit(hist["t"][late], G[late], 1)[0]
+    lifetime = float(hist["t"][-1] + G[-1] / slope)
+    Ts = hist["interface_T_mean"][1:]
+    sat = sim.saturation
+    bounds = [th.lifetime_2d(R[0], R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0)
+              for T in (Ts.max(), Ts.min())]
+    T_wb, _ = th.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D), sat, gas.Y0)
+    dT = np.diff(hist["liquid_T_mean"])
+    checks = [
+        Check("moving drop: d^2 decreases (d2_end/d2_0)", float(hist["d2"][-1] / hist["d2"][0]), 1.0, 1.0 - 1e-9,
+              kind="max"),
+        Check("moving drop: liquid T falls every sample (max rise, K)", float(max(dT.max(), 0.0)), 0.0, 1e-9,
+              "K", kind="max"),
+        Check("moving drop: min liquid T above the wet bulb (T_wb - T_min, K)",
+              float(T_wb - hist["liquid_T_min"].min()), 0.0, 0.0, "K", kind="max"),
+        Check("moving drop: extrapolated lifetime within the 2D-law bounds", lifetime, 0.5 * sum(bounds),
+              0.5 * abs(bounds[1] - bounds[0]), "s", kind="absolute",
+              details={"bounds": bounds, "T_wb": T_wb}),
+        Check("moving drop: mass budget (relative)", float(np.abs(hist["mass_error"]).max()), 0.0, 1e-12, kind="max"),
+    ]
+    return checks, hist
