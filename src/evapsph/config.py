@@ -179,6 +179,13 @@ class Config(_Section):
                                  f"outside the {d.width:g} x {d.height:g} m domain; move it or shrink it (SI units)")
             if 2 * a < 2 * d.dx:
                 raise ValueError(f"[[droplets]] #{n + 1} is smaller than 2 dx; refine [domain] dx or enlarge the drop")
+        ev = self.evaporation
+        if ev.enabled and ev.frozen and not (ev.heat_transfer or ev.mass_transfer):
+            raise ValueError("[evaporation] frozen = true with heat_transfer and mass_transfer both false has nothing "
+                             "to evolve; switch one of them on")
+        if ev.split_min_distance >= ev.split_distance:
+            raise ValueError(f"[evaporation] split_min_distance = {ev.split_min_distance:g} must be below "
+                             f"split_distance = {ev.split_distance:g} (both in dx)")
         if self.run.output_interval > self.run.end_time:
             self.run.output_interval = self.run.end_time
         return self

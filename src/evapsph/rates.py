@@ -215,11 +215,14 @@ def laplacian_correction_pass(start, end, nbr, g, x, V, eta2, corr):
 
 
 @njit(cache=True, parallel=True)
-def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
-                   heat, mass, stefan_mode, h_v, vapour_enthalpy, qdot, mdot, dT, interface):
+def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
+                   heat, mass, stefan_mode, h_v, vapour_enthalpy, qdot, mdot, dT, interface, ptr):
     """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
-    [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy) and the
-    interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour).
+    [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
+    interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour) and
+    ``ptr``, the momentum that the transferred mass carries in: each pair's mass
+    arrives with the velocity of the particle it left (sum_j over incoming pairs of
+    mdot v_j, minus mdot_out v_i), so sum m v is conserved pair by pair.
     Wall particles get their qdot and mdot too: what the Dirichlet walls absorb."""
     for i in prange(m.size):
         ph_i = phase[i]
@@ -232,6 +235,10 @@ def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, et
         q = 0.0
         md = 0.0
         hs = 0.0
+        vix = v[i, 0]
+        viy = v[i, 1]
+        px = 0.0
+        py = 0.0
         flag = 0
         for k in range(start[i], end[i]):
             gk = g[k]
@@ -264,6 +271,12 @@ def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, et
                 md += dm
                 if vapour_enthalpy and ph_i == GAS:
                     hs += dm * (T[j] - T_i)
+                if dm > 0.0:
+                    px += dm * v[j, 0]
+                    py += dm * v[j, 1]
+                else:
+                    px += dm * vix
+                    py += dm * viy
             elif mass:
                 # gas-gas and gas-wall (eq. 12, pair-mean Stefan factor)
                 rd = D[ph_i] * rho_i + D[ph_j] * rho[j]
@@ -271,8 +284,16 @@ def transport_pass(start, end, nbr, g, x, m, rho, phase, T, Y, k_pair, cp, D, et
                     rd *= reservoir
                 dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], 0.5 * (Y_i + Y[j]), F)
                 md += dm
+                if dm > 0.0:
+                    px += dm * v[j, 0]
+                    py += dm * v[j, 1]
+                else:
+                    px += dm * vix
+                    py += dm * viy
         qdot[i] = q
         mdot[i] = md
+        ptr[i, 0] = px
+        ptr[i, 1] = py
         interface[i] = flag
         d = q / (m_i * cp[ph_i])
         if ph_i == LIQUID:

@@ -67,6 +67,28 @@ def kick(dt, v, phase, acc, acc_st, gx, gy):
 
 
 @njit(cache=True)
+def kick_transfer(dt, v, m, mdot, ptr, phase, acc, acc_st, gx, gy):
+    """The kick with mass transfer, in momentum form: (m v)_new = m v + dt (m a + p_tr),
+    v = (m v)_new / (m + dt mdot); p_tr carries each transferred mass's momentum."""
+    for i in range(phase.size):
+        if phase[i] != BOUNDARY:
+            mi = m[i]
+            mn = mi + dt * mdot[i]
+            v[i, 0] = (mi * v[i, 0] + dt * (mi * (acc[i, 0] + acc_st[i, 0] + gx) + ptr[i, 0])) / mn
+            v[i, 1] = (mi * v[i, 1] + dt * (mi * (acc[i, 1] + acc_st[i, 1] + gy) + ptr[i, 1])) / mn
+
+
+@njit(cache=True)
+def wall_sum(a, phase):
+    out = np.zeros(a.shape[1])
+    for i in range(phase.size):
+        if phase[i] == BOUNDARY:
+            for d in range(a.shape[1]):
+                out[d] += a[i, d]
+    return out
+
+
+@njit(cache=True)
 def drift(dt, x, v, rho, phase, drho, xsph):
     for i in range(phase.size):
         if phase[i] != BOUNDARY:
@@ -200,6 +222,7 @@ class Simulation:
         self.dT = np.zeros(n)
         self.interface = np.zeros(n, np.int8)
         self.lap_corr = np.ones(n)
+        self.ptr = np.zeros((n, 2))
         self.reservoir = 1.0
         self.mirror = None            # optional symmetry walls (see geometry.mirror_map)
         if not self.evaporation:
@@ -264,10 +287,10 @@ class Simulation:
         eta2 = (self.cfg.numerics.eta * self.h) ** 2
         if ev.laplacian_correction:
             laplacian_correction_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, eta2, self.lap_corr)
-        transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
+        transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.v, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
                        self.props.cp, self.props.D, eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
                        ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
-                       self.qdot, self.mdot, self.dT, self.interface)
+                       self.qdot, self.mdot, self.dT, self.interface, self.ptr)
 
     def choose_dt(self, dt_max: float = math.inf) -> float:
         if self.frozen:
@@ -291,7 +314,11 @@ class Simulation:
             wall, csf = force_sums(s.m, self.acc, self.acc_st, s.phase)
             self.wall_impulse += dt * wall
             self.csf_impulse += dt * csf
-            kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
+            if self.evaporation:
+                self.wall_impulse += dt * wall_sum(self.ptr, s.phase)
+                kick_transfer(dt, s.v, s.m, self.mdot, self.ptr, s.phase, self.acc, self.acc_st, *self.gravity)
+            else:
+                kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
             kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
                            num.xsph_eps, self.drho, self.xsph)
         if self.evaporation:

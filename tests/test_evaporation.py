@@ -1,0 +1,138 @@
+"""Heat and mass transfer against analytic solutions, and the budgets (issue 3)."""
+import math
+
+import numpy as np
+import pytest
+
+import evapsph
+from evapsph import theory as th
+from evapsph import validation_evaporation as ve
+from evapsph.saturation import Saturation
+from evapsph.state import BOUNDARY, GAS, LIQUID
+
+WATER = Saturation(2.3e6, 0.018, 0.029, 373.0)
+
+
+def test_saturation_mass_fraction():
+    assert WATER(353.0) == pytest.approx(0.3544, abs=5e-4)
+    assert WATER(321.0) == pytest.approx(0.0747, abs=5e-4)
+    assert WATER(373.0) == pytest.approx(0.95)  # capped at the boiling point
+    assert WATER(300.0) < WATER(321.0) < WATER(353.0)
+
+
+def test_reference_numbers():
+    assert th.d2_law_lifetime(6e-4, 1000, 1.2, 2e-5, 0.3545) == pytest.approx(4.2835, abs=1e-4)
+    assert th.d2_law_lifetime(6e-4, 1000, 1.2, 2e-5, 0.075) == pytest.approx(24.0503, abs=1e-4)
+    T_s, Y_s = th.wet_bulb(373.0, 1000.0, 2.3e6, 0.046 / (1.2 * 1000 * 2e-5), WATER)
+    assert T_s == pytest.approx(312.6, abs=0.05) and Y_s == pytest.approx(0.0485, abs=2e-4)
+    assert th.stefan_phi(0.3545) == pytest.approx(0.23319, abs=1e-5)
+    assert th.stefan_phi(0.075) == pytest.approx(0.04352, abs=1e-5)
+    e_l, e_g = th.effusivity(0.6, 1000, 4180), th.effusivity(0.046, 1.2, 1000)
+    assert th.contact_temperature(353, e_l, 373, e_g) == pytest.approx(353.09, abs=0.005)
+    # the 2D law's R(t) reaches zero at its lifetime
+    R_inf = th.conformal_radius_square(2.4e-3)
+    life = th.lifetime_2d(3e-4, R_inf, 1000, 1.2, 2e-5, 0.3545)
+    assert th.radius_2d(0.999 * life, 3e-4, R_inf, 1000, 1.2, 2e-5, 0.3545) < 0.1 * 3e-4
+
+
+def test_square_conformal_radius_against_finite_differences():
+    """Inner conformal radius of the square: exp(h(0)), h harmonic with h = ln r on the
+    boundary, solved by 5-point finite differences on [-1, 1]^2 (side 2)."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spl
+
+    vals = []
+    for n in (64, 128):
+        x = np.linspace(-1, 1, n + 1)
+        N = n - 1
+        lap1 = sp.diags([np.ones(N - 1), -2 * np.ones(N), np.ones(N - 1)], [-1, 0, 1])
+        A = sp.kronsum(lap1, lap1).tocsr()
+        X, Y = np.meshgrid(x, x, indexing="ij")
+        b = np.log(np.hypot(X, Y) + 1e-300)
+        rhs = np.zeros((N, N))
+        rhs[0, :] -= b[0, 1:-1]
+        rhs[-1, :] -= b[-1, 1:-1]
+        rhs[:, 0] -= b[1:-1, 0]
+        rhs[:, -1] -= b[1:-1, -1]
+        h = spl.spsolve(A, rhs.ravel()).reshape(N, N)
+        vals.append(math.exp(h[N // 2, N // 2]) / 2)
+    extrapolated = vals[1] + (vals[1] - vals[0]) / 3  # second order
+    assert extrapolated == pytest.approx(th.SQUARE_CONFORMAL, rel=2e-3)
+    assert abs(th.SQUARE_CONFORMAL - 0.59017) > 0.04  # not the exterior capacity
+
+
+def test_contact_temperature_of_two_media():
+    c_T, c_prof = ve.contact_temperature()
+    assert abs(c_T.measured - 353.09) < 0.2, c_T
+    assert c_prof.passed, c_prof
+
+
+def test_diffusion_step():
+    for c in ve.diffusion_step():
+        assert c.passed, c
+
+
+def test_stefan_tube_flux():
+    (c,) = ve.stefan_tube()
+    assert c.passed, c
+
+
+def test_frozen_drop_rate_converges_to_the_2d_law():
+    coarse = ve.frozen_drop(6e-5)
+    paper = ve.frozen_drop(4e-5)
+    assert paper.passed, paper          # within 5 % at the paper's resolution
+    assert paper.error < coarse.error   # and closer at finer resolution
+    # the walls absorb what the drop loses (steady state)
+    assert paper.details["absorbed_rate"] == pytest.approx(paper.measured, rel=0.01)
+
+
+def _run_budget(steps, overrides=()):
+    cfg = evapsph.load_config("single-evaporation", list(overrides))
+    sim = evapsph.Simulation(cfg)
+    return sim
+
+
+def test_budgets_to_round_off_over_thousands_of_steps():
+    sim = _run_budget(0)
+    n0 = sim.state.n
+    counts = (sim.state.count(LIQUID), sim.state.count(GAS))
+    worst = [0.0, 0.0, 0.0]
+    for _ in range(30):
+        sim.advance(sim.t + 1e9, max_steps=100)
+        e = abs(sim.energy_total() / sim.energy0 - 1)
+        worst = [max(worst[0], abs(sim.mass_error())), max(worst[1], abs(sim.vapour_error())), max(worst[2], e)]
+    assert sim.step_count == 3000
+    assert sim.evaporated_mass > 0 and sim.absorbed_mass > 0
+    assert max(worst) < 1e-12, worst
+    assert sim.state.n == n0 and (sim.state.count(LIQUID), sim.state.count(GAS)) == counts
+    # pairwise antisymmetry: the transfer and conduction rates sum to zero over all particles
+    assert abs(sim.mdot.sum()) < 1e-12 * np.abs(sim.mdot).sum()
+    assert abs(sim.qdot.sum()) < 1e-12 * np.abs(sim.qdot).sum()
+
+
+def test_merging_and_splitting_in_the_step_conserve_everything():
+    sim = _run_budget(0)
+    s = sim.state
+    liq = np.flatnonzero(s.phase == LIQUID)
+    centre = np.array([1.2e-3, 1.2e-3])
+    outer = liq[np.argsort(-np.hypot(*(s.x[liq] - centre).T))[:6]]
+    s.m[outer] *= 0.45          # light interface particles, as after long evaporation
+    s.rho[outer] *= 0.45        # same volume
+    sim.liquid_mass0 = float(s.m[s.phase == LIQUID].sum())
+    sim.mass0 = float(s.m[s.phase != BOUNDARY].sum())
+    sim.energy0 = sim.energy_total()
+    n_liq = s.count(LIQUID)
+    mom0 = sim.fluid_momentum() + 0.0
+    sim.advance(1.0, max_steps=50)
+    assert sim.merges == 6
+    assert s.count(LIQUID) == n_liq - 6 and s.n == sim.neighbours.n
+    assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
+    assert abs(sim.energy_total() / sim.energy0 - 1) < 1e-12
+    assert np.all(s.m[s.phase == LIQUID] >= 0.5 * sim.m_ref[0])
+    assert np.abs(sim.momentum_error()).max() < 1e-12 * max(np.abs(mom0).max(), 1e-12) + 1e-15
+
+
+def test_frozen_needs_something_to_evolve():
+    with pytest.raises(evapsph.ConfigError, match="nothing"):
+        evapsph.load_config("single-evaporation", ["evaporation.frozen=true", "evaporation.heat_transfer=false",
+                                                   "evaporation.mass_transfer=false"])
