@@ -1,4 +1,4 @@
-"""Command line: ``evapsph run | cases | show-config | validate | plot``.
+"""Command line: ``evapsph run | cases | show-config | validate | plot | paper``.
 
 Errors in the input (unknown keys, wrong types, unphysical values, missing files) print
 one line naming the key and the fix and exit with status 2, before anything is written.
@@ -46,8 +46,14 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--out", default="validation", help="report directory (default validation/)")
     v.add_argument("--quick", action="store_true", help="shorter runs (a few minutes)")
 
-    pl = sub.add_parser("plot", help="(re)make the figures of a run directory")
-    pl.add_argument("dir")
+    pl = sub.add_parser("plot", help="(re)make the figures of a run directory, or compare several")
+    pl.add_argument("dir", nargs="+", help="run directory; several: comparison plots (Figs. 8, 16)")
+    pl.add_argument("--out", help="directory of the comparison plots (default: comparison/ beside the first run)")
+
+    pp = sub.add_parser("paper", help="run every experiment of the paper and write its figures and a report")
+    pp.add_argument("--out", default="paper", help="output directory (default paper/)")
+    pp.add_argument("--quick", action="store_true", help="reduced runs that finish in minutes")
+    pp.add_argument("--quiet", action="store_true", help="no progress bars")
     return p
 
 
@@ -104,11 +110,21 @@ def _dispatch(args) -> int:
         return 0
     if args.command == "plot":
         from .output import load
-        from .plotting import run_figures
+        from .plotting import compare_figures, run_figures
 
-        load(args.dir)
-        for p in run_figures(args.dir):
+        runs = [load(d) for d in args.dir]
+        if len(runs) == 1:
+            paths = run_figures(args.dir[0])
+        else:
+            out = Path(args.out) if args.out else Path(args.dir[0]).parent / "comparison"
+            paths = compare_figures(runs, out)
+        for p in paths:
             print(p)
+        return 0
+    if args.command == "paper":
+        from .paper import paper
+
+        print(f"report: {paper(args.out, quick=args.quick, quiet=args.quiet)}")
         return 0
     return 2
 

@@ -89,6 +89,17 @@ class Droplet(_Section):
         return self.radius if self.radius is not None else self.side / math.sqrt(math.pi)
 
 
+class DropRow(_Section):
+    """A row of equal drops along x in a box sized from them (the paper's Fig. 6(b)).
+    When given, it sets [domain] width and height and the [[droplets]]."""
+    count: int = _f(2, "-", "number of drops in the row (1: the single-drop reference)", ge=1, le=50)
+    radius: float = _f(2.0e-4, "m", "drop radius", gt=0)
+    spacing_ratio: float = _f(2.0, "-", "C = L/d: centre distance over diameter", ge=1.0)
+    box_spacing_ratio: float | None = _f(
+        None, "-", "C used to size the box (default: spacing_ratio); the paper's single drop 'with C = 10' uses 10")
+    margin: float = _f(2.0e-3, "m", "gap between the outermost drop surfaces and the boundary", gt=0)
+
+
 class Numerics(_Section):
     kernel: Literal["hyperbolic", "cubic", "quintic"] = _f("hyperbolic", "-", "smoothing kernel (paper eq. 2 = hyperbolic)")
     cfl: float = _f(0.2, "-", "acoustic CFL number", gt=0, le=1)
@@ -156,6 +167,7 @@ class Config(_Section):
     liquid: Liquid = Field(default_factory=Liquid)
     gas: Gas = Field(default_factory=Gas)
     droplets: list[Droplet] = Field(default_factory=list)
+    drop_row: DropRow | None = None
     numerics: Numerics = Field(default_factory=Numerics)
     evaporation: Evaporation = Field(default_factory=Evaporation)
     run: Run = Field(default_factory=Run)
@@ -163,6 +175,8 @@ class Config(_Section):
 
     @model_validator(mode="after")
     def _geometry(self):
+        if self.drop_row is not None:
+            self._place_row()
         d = self.domain
         for name, length in (("width", d.width), ("height", d.height)):
             cells = length / d.dx
@@ -189,6 +203,24 @@ class Config(_Section):
         if self.run.output_interval > self.run.end_time:
             self.run.output_interval = self.run.end_time
         return self
+
+    def _place_row(self):
+        row = self.drop_row
+        if self.droplets:
+            raise ValueError("give either [drop_row] or [[droplets]], not both")
+        R, n = row.radius, row.count
+        L = row.spacing_ratio * 2 * R
+        C_box = row.box_spacing_ratio if row.box_spacing_ratio is not None else row.spacing_ratio
+        # the box holds the row at C_box; a single drop sits at its centre
+        width = 2 * (row.margin + R) + max(n - 1, 1) * C_box * 2 * R
+        height = 2 * (row.margin + R)
+        dx = self.domain.dx
+        width, height = round(width / dx) * dx, round(height / dx) * dx
+        object.__setattr__(self.domain, "width", width)
+        object.__setattr__(self.domain, "height", height)
+        x0 = 0.5 * width - 0.5 * (n - 1) * L
+        drops = [Droplet(x=x0 + k * L, y=0.5 * height, radius=R) for k in range(n)]
+        object.__setattr__(self, "droplets", drops)
 
     # --- derived quantities -------------------------------------------------------
     @property
@@ -383,6 +415,11 @@ def to_toml(cfg: Config) -> str:
         out.append(f"[{name}]")
         out += _section_lines(getattr(cfg, name))
         out.append("")
+    if cfg.drop_row is not None:
+        out.append("[drop_row]  # sets [domain] width/height and the drops below")
+        out += _section_lines(cfg.drop_row)
+        out.append("")
+        return "\n".join(out)
     for drop in cfg.droplets:
         out.append("[[droplets]]")
         out += _section_lines(drop)

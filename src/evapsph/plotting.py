@@ -2,10 +2,21 @@
 
 * ``figures/phase.png``    -- particle snapshots coloured by phase (the paper's Figs. 3-5);
 * ``figures/pressure.png`` -- the same snapshots coloured by pressure;
-* ``figures/history.png``  -- equivalent radius, kinetic energy and mean pressures.
+* ``figures/history.png``  -- equivalent radius, kinetic energy and mean pressures;
+
+and, for evaporation runs (the paper's Figs. 9-13):
+
+* ``figures/temperature.png``, ``figures/vapour.png``, ``figures/gas_mass.png`` --
+  snapshots coloured by T, by Y and by the gas particles' mass ratio m/m_ref;
+* ``figures/d2.png`` -- d^2/d0^2 against time with the 3D D^2 law (the paper's lines)
+  and the 2D quasi-steady law at the run's highest and lowest surface temperatures.
+
+:func:`compare_figures` plots several runs together: the liquid mass curves of a
+resolution study (Fig. 8) and the evaporated mass of a drop-spacing study (Fig. 16).
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +31,8 @@ PAPER_SNAPSHOTS = {
     "square-droplet": ((2e-4, 6e-4, 1e-3, 5e-3), "Fig. 3"),
     "square-droplet-quintic": ((2e-4, 6e-4, 1e-3, 5e-3), "Fig. 4"),
     "droplet-coalescence": ((5e-4, 1e-3, 2e-3, 5e-3), "Fig. 5"),
+    "single-evaporation": ((0.0, 1.0, 2.0, 3.0), "Figs. 9-12"),
+    "interacting-evaporation": ((0.0, 0.05, 0.1), "Figs. 14-15"),
 }
 
 
@@ -52,7 +65,8 @@ def draw_particles(ax, frame: dict, field: str = "phase", cmap: str = "viridis",
     if field == "phase":
         colours = np.array([PHASE_COLOURS[int(p)] for p in phase[sel]])
         return ax.scatter(x[sel, 0] * 1e3, x[sel, 1] * 1e3, c=colours, s=s, linewidths=0)
-    return ax.scatter(x[sel, 0] * 1e3, x[sel, 1] * 1e3, c=frame[field][sel], s=s, linewidths=0, cmap=cmap,
+    values = field(frame) if callable(field) else frame[field]
+    return ax.scatter(x[sel, 0] * 1e3, x[sel, 1] * 1e3, c=values[sel], s=s, linewidths=0, cmap=cmap,
                       vmin=vmin, vmax=vmax)
 
 
@@ -64,8 +78,9 @@ def snapshot_figure(run: RunData, field: str, path: Path, label: str, frames: li
     fig, axes = plt.subplots(1, len(data), figsize=(3.2 * len(data) + 0.8, 3.4), squeeze=False)
     vmin = vmax = None
     if field != "phase":
-        vals = np.concatenate([d[field][d["phase"] != BOUNDARY] for d in data])
-        vmin, vmax = np.percentile(vals, [1, 99])
+        vals = np.concatenate([(field(d) if callable(field) else d[field])[d["phase"] != BOUNDARY] for d in data])
+        vals = vals[np.isfinite(vals)]
+        vmin, vmax = np.percentile(vals, [1, 99]) if vals.size else (None, None)
     sc = None
     for ax, d in zip(axes[0], data):
         sc = draw_particles(ax, d, field, cmap=cmap, vmin=vmin, vmax=vmax)
@@ -116,4 +131,132 @@ def run_figures(out: "str | Path") -> list[Path]:
                              title=title and title + ": pressure [Pa]")]
     if run.history:
         paths.append(history_figure(run, fig_dir / "history.png"))
+    if run.config.evaporation.enabled and run.n_frames:
+        paths += evaporation_figures(run, fig_dir, frames=frames)
     return paths
+
+
+def _gas_mass_ratio(run: RunData):
+    m_ref = run.config.gas.rho * run.config.domain.dx ** 2
+    return lambda f: np.where(f["phase"] == GAS, f["m"] / m_ref, np.nan)
+
+
+def evaporation_figures(run: RunData, fig_dir: Path, frames: list[int] | None = None) -> list[Path]:
+    """Snapshots by T, Y and gas mass (Figs. 10-12) and d^2 with the theory lines (Fig. 13)."""
+    name = run.config.run.name
+    out = [snapshot_figure(run, "T", fig_dir / "temperature.png", "T [K]", frames=frames, cmap="inferno",
+                           title=f"{name}: temperature (the paper's Fig. 10)"),
+           snapshot_figure(run, "Y", fig_dir / "vapour.png", "vapour mass fraction Y", frames=frames, cmap="viridis",
+                           title=f"{name}: vapour mass fraction (Fig. 11)"),
+           snapshot_figure(run, _gas_mass_ratio(run), fig_dir / "gas_mass.png", "gas particle mass m/m_ref",
+                           frames=frames, cmap="magma", title=f"{name}: gas particle mass (Fig. 12)")]
+    if run.history and "d2" in run.history:
+        out.append(d2_figure(run, fig_dir / "d2.png"))
+    return out
+
+
+def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
+    """d^2/d0^2 of the 3D D^2 law and the 2D law at the run's extreme surface temperatures."""
+    from . import theory as th
+    from .saturation import Saturation
+
+    cfg, h = run.config, run.history
+    liq, gas = cfg.liquid, cfg.gas
+    sat = Saturation.from_config(cfg)
+    d0 = math.sqrt(h["d2"][0])
+    R0 = d0 / 2
+    Ts = h["interface_T_mean"][np.isfinite(h["interface_T_mean"])]
+    temps = (float(Ts.max()), float(Ts.min())) if Ts.size else (liq.T0, liq.T0)
+    R_inf = th.conformal_radius_square(min(cfg.domain.width, cfg.domain.height))
+    lines = {}
+    for T in temps:
+        Y = float(sat(T))
+        lines[f"3D D^2 law, T_s = {T:.1f} K (Y_s = {Y:.4f})"] = th.d2_law(t, d0, liq.rho, gas.rho, gas.D, Y, gas.Y0) / d0 ** 2
+        R = th.radius_2d(t, R0, R_inf, liq.rho, gas.rho, gas.D, Y, gas.Y0)
+        lines[f"2D law, T_s = {T:.1f} K"] = (2 * R) ** 2 / d0 ** 2
+    return lines
+
+
+def d2_figure(run: RunData, path: Path) -> Path:
+    plt = _plt()
+    h = run.history
+    t = h["t"]
+    fig, ax = plt.subplots(figsize=(5.6, 4.0))
+    ax.plot(t, h["d2"] / h["d2"][0], "k-", lw=2, label="SPH")
+    tt = np.linspace(0, max(float(t[-1]), 1e-12), 200)
+    for (label, y), style in zip(theory_lines(run, tt).items(), ("--", ":", "-.", (0, (1, 3)))):
+        ax.plot(tt, y, linestyle=style, label=label)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("d^2 / d0^2")
+    ax.set_title(f"{run.config.run.name}: d^2 against time (the paper's Fig. 13)", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def compare_figures(runs: list[RunData], out: Path, labels: list[str] | None = None) -> list[Path]:
+    """Comparison plots across runs: liquid mass (Fig. 8) and evaporated mass (Fig. 16)."""
+    plt = _plt()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    labels = labels or [r.path.name for r in runs]
+    paths = []
+    fig, ax = plt.subplots(figsize=(5.6, 4.0))
+    for r, lab in zip(runs, labels):
+        h = r.history
+        ax.plot(h["t"], h["liquid_mass"] / h["liquid_mass"][0], label=lab)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("liquid mass / initial")
+    ax.set_title("liquid mass (the paper's Fig. 8)", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    paths.append(out / "liquid_mass.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(5.6, 4.0))
+    for r, lab in zip(runs, labels):
+        h = r.history
+        n_drops = max(len(r.config.droplets), 1)
+        ax.plot(h["t"], (h["liquid_mass"][0] - h["liquid_mass"]) / n_drops, label=lab)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("evaporated mass per drop [kg/m]")
+    ax.set_title("evaporated mass per drop (the paper's Fig. 16)", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    paths.append(out / "evaporated_mass.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    return paths
+
+
+def initial_distributions(runs: list[RunData], labels: list[str], path: Path) -> Path:
+    """The initial particle distributions of several runs (the paper's Fig. 7)."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(runs), figsize=(3.2 * len(runs), 3.4), squeeze=False)
+    for ax, r, lab in zip(axes[0], runs, labels):
+        draw_particles(ax, r.frame(0), "phase")
+        ax.set_title(lab, fontsize=9)
+    fig.suptitle("initial particle distributions (the paper's Fig. 7)", fontsize=10)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def snapshot_grid(runs: list[RunData], labels: list[str], field: str, path: Path, label: str) -> Path:
+    """The last frame of several runs coloured by one field, one shared scale (Figs. 14-15)."""
+    plt = _plt()
+    frames = [r.frame(-1) for r in runs]
+    vals = np.concatenate([f[field][f["phase"] != BOUNDARY] for f in frames])
+    vmin, vmax = np.percentile(vals, [1, 99])
+    fig, axes = plt.subplots(len(runs), 1, figsize=(7.5, 2.3 * len(runs)), squeeze=False)
+    sc = None
+    for ax, f, lab in zip(axes[:, 0], frames, labels):
+        sc = draw_particles(ax, f, field, cmap="inferno" if field == "T" else "viridis", vmin=vmin, vmax=vmax,
+                            size=1.0)
+        ax.set_title(f"{lab}, t = {f['t']:.3g} s", fontsize=9)
+    fig.colorbar(sc, ax=axes[:, 0].tolist(), label=label, shrink=0.8)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
