@@ -1,11 +1,14 @@
-"""Benchmark: cost of the whole SPH step on the square-droplet case.
+"""Benchmark: cost of the whole SPH step.
 
-Runs the paper's resolution (dx = 0.04 mm, 60 x 60 fluid particles + walls) and 4x the
-particles (dx = 0.02 mm), and prints particle-steps per second for the whole step
-(neighbour list, colour, normals, curvature, forces, continuity, XSPH, integration,
-Shepard), counting every particle the step touches (fluid and wall).
+Two models: ``capillary`` (the square-droplet case) and ``evaporation`` (the
+single-evaporation case: the complete model with heat and mass transfer, saturation,
+merging/splitting). Each runs at the paper's resolution (dx = 0.04 mm, 60 x 60 lattice
+sites, the paper's n = 3721 for the drop case) and at 4x the particles (dx = 0.02 mm,
+n = 14641), and prints particle-steps per second for the whole step, counting every
+particle the step touches (fluid and wall).
 
     python benchmarks/bench_step.py [--steps 400] [--layers all|omp-spin|omp-passive|workqueue]
+                                    [--models capillary,evaporation]
 
 Each threading setting runs in a fresh process (Numba fixes the layer at its first
 parallel call). The settings:
@@ -29,14 +32,15 @@ LAYERS = {
     "omp-passive": {"NUMBA_THREADING_LAYER": "omp", "OMP_WAIT_POLICY": "passive"},
     "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"},
 }
-TARGET = 2.5e6
+TARGETS = {"capillary": 2.5e6, "evaporation": 1.5e6}
+CASES = {"capillary": "square-droplet", "evaporation": "single-evaporation"}
 
 
-def measure(dx: float, steps: int) -> dict:
+def measure(model: str, dx: float, steps: int) -> dict:
     from evapsph.config import load_config
     from evapsph.solver import Simulation
 
-    sim = Simulation(load_config("square-droplet", [f"domain.dx={dx!r}"]))
+    sim = Simulation(load_config(CASES[model], [f"domain.dx={dx!r}"]))
     for _ in range(20):  # JIT and first neighbour build
         sim.step()
     r0 = sim.neighbours.rebuilds
@@ -46,7 +50,7 @@ def measure(dx: float, steps: int) -> dict:
     el = time.perf_counter() - t0
     n = sim.state.n
     n_fluid = int((sim.state.phase != 2).sum())
-    return {"dx": dx, "particles": n, "fluid_particles": n_fluid, "steps": steps,
+    return {"model": model, "dx": dx, "particles": n, "fluid_particles": n_fluid, "steps": steps,
             "seconds_per_step": el / steps, "particle_steps_per_s": n * steps / el,
             "fluid_particle_steps_per_s": n_fluid * steps / el,
             "neighbour_rebuilds_per_step": (sim.neighbours.rebuilds - r0) / steps}
@@ -56,31 +60,39 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--layers", default="all")
+    ap.add_argument("--models", default="capillary,evaporation")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    models = args.models.split(",")
     if args.child:
-        print(json.dumps([measure(4e-5, args.steps), measure(2e-5, max(args.steps // 4, 50))]))
+        rows = []
+        for model in models:
+            rows += [measure(model, 4e-5, args.steps), measure(model, 2e-5, max(args.steps // 4, 50))]
+        print(json.dumps(rows))
         return 0
     layers = list(LAYERS) if args.layers == "all" else args.layers.split(",")
-    print(f"evapsph step benchmark, square-droplet, {os.cpu_count()} cores; target {TARGET / 1e6:.1f} M particle-steps/s"
-          " at the paper's resolution")
-    print(f"{'threading':12s} {'dx [mm]':>8s} {'particles':>9s} {'us/step':>9s} {'M p-steps/s':>12s} "
+    print(f"evapsph step benchmark, {os.cpu_count()} cores; targets at the paper's resolution: "
+          + ", ".join(f"{m} {TARGETS[m] / 1e6:.1f} M particle-steps/s" for m in models))
+    print(f"{'threading':12s} {'model':12s} {'dx [mm]':>8s} {'particles':>9s} {'us/step':>9s} {'M p-steps/s':>12s} "
           f"{'(fluid only)':>12s} {'rebuilds/step':>13s} {'vs paper res':>12s}")
     for name in layers:
         env = {k: v for k, v in os.environ.items()
                if k not in ("NUMBA_THREADING_LAYER", "GOMP_SPINCOUNT", "OMP_WAIT_POLICY")}
         env.update(LAYERS[name])
-        out = subprocess.run([sys.executable, __file__, "--child", "1", "--steps", str(args.steps)],
-                             env=env, capture_output=True, text=True, check=True)
+        out = subprocess.run([sys.executable, __file__, "--child", "1", "--steps", str(args.steps),
+                              "--models", args.models], env=env, capture_output=True, text=True, check=True)
         rows = json.loads(out.stdout.strip().splitlines()[-1])
-        base = rows[0]["particle_steps_per_s"]
         for r in rows:
-            print(f"{name:12s} {r['dx'] * 1e3:8.3f} {r['particles']:9d} {r['seconds_per_step'] * 1e6:9.0f} "
+            base = next(q for q in rows if q["model"] == r["model"])["particle_steps_per_s"]
+            print(f"{name:12s} {r['model']:12s} {r['dx'] * 1e3:8.3f} {r['particles']:9d} {r['seconds_per_step'] * 1e6:9.0f} "
                   f"{r['particle_steps_per_s'] / 1e6:12.2f} {r['fluid_particle_steps_per_s'] / 1e6:12.2f} "
                   f"{r['neighbour_rebuilds_per_step']:13.3f} {r['particle_steps_per_s'] / base:12.2f}")
-        verdict = "meets" if base >= TARGET else "misses"
-        print(f"{'':12s} -> {verdict} the {TARGET / 1e6:.1f} M target at the paper's resolution "
-              f"({base / TARGET:.2f} x target)")
+        for model in models:
+            base = next(q for q in rows if q["model"] == model)["particle_steps_per_s"]
+            target = TARGETS[model]
+            verdict = "meets" if base >= target else "misses"
+            print(f"{'':12s} -> {model}: {verdict} the {target / 1e6:.1f} M target at the paper's resolution "
+                  f"({base / target:.2f} x target)")
     return 0
 
 

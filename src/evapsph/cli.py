@@ -27,7 +27,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("run", help="run a built-in case or a TOML case file")
-    r.add_argument("case", help="built-in case name (see `evapsph cases`) or path to a TOML file")
+    r.add_argument("case", nargs="?", help="built-in case name (see `evapsph cases`) or path to a TOML file")
     r.add_argument("--out", help="output directory (default runs/<case name>)")
     r.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                    help="override a config value, e.g. --set domain.dx=2e-5 (repeatable)")
@@ -35,6 +35,7 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--max-steps", type=int, help="stop after this many steps")
     r.add_argument("--force", action="store_true", help="overwrite an existing run in --out")
     r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its checkpoint")
 
     sub.add_parser("cases", help="list the built-in cases")
 
@@ -49,6 +50,16 @@ def _parser() -> argparse.ArgumentParser:
     pl = sub.add_parser("plot", help="(re)make the figures of a run directory, or compare several")
     pl.add_argument("dir", nargs="+", help="run directory; several: comparison plots (Figs. 8, 16)")
     pl.add_argument("--out", help="directory of the comparison plots (default: comparison/ beside the first run)")
+
+    sw = sub.add_parser("sweep", help="run the product of parameter values, then tabulate and compare them")
+    sw.add_argument("case")
+    sw.add_argument("--vary", action="append", required=True, metavar="SECTION.KEY=V1,V2,...",
+                    help="values of one key (repeatable; the sweep runs their product)")
+    sw.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="fixed overrides")
+    sw.add_argument("--out", help="sweep directory (default sweeps/<case>)")
+    sw.add_argument("--workers", type=int, default=1, help="local parallel runs (default 1)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="submit the runs to this Dask distributed scheduler")
+    sw.add_argument("--end-time", type=float, help="simulated end time of every run [s]")
 
     pp = sub.add_parser("paper", help="run every experiment of the paper and write its figures and a report")
     pp.add_argument("--out", default="paper", help="output directory (default paper/)")
@@ -73,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _dispatch(args) -> int:
-    from .config import builtin_cases, load_config, to_toml
+    from .config import ConfigError, builtin_cases, load_config, to_toml
 
     if args.command == "cases":
         for name, path in sorted(builtin_cases().items()):
@@ -87,15 +98,21 @@ def _dispatch(args) -> int:
         from .runner import run
         from .solver import SimulationUnstable
 
+        if args.resume:
+            if args.case or args.set or args.out:
+                raise ConfigError("--resume DIR continues the run in DIR with its own config.toml; give no CASE, "
+                                  "--set or --out with it")
+        elif not args.case:
+            raise ConfigError("give a CASE (see `evapsph cases`) or --resume DIR")
         try:
-            data = run(args.case, args.out, overrides=args.set, end_time=args.end_time, max_steps=args.max_steps,
-                       progress=not args.quiet, force=args.force)
+            data = run(args.case, args.resume or args.out, overrides=args.set, end_time=args.end_time,
+                       max_steps=args.max_steps, progress=not args.quiet, force=args.force, resume=bool(args.resume))
         except SimulationUnstable as err:
             print(f"evapsph: unstable: {err}", file=sys.stderr)
             return 3
         except KeyboardInterrupt as err:
             print(f"evapsph: {err}", file=sys.stderr)
-            return 130
+            return 143 if "SIGTERM" in str(err) else 130
         h = data.history
         print(f"{data.config.run.name}: {data.status}, t = {h['t'][-1]:.6g} s in {int(h['step'][-1])} steps, "
               f"{data.n_frames} frames -> {data.path}")
@@ -120,6 +137,12 @@ def _dispatch(args) -> int:
             paths = compare_figures(runs, out)
         for p in paths:
             print(p)
+        return 0
+    if args.command == "sweep":
+        from .sweep import sweep
+
+        out = args.out or str(Path("sweeps") / Path(args.case).stem)
+        print(f"table: {sweep(args.case, args.vary, out, workers=args.workers, scheduler=args.scheduler, base=args.set, end_time=args.end_time)}")
         return 0
     if args.command == "paper":
         from .paper import paper

@@ -4,17 +4,25 @@ A run directory holds
 
 * ``config.toml``   -- the resolved configuration (every default written);
 * ``history.csv``   -- one row of scalar diagnostics every ``history_interval``;
-* ``particles.h5``  -- one group per output frame (``frame_00000`` ...), datasets
+* ``particles.h5``  -- one group per output frame (``frame_00000`` ..., each an external
+  link to ``frames/frame_NNNNN.h5``, so every file is written whole), datasets
   ``x`` (N x 2), ``v`` (N x 2), ``rho``, ``p``, ``m``, ``phase`` (0 gas, 1 liquid,
   2 boundary), ``T``, ``Y``, ``vapour_mass`` (M = m Y, gas) and attributes ``t``
   and ``step``;
 * ``particles.pvd`` + ``paraview/frame_*.vtu`` -- the ParaView time series;
-* ``figures/``      -- particle snapshots coloured by phase and by pressure.
+* ``figures/``      -- particle snapshots coloured by phase and by pressure;
+* ``checkpoint.h5`` -- the restart point (``evapsph run --resume DIR``);
+* ``status.txt``    -- how the run ended (or ``running``).
+
+Every file is written to a temporary name and renamed, so a kill at any instant leaves
+the directory readable.
 """
 from __future__ import annotations
 
 import csv
+import io
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,8 +38,22 @@ FRAME_FIELDS = {"x": "x", "v": "v", "rho": "rho", "p": "p", "m": "m", "phase": "
 
 def _atomic_write_text(path: Path, text: str) -> None:
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
+    with open(tmp, "w", newline="") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
     os.replace(tmp, path)
+
+
+def _atomic_h5(path: Path, fill) -> None:
+    """Write an HDF5 file through a temporary name: a kill leaves the old file or the new."""
+    tmp = path.with_name(path.name + ".tmp")
+    with h5py.File(tmp, "w") as f:
+        fill(f)
+    os.replace(tmp, path)
+
+
+RUN_FILES = ("history.csv", "particles.h5", "particles.pvd", "checkpoint.h5", "status.txt")
 
 
 def prepare_directory(out: Path, force: bool = False) -> None:
@@ -39,72 +61,147 @@ def prepare_directory(out: Path, force: bool = False) -> None:
     if out.exists() and not out.is_dir():
         raise ConfigError(f"output path '{out}' exists and is not a directory; choose another --out")
     if (out / "history.csv").exists() and not force:
-        raise ConfigError(f"output directory '{out}' already holds a run; choose another --out or pass --force")
+        raise ConfigError(f"output directory '{out}' already holds a run; choose another --out, "
+                          f"pass --force to overwrite it, or --resume {out} to continue it")
     out.mkdir(parents=True, exist_ok=True)
     if force:
-        for name in ("history.csv", "particles.h5", "particles.pvd"):
+        for name in RUN_FILES:
             (out / name).unlink(missing_ok=True)
-        pv = out / "paraview"
-        if pv.is_dir():
-            for f in pv.glob("*.vtu"):
-                f.unlink()
+        for sub, pattern in (("paraview", "*.vtu"), ("frames", "*.h5")):
+            if (out / sub).is_dir():
+                for f in (out / sub).glob(pattern):
+                    f.unlink()
 
 
 class RunWriter:
-    def __init__(self, out: Path, cfg: Config):
+    """Writes a run directory; every file goes through a temporary name and a rename.
+
+    Frames are one HDF5 file each (``frames/frame_NNNNN.h5``); ``particles.h5`` holds an
+    external link per frame, so it reads as one file with a group per frame and is
+    rewritten (atomically, it is small) at each frame. History rows are kept in memory
+    and ``history.csv`` is rewritten at every frame, checkpoint and at the end (and at
+    most every ``flush_seconds`` otherwise)."""
+
+    flush_seconds = 10.0
+
+    def __init__(self, out: Path, cfg: Config, resume: dict | None = None):
         self.out = Path(out)
         self.cfg = cfg
-        _atomic_write_text(self.out / "config.toml", to_toml(cfg))
-        self._hist = open(self.out / "history.csv", "w", newline="")
-        self._csv = csv.writer(self._hist)
-        self._columns: list[str] | None = None
-        self.n_frames = 0
-        self._pvd: list[tuple[float, str]] = []
+        (self.out / "frames").mkdir(exist_ok=True)
         if cfg.output.vtk:
             (self.out / "paraview").mkdir(exist_ok=True)
+        self._rows: list[list[str]] = []
+        self._columns: list[str] | None = None
+        self._pvd: list[tuple[float, str]] = []
+        self._frame_times: list[float] = []
+        self.n_frames = 0
+        self._last_flush = time.monotonic()
+        if resume is None:
+            _atomic_write_text(self.out / "config.toml", to_toml(cfg))
+        else:
+            self._reopen(resume)
 
+    # --- resume ------------------------------------------------------------------
+    def _reopen(self, mark: dict) -> None:
+        """Back to the checkpoint: keep its history rows and frames, drop what came after."""
+        n_rows, n_frames = int(mark["history_rows"]), int(mark["n_frames"])
+        path = self.out / "history.csv"
+        if path.exists():
+            with open(path, newline="") as fh:
+                rows = list(csv.reader(fh))
+            if rows:
+                self._columns, self._rows = rows[0], rows[1:1 + n_rows]
+        self._frame_times = [float(t) for t in mark["frame_times"][:n_frames]]
+        self.n_frames = n_frames
+        for f in (self.out / "frames").glob("frame_*.h5"):
+            if int(f.stem.split("_")[1]) >= n_frames:
+                f.unlink()
+        if self.cfg.output.vtk:
+            for f in (self.out / "paraview").glob("frame_*.vtu"):
+                if int(f.stem.split("_")[1]) >= n_frames:
+                    f.unlink()
+            self._pvd = [(t, f"paraview/frame_{k:05d}.vtu") for k, t in enumerate(self._frame_times)]
+            self._write_pvd()
+        self._write_master()
+        self.flush_history()
+
+    def mark(self) -> dict:
+        """What a checkpoint records about the output written so far."""
+        return {"history_rows": len(self._rows), "n_frames": self.n_frames,
+                "frame_times": np.array(self._frame_times, dtype=np.float64)}
+
+    # --- history -----------------------------------------------------------------
     def history(self, row: dict) -> None:
         if self._columns is None:
             self._columns = list(row)
-            self._csv.writerow(self._columns)
-        self._csv.writerow([_fmt(row[c]) for c in self._columns])
-        self._hist.flush()
+        self._rows.append([_fmt(row[c]) for c in self._columns])
+        if time.monotonic() - self._last_flush > self.flush_seconds:
+            self.flush_history()
 
-    def frame(self, sim) -> None:
-        s = sim.state
+    def flush_history(self) -> None:
+        if self._columns is None:
+            return
+        buf = io.StringIO()
+        w = csv.writer(buf)
+        w.writerow(self._columns)
+        w.writerows(self._rows)
+        _atomic_write_text(self.out / "history.csv", buf.getvalue())
+        self._last_flush = time.monotonic()
+
+    # --- frames ------------------------------------------------------------------
+    def frame(self, sim, state=None, t=None, step=None) -> None:
+        """Write a frame of ``sim`` (or of a saved ``state`` at ``t``, ``step``)."""
+        s = state if state is not None else sim.state
+        t = sim.t if t is None else t
+        step = sim.step_count if step is None else step
         name = f"frame_{self.n_frames:05d}"
-        with h5py.File(self.out / "particles.h5", "a") as f:
-            if name in f:
-                del f[name]
-            g = f.create_group(name)
-            for key, attr in FRAME_FIELDS.items():
-                g.create_dataset(key, data=getattr(s, attr))
-            g.attrs["t"] = sim.t
-            g.attrs["step"] = sim.step_count
-            f.attrs["n_frames"] = self.n_frames + 1
-        if self.cfg.output.vtk:
-            self._vtu(sim, name)
-        self.n_frames += 1
 
-    def _vtu(self, sim, name: str) -> None:
+        def fill(f):
+            for key, attr in FRAME_FIELDS.items():
+                f.create_dataset(key, data=getattr(s, attr))
+            f.attrs["t"] = t
+            f.attrs["step"] = step
+
+        _atomic_h5(self.out / "frames" / f"{name}.h5", fill)
+        self._frame_times.append(float(t))
+        self.n_frames += 1
+        self._write_master()
+        if self.cfg.output.vtk:
+            self._vtu(s, t, name)
+        self.flush_history()
+
+    def _write_master(self) -> None:
+        def fill(f):
+            for k in range(self.n_frames):
+                f[f"frame_{k:05d}"] = h5py.ExternalLink(f"frames/frame_{k:05d}.h5", "/")
+            f.attrs["n_frames"] = self.n_frames
+            f.attrs["times"] = np.array(self._frame_times, dtype=np.float64)
+
+        _atomic_h5(self.out / "particles.h5", fill)
+
+    def _vtu(self, s, t: float, name: str) -> None:
         from pyevtk.hl import pointsToVTK
 
-        s = sim.state
         z = np.zeros(s.n)
         data = {
             "phase": s.phase.astype(np.int32), "rho": s.rho.copy(), "p": s.p.copy(), "m": s.m.copy(),
             "T": s.T.copy(), "Y": s.Y.copy(), "vapour_mass": s.M.copy(),
             "velocity": (s.v[:, 0].copy(), s.v[:, 1].copy(), z.copy()),
         }
-        pointsToVTK(str(self.out / "paraview" / name), s.x[:, 0].copy(), s.x[:, 1].copy(), z, data=data)
-        self._pvd.append((sim.t, f"paraview/{name}.vtu"))
+        tmp = self.out / "paraview" / f"{name}.tmp"
+        pointsToVTK(str(tmp), s.x[:, 0].copy(), s.x[:, 1].copy(), z, data=data)
+        os.replace(self.out / "paraview" / f"{name}.tmp.vtu", self.out / "paraview" / f"{name}.vtu")
+        self._pvd.append((t, f"paraview/{name}.vtu"))
+        self._write_pvd()
+
+    def _write_pvd(self) -> None:
         items = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{f}"/>' for t, f in self._pvd)
         _atomic_write_text(self.out / "particles.pvd",
                            '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
                            f"  <Collection>\n{items}\n  </Collection>\n</VTKFile>\n")
 
     def close(self) -> None:
-        self._hist.close()
+        self.flush_history()
 
 
 def _fmt(v) -> str:
@@ -161,7 +258,7 @@ def read_history(path: Path) -> dict[str, np.ndarray]:
     for k, name in enumerate(header):
         vals = [r[k] for r in body if len(r) == len(header)]
         arr = np.array(vals, dtype=float)
-        if name in ("step", "n_liquid", "n_gas"):
+        if name in ("step", "n_liquid", "n_gas", "merges"):
             arr = arr.astype(np.int64)
         cols[name] = arr
     return cols
@@ -177,8 +274,8 @@ def load(path: str | Path) -> RunData:
     times = []
     if (path / "particles.h5").exists():
         with h5py.File(path / "particles.h5", "r") as f:
-            names = sorted(k for k in f if k.startswith("frame_"))
-            times = [float(f[k].attrs["t"]) for k in names]
+            times = list(f.attrs["times"]) if "times" in f.attrs else [
+                float(f[k].attrs["t"]) for k in sorted(k for k in f if k.startswith("frame_"))]
     status, message = "complete", ""
     if (path / "status.txt").exists():
         status, _, message = (path / "status.txt").read_text().partition("\n")
@@ -188,3 +285,48 @@ def load(path: str | Path) -> RunData:
 
 def write_status(out: Path, status: str, message: str = "") -> None:
     _atomic_write_text(Path(out) / "status.txt", f"{status}\n{message}\n")
+
+
+# ----------------------------------------------------------------------------------
+# checkpoints
+
+
+def write_checkpoint(out: Path, sim, extra: dict) -> Path:
+    """``checkpoint.h5``: the simulation's :meth:`~evapsph.solver.Simulation.snapshot`
+    plus the runner's counters (``extra``), written atomically."""
+    snap = sim.snapshot()
+    path = Path(out) / "checkpoint.h5"
+
+    def fill(f):
+        for k, v in snap.items():
+            if k != "scalars":
+                f.create_dataset(k, data=v)
+        for k, v in snap["scalars"].items():
+            f.attrs[k] = v
+        g = f.create_group("runner")
+        for k, v in extra.items():
+            if isinstance(v, np.ndarray):
+                g.create_dataset(k, data=v)
+            else:
+                g.attrs[k] = v
+
+    _atomic_h5(path, fill)
+    return path
+
+
+def read_checkpoint(out: Path) -> tuple[dict, dict]:
+    path = Path(out) / "checkpoint.h5"
+    if not path.is_file():
+        raise ConfigError(f"'{out}' has no checkpoint.h5 to resume from; start the run again without --resume")
+    snap: dict = {}
+    extra: dict = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset) and not name.startswith("runner/"):
+                snap[name] = obj[()]
+        f.visititems(visit)
+        snap["scalars"] = {k: f.attrs[k] for k in f.attrs}
+        g = f["runner"]
+        extra.update({k: g.attrs[k] for k in g.attrs})
+        extra.update({k: g[k][()] for k in g})
+    return snap, extra

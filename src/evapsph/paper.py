@@ -20,7 +20,6 @@ sets the drops' interaction through the vapour field. Each run lands in
 """
 from __future__ import annotations
 
-import math
 import shutil
 import time
 from pathlib import Path

@@ -1,37 +1,45 @@
-"""Running a case: output directory, progress bar, history, frames, figures.
+"""Running a case: output directory, progress bar, history, frames, checkpoints, figures.
 
 :func:`run` is what ``evapsph run`` and ``evapsph.run`` call. It validates everything
-before it writes anything, refuses a directory that already holds a run (unless
-``force``), and on an instability stops with a message naming the step, quantity and
-particle, keeping what it had written (``status.txt`` records how the run ended).
+before it writes anything, and refuses a directory that already holds a run (unless
+``force``, or ``resume`` to continue it from its ``checkpoint.h5``).
+
+Long runs: a checkpoint is written every ``run.checkpoint_interval`` seconds of wall
+time and at the end. SIGINT (Ctrl-C) and SIGTERM are caught between steps: the run
+writes a checkpoint and stops with a message saying how to resume. A resumed run
+continues bit for bit as the uninterrupted run would have. On an instability (non-
+finite values, a particle leaving the domain, a density far off its phase's range) the
+run stops with a message naming the step, the quantity and the particle, after saving
+the last state that passed the check as a frame.
 """
 from __future__ import annotations
 
+import signal
 import time
 from pathlib import Path
 
-from .config import Config, ConfigError, load_config
+from .config import Config, ConfigError, from_dict, load_config, read_toml
 from .diagnostics import history_row
-from .output import RunData, RunWriter, load, prepare_directory, write_status
+from .output import RunData, RunWriter, load, prepare_directory, read_checkpoint, write_checkpoint, write_status
 from .solver import Simulation, SimulationUnstable
 
 
 class Progress:
     """A tqdm bar over simulated time showing steps/s and particle-steps/s."""
 
-    def __init__(self, end_time: float, n_particles: int, enabled: bool, name: str):
+    def __init__(self, end_time: float, n_particles: int, enabled: bool, name: str, t0: float = 0.0, steps0: int = 0):
         self.n = n_particles
         self.end = end_time
         self.bar = None
         if enabled:
             from tqdm import tqdm
 
-            self.bar = tqdm(total=end_time, unit="s", unit_scale=False, desc=name, dynamic_ncols=True,
+            self.bar = tqdm(total=end_time, initial=t0, unit="s", unit_scale=False, desc=name, dynamic_ncols=True,
                             bar_format="{desc}: {percentage:3.0f}%|{bar}| t={n:.4g}/{total:.4g} s "
                                        "[{elapsed}<{remaining}{postfix}]", mininterval=0.5)
-        self.t_last = 0.0
+        self.t_last = t0
         self.wall0 = time.perf_counter()
-        self.steps0 = 0
+        self.steps0 = steps0
 
     def update(self, t: float, steps: int) -> None:
         if self.bar is None:
@@ -49,16 +57,52 @@ class Progress:
             self.bar.close()
 
 
-def run(config: "Config | dict | str | Path", out: "str | Path | None" = None, *,
+class Stop(Exception):
+    """A signal asked the run to stop (after a checkpoint)."""
+
+
+class _Signals:
+    """SIGINT/SIGTERM set a flag that the loop checks between steps."""
+
+    def __init__(self):
+        self.received = None
+        self._old = {}
+
+    def __enter__(self):
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            try:
+                self._old[sig] = signal.signal(sig, self._handle)
+            except ValueError:  # not the main thread (e.g. a Dask worker thread)
+                pass
+        return self
+
+    def _handle(self, signum, frame):
+        self.received = signal.Signals(signum).name
+
+    def __exit__(self, *exc):
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
+
+def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | None" = None, *,
         overrides: list[str] | None = None, end_time: float | None = None, max_steps: int | None = None,
-        progress: bool = False, force: bool = False) -> RunData:
+        progress: bool = False, force: bool = False, resume: bool = False) -> RunData:
     """Run a case and return its output read back (:class:`evapsph.output.RunData`).
 
     ``config`` is a :class:`Config`, a dict of sections, a TOML path or a built-in case
     name; ``overrides`` are ``section.key=value`` strings. Without ``out`` the run is
-    written to ``runs/<name>``.
+    written to ``runs/<name>``. ``resume=True`` continues the run in ``out`` from its
+    checkpoint (``config`` may then be omitted; ``end_time`` may extend the run).
     """
-    cfg = load_config(config, overrides)
+    if resume:
+        if out is None:
+            raise ConfigError("--resume needs the run directory to continue")
+        out = Path(out)
+        if not (out / "config.toml").is_file():
+            raise ConfigError(f"'{out}' is not an evapsph run directory (no config.toml); give the --out of a run")
+        cfg = from_dict(read_toml(out / "config.toml"))
+    else:
+        cfg = load_config(config, overrides)
     if end_time is not None:
         if not (isinstance(end_time, (int, float)) and end_time > 0):
             raise ConfigError(f"--end-time {end_time!r}: must be a positive time in seconds")
@@ -69,25 +113,45 @@ def run(config: "Config | dict | str | Path", out: "str | Path | None" = None, *
             raise ConfigError(f"--max-steps {max_steps}: must be >= 0")
         cfg.run.max_steps = int(max_steps)
     out = Path(out) if out is not None else Path("runs") / cfg.run.name
-    prepare_directory(out, force=force)
     sim = Simulation(cfg)
-    writer = RunWriter(out, cfg)
+    if resume:
+        snap, mark = read_checkpoint(out)
+        sim.restore(snap)
+        writer = RunWriter(out, cfg, resume=mark)
+        if end_time is not None:
+            from .config import to_toml
+            from .output import _atomic_write_text
+
+            _atomic_write_text(out / "config.toml", to_toml(cfg))
+        counters = (int(mark["k_out"]), int(mark["k_hist"]))
+    else:
+        prepare_directory(out, force=force)
+        writer = RunWriter(out, cfg)
+        counters = None
     write_status(out, "running")
-    bar = Progress(cfg.run.end_time, sim.state.n, progress, cfg.run.name)
+    bar = Progress(cfg.run.end_time, sim.state.n, progress, cfg.run.name, t0=sim.t, steps0=sim.step_count)
+    loop = _Loop(sim, writer, bar, cfg, out, counters)
     status, message = "complete", ""
     try:
-        _loop(sim, writer, bar, cfg)
+        with _Signals() as sig:
+            loop.signals = sig
+            loop.run()
         if cfg.run.max_steps and sim.t < cfg.run.end_time * (1 - 1e-12):
             status, message = "stopped", f"stopped after max_steps = {cfg.run.max_steps} at t = {sim.t:.6g} s"
     except SimulationUnstable as err:
         status, message = "unstable", str(err)
-    except KeyboardInterrupt:
-        status, message = "interrupted", f"interrupted at step {sim.step_count}, t = {sim.t:.6g} s"
+        loop.save_last_good()
+    except (Stop, KeyboardInterrupt) as err:
+        name = str(err) or "SIGINT"
+        if loop.last_checkpoint_step != sim.step_count:
+            loop.checkpoint()
+        status, message = "interrupted", (f"{name} at step {sim.step_count}, t = {sim.t:.6g} s; checkpoint written: "
+                                          f"continue with `evapsph run --resume {out}`")
     finally:
         bar.close()
         writer.close()
         write_status(out, status, message)
-    if cfg.output.figures and writer.n_frames:
+    if cfg.output.figures and writer.n_frames and status != "interrupted":
         from .plotting import run_figures
 
         run_figures(out)
@@ -99,31 +163,67 @@ def run(config: "Config | dict | str | Path", out: "str | Path | None" = None, *
     return data
 
 
-def _loop(sim: Simulation, writer: RunWriter, bar: Progress, cfg: Config) -> None:
-    end = cfg.run.end_time
-    out_dt = cfg.run.output_interval
-    hist_dt = cfg.history_interval
-    max_steps = cfg.run.max_steps
-    writer.history(history_row(sim))
-    writer.frame(sim)
-    k_out = k_hist = 1
-    next_out = min(out_dt, end)
-    next_hist = min(hist_dt, end)
-    while sim.t < end * (1 - 1e-12):
-        target = min(next_out, next_hist, end)
-        sim.step(target - sim.t)
-        if sim.t >= next_hist * (1 - 1e-12):
-            sim.check()
+class _Loop:
+    def __init__(self, sim: Simulation, writer: RunWriter, bar: Progress, cfg: Config, out: Path, counters=None):
+        self.sim, self.writer, self.bar, self.cfg, self.out = sim, writer, bar, cfg, out
+        self.signals = None
+        self.k_out, self.k_hist = counters if counters else (0, 0)
+        self.fresh = counters is None
+        self.last_checkpoint_step = -1
+        self.last_good = None
+
+    def checkpoint(self) -> None:
+        extra = dict(self.writer.mark(), k_out=self.k_out, k_hist=self.k_hist)
+        self.writer.flush_history()
+        write_checkpoint(self.out, self.sim, extra)
+        self.last_checkpoint_step = self.sim.step_count
+        self.last_check_wall = time.monotonic()
+
+    def _checked(self) -> None:
+        self.sim.check()
+        s = self.sim
+        self.last_good = (s.t, s.step_count, s.state.copy())
+
+    def save_last_good(self) -> None:
+        if self.last_good is not None and self.writer.n_frames and self.last_good[0] > self.writer._frame_times[-1]:
+            t, step, state = self.last_good
+            self.writer.frame(self.sim, state=state, t=t, step=step)
+
+    def run(self) -> None:
+        sim, writer, cfg = self.sim, self.writer, self.cfg
+        end = cfg.run.end_time
+        out_dt = cfg.run.output_interval
+        hist_dt = cfg.history_interval
+        max_steps = cfg.run.max_steps
+        every = cfg.run.checkpoint_interval
+        if self.fresh:
+            self._checked()
             writer.history(history_row(sim))
-            k_hist += 1
-            next_hist = min(k_hist * hist_dt, end)
-            bar.update(sim.t, sim.step_count)
-        if sim.t >= next_out * (1 - 1e-12):
             writer.frame(sim)
-            k_out += 1
-            next_out = min(k_out * out_dt, end)
-        if max_steps and sim.step_count >= max_steps:
-            sim.check()
-            writer.history(history_row(sim))
-            writer.frame(sim)
-            break
+            self.k_out = self.k_hist = 1
+        self.last_check_wall = time.monotonic()
+        next_out = min(self.k_out * out_dt, end)
+        next_hist = min(self.k_hist * hist_dt, end)
+        while sim.t < end * (1 - 1e-12):
+            target = min(next_out, next_hist, end)
+            sim.step(target - sim.t)
+            if sim.t >= next_hist * (1 - 1e-12):
+                self._checked()
+                writer.history(history_row(sim))
+                self.k_hist += 1
+                next_hist = min(self.k_hist * hist_dt, end)
+                self.bar.update(sim.t, sim.step_count)
+            if sim.t >= next_out * (1 - 1e-12):
+                writer.frame(sim)
+                self.k_out += 1
+                next_out = min(self.k_out * out_dt, end)
+            if max_steps and sim.step_count >= max_steps:
+                self._checked()
+                writer.history(history_row(sim))
+                writer.frame(sim)
+                break
+            if self.signals is not None and self.signals.received:
+                raise Stop(self.signals.received)
+            if every > 0 and time.monotonic() - self.last_check_wall >= every:
+                self.checkpoint()
+        self.checkpoint()

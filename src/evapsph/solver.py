@@ -368,6 +368,45 @@ class Simulation:
             if max_steps and self.step_count - n0 >= max_steps:
                 break
 
+    # --- restart ------------------------------------------------------------------
+    _SCALARS = ("t", "step_count", "dt", "absorbed_mass", "evaporated_mass", "wall_heat", "transfer_enthalpy",
+                "merges", "energy0", "mass0", "liquid_mass0", "vapour0")
+    _ARRAYS = ("wall_impulse", "csf_impulse", "momentum0")
+
+    def snapshot(self) -> dict:
+        """Everything the next steps depend on, for a checkpoint: the particles, the
+        clocks and tallies, and the neighbour rows (their order fixes the round-off, so
+        a resumed run repeats the uninterrupted one bit for bit)."""
+        nl = self.neighbours
+        out = {f"state/{k}": v.copy() for k, v in self.state.as_dict().items()}
+        out.update({f"sim/{k}": np.asarray(getattr(self, k)).copy() for k in self._ARRAYS})
+        out["scalars"] = {k: getattr(self, k) for k in self._SCALARS if hasattr(self, k)}
+        if nl.n > 0:
+            out.update({"nl/nbr": nl.nbr.copy(), "nl/end": nl.end.copy(), "nl/x_ref": nl.x_ref.copy()})
+            out["scalars"].update({"nl_stride": nl.stride, "nl_rebuilds": nl.rebuilds})
+        return out
+
+    def restore(self, snap: dict) -> None:
+        """Inverse of :meth:`snapshot`."""
+        for k in self.state.as_dict():
+            getattr(self.state, k)[...] = snap[f"state/{k}"]
+        for k in self._ARRAYS:
+            getattr(self, k)[...] = snap[f"sim/{k}"]
+        for k, v in snap["scalars"].items():
+            if k in self._SCALARS:
+                setattr(self, k, int(v) if k in ("step_count", "merges") else float(v))
+        self.colour[:] = self.state.phase == LIQUID
+        nl = self.neighbours
+        if "nl/nbr" in snap:
+            nl.stride = int(snap["scalars"]["nl_stride"])
+            nl._allocate(self.state.n)
+            nl.nbr[:] = snap["nl/nbr"]
+            nl.end[:] = snap["nl/end"]
+            nl.x_ref = snap["nl/x_ref"].copy()
+            nl.rebuilds = int(snap["scalars"]["nl_rebuilds"])
+        else:
+            nl.invalidate()
+
     # --- audits ---------------------------------------------------------------------
     def fluid_momentum(self) -> np.ndarray:
         s = self.state
