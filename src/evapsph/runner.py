@@ -157,7 +157,8 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
         run_figures(out)
     data = load(out)
     if status == "unstable":
-        raise SimulationUnstable(f"{message} (frames up to t = {data.times[-1]:.6g} s kept in {out})")
+        kept = f"frames up to t = {data.times[-1]:.6g} s kept in {out}" if data.n_frames else "no frame was written"
+        raise SimulationUnstable(f"{message} ({kept})")
     if status == "interrupted":
         raise KeyboardInterrupt(message)
     return data

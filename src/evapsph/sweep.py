@@ -83,7 +83,7 @@ def run_task(case: str, sets: list[str], out: str, end_time: float | None = None
         if threads:
             env["NUMBA_NUM_THREADS"] = str(threads)
         t0 = time.perf_counter()
-        proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        proc = subprocess.run(cmd, env=env, capture_output=True, text=True, preexec_fn=_die_with_parent)
         wall = time.perf_counter() - t0
         status = _status(out) or "failed"
         if status == "complete":
@@ -93,6 +93,18 @@ def run_task(case: str, sets: list[str], out: str, end_time: float | None = None
             msg = (proc.stderr.strip().splitlines() or ["failed"])[-1]
             return {"run": out.name, "status": status, "message": msg, "wall_s": wall}
     return summary(out)
+
+
+def _die_with_parent() -> None:
+    """Linux: the run gets SIGKILL if the worker that started it dies, so a retried task
+    never races an orphaned run in the same directory."""
+    try:
+        import ctypes
+        import signal
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
 
 
 def _status(out: Path) -> str | None:

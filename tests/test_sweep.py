@@ -1,0 +1,73 @@
+"""Sweeps: local processes and a real Dask LocalCluster with a worker killed mid-sweep."""
+import os
+import signal
+import threading
+import time
+
+import pytest
+
+from evapsph import ConfigError
+from evapsph.sweep import parse_vary, plan, sweep
+
+BASE = ["output.figures=false", "output.vtk=false", "run.output_interval=2.5e-4", "domain.dx=4e-5"]
+
+
+def _rows(table):
+    import csv
+
+    with open(table, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_plan_is_the_product_and_validates_first():
+    runs = plan("static-droplet", parse_vary(["domain.dx=4e-5,2e-5", "numerics.cfl=0.1,0.2"]))
+    assert [r["name"] for r in runs] == ["dx-4e-5_cfl-0.1", "dx-4e-5_cfl-0.2", "dx-2e-5_cfl-0.1", "dx-2e-5_cfl-0.2"]
+    with pytest.raises(ConfigError, match="numerics"):
+        plan("static-droplet", parse_vary(["numerics.cfll=0.1"]))
+    with pytest.raises(ConfigError, match="--vary"):
+        parse_vary(["numerics.cfl"])
+
+
+def test_local_sweep_runs_skips_and_tabulates(tmp_path):
+    table = sweep("static-droplet", ["numerics.cfl=0.1,0.2"], tmp_path, workers=2, base=BASE, end_time=5e-4,
+                  log=lambda s: None)
+    rows = _rows(table)
+    assert [r["status"] for r in rows] == ["complete", "complete"]
+    assert {r["numerics.cfl"] for r in rows} == {"0.1", "0.2"}
+    assert float(rows[0]["step"]) > float(rows[1]["step"])  # smaller CFL, more steps
+    assert (tmp_path / "comparison" / "liquid_mass.png").exists()
+    # running it again skips the finished runs
+    sweep("static-droplet", ["numerics.cfl=0.1,0.2"], tmp_path, workers=2, base=BASE, end_time=5e-4,
+          log=lambda s: None)
+    assert sorted((tmp_path / "completions.log").read_text().split()) == ["cfl-0.1", "cfl-0.2"]
+
+
+def test_dask_sweep_survives_a_killed_worker(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    values = "0.1,0.12,0.15,0.2"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        result = {}
+
+        def go():
+            result["table"] = sweep("static-droplet", [f"numerics.cfl={values}"], tmp_path,
+                                    scheduler=cluster.scheduler_address,
+                                    base=BASE + ["run.checkpoint_interval=0.2"], end_time=1.5e-3, log=lambda s: None)
+
+        th = threading.Thread(target=go)
+        th.start()
+        # wait until a run is under way, then kill the worker processes that run them
+        t0 = time.time()
+        while not any((tmp_path / d / "checkpoint.h5").exists() for d in os.listdir(tmp_path)
+                      if (tmp_path / d).is_dir()):
+            assert time.time() - t0 < 120
+            time.sleep(0.05)
+        with distributed.Client(cluster.scheduler_address) as client:
+            pids = client.run(os.getpid)
+        victim = sorted(pids.values())[0]
+        os.kill(victim, signal.SIGKILL)
+        th.join(600)
+        assert not th.is_alive()
+    rows = _rows(result["table"])
+    assert len(rows) == 4 and all(r["status"] == "complete" for r in rows)
+    done = (tmp_path / "completions.log").read_text().split()
+    assert sorted(done) == sorted(f"cfl-{v}" for v in values.split(","))  # each completed exactly once
