@@ -136,3 +136,13 @@ def test_frozen_needs_something_to_evolve():
     with pytest.raises(evapsph.ConfigError, match="nothing"):
         evapsph.load_config("single-evaporation", ["evaporation.frozen=true", "evaporation.heat_transfer=false",
                                                    "evaporation.mass_transfer=false"])
+
+
+def test_moving_drop_evaporates_between_the_2d_law_bounds():
+    """Moving drop, heat transfer on (R/dx = 5, 30 ms): d^2 falls, T_l falls toward the wet
+    bulb, and the lifetime extrapolated from the late rate lies between the 2D-law
+    lifetimes at the highest and lowest surface temperatures of the run."""
+    checks, hist = ve.moving_drop(6e-5, 0.03, samples=30)
+    for c in checks:
+        assert c.passed, (c.name, c.measured, c.reference, c.details)
+    assert hist["liquid_T_mean"][-1] < 353.0 - 1.0

@@ -19,6 +19,9 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 class ConfigError(ValueError):
     """A configuration problem, with a one-line message naming the key and the fix."""
 
+    def __init__(self, message: str):
+        super().__init__(" ".join(str(message).replace("\r", "\\r").replace("\n", "\\n").split(" ")))
+
 
 def _f(default, unit: str, desc: str, **kw):
     return Field(default, description=desc, json_schema_extra={"unit": unit}, **kw)
@@ -278,7 +281,8 @@ def _first_error(err: ValidationError, data: dict) -> str:
         valid = ", ".join(fields)
         return f"unknown key {where}: valid keys here are {valid}; fix the spelling or remove it"
     if msg.startswith("Value error, "):
-        return msg[len("Value error, "):]
+        text = msg[len("Value error, "):]
+        return text if text.startswith("[") or where == "config" else f"{where}: {text}"
     inp = e.get("input")
     got = f" (got {inp!r})" if not isinstance(inp, dict | list) else ""
     fix = "; see `evapsph show-config` for the expected value and unit"

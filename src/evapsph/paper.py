@@ -80,10 +80,13 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     _copy(paths[0], out / "fig08_resolution_liquid_mass.png")
     finals = np.array([d.history["liquid_mass"][-1] / d.history["liquid_mass"][0] for _, d in study])
     spread = float(finals.max() - finals.min()) / float(finals.mean())
+    lost = 1.0 - finals
+    lost_spread = float(lost.max() - lost.min()) / float(lost.mean())
     lines += ["", "## Section 4.2: single drop", "",
               f"Resolution study (Figs. 7, 8), liquid mass / initial at t = {ev_end:g} s: "
               + ", ".join(f"n = {n}: {v:.6f}" for (n, _), v in zip(study, finals))
-              + f"; spread {spread * 100:.3g} % (the paper: the curves 'almost coincide').", ""]
+              + f"; spread {spread * 100:.3g} % of the liquid mass, {lost_spread * 100:.3g} % of the evaporated mass "
+              "(the paper: the curves 'almost coincide').", ""]
     single = dict(study)[3721]
     names = {"phase.png": "fig09_single_drop.png", "temperature.png": "fig10_temperature.png",
              "vapour.png": "fig11_vapour_mass_fraction.png", "gas_mass.png": "fig12_gas_particle_mass.png",
@@ -110,6 +113,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
     from .plotting import snapshot_grid
 
+    # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
     pick = [runs[0], runs[SPACINGS.index(6)], runs[-1], ref]
     snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "T", out / "fig14_temperature_vs_C.png", "T [K]")
     snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "Y", out / "fig15_vapour_vs_C.png", "Y")

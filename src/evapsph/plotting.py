@@ -252,9 +252,12 @@ def snapshot_grid(runs: list[RunData], labels: list[str], field: str, path: Path
     vmin, vmax = np.percentile(vals, [1, 99])
     fig, axes = plt.subplots(len(runs), 1, figsize=(7.5, 2.3 * len(runs)), squeeze=False)
     sc = None
+    xmax = max(float(f["x"][:, 0].max()) for f in frames) * 1e3
     for ax, f, lab in zip(axes[:, 0], frames, labels):
         sc = draw_particles(ax, f, field, cmap="inferno" if field == "T" else "viridis", vmin=vmin, vmax=vmax,
                             size=1.0)
+        ax.set_xlim(float(f["x"][:, 0].min()) * 1e3, xmax)
+        ax.set_anchor("W")
         ax.set_title(f"{lab}, t = {f['t']:.3g} s", fontsize=9)
     fig.colorbar(sc, ax=axes[:, 0].tolist(), label=label, shrink=0.8)
     fig.savefig(path, dpi=110)
