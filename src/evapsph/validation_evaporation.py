@@ -172,4 +172,6 @@ def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25) -> tup
               details={"bounds": bounds, "T_wb": T_wb}),
         Check("moving drop: mass budget (relative)", float(np.abs(hist["mass_error"]).max()), 0.0, 1e-12, kind="max"),
     ]
+    checks[0].series = {"t": hist["t"], "d2 / d0^2": hist["d2"] / hist["d2"][0],
+                        "liquid T mean [K]": hist["liquid_T_mean"]}
     return checks, hist
