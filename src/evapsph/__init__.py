@@ -8,13 +8,16 @@ Python API::
     data.history["equivalent_radius"]        # history.csv columns as arrays
     frame = data.frame(-1)                   # last frame: x, v, rho, p, m, phase, T, Y, M
 
-Lower level: :class:`evapsph.Simulation` steps a configured particle system directly.
+Lower level: :class:`evapsph.Simulation` steps a configured particle system directly;
+:mod:`evapsph.theory` holds the reference solutions; :func:`evapsph.sweep` runs studies.
 """
 from .config import Config, ConfigError, builtin_cases, load_config, to_toml
 from .output import RunData, load
 from .runner import run
+from .saturation import Saturation
 from .solver import Simulation, SimulationUnstable
+from .sweep import sweep
 
 __version__ = "0.1.0"
-__all__ = ["Config", "ConfigError", "RunData", "Simulation", "SimulationUnstable", "builtin_cases", "load",
-           "load_config", "run", "to_toml", "__version__"]
+__all__ = ["Config", "ConfigError", "RunData", "Saturation", "Simulation", "SimulationUnstable", "builtin_cases",
+           "load", "load_config", "run", "sweep", "to_toml", "__version__"]
