@@ -146,3 +146,31 @@ def test_moving_drop_evaporates_between_the_2d_law_bounds():
     for c in checks:
         assert c.passed, (c.name, c.measured, c.reference, c.details)
     assert hist["liquid_T_mean"][-1] < 353.0 - 1.0
+
+
+def test_resolution_study_evaporated_mass_agrees():
+    """The four resolutions of Figs. 7-8 (frozen transport, heat on, 5 ms): the evaporated
+    masses agree within 5 % (the liquid-mass curves then agree to ~1e-5)."""
+    lost = []
+    for dx in (5e-5, 4e-5, 3e-5, 2e-5):
+        cfg = evapsph.load_config("single-evaporation", ["evaporation.frozen=true", f"domain.dx={dx!r}"])
+        sim = evapsph.Simulation(cfg)
+        sim.advance(5e-3)
+        lost.append(sim.evaporated_mass)
+        assert abs(sim.mass_error()) < 1e-12
+    lost = np.array(lost)
+    assert (lost.max() - lost.min()) / lost.mean() < 0.05, lost
+
+
+def test_interacting_drops_trend_and_budget():
+    """Neighbours shield each other: per-drop evaporation grows with C toward the single
+    drop's (frozen transport, dx = 0.05 mm, 20 ms), and every run's budget closes."""
+    per_drop = {}
+    for label, sets in (("C=2", ["drop_row.spacing_ratio=2"]), ("C=4", ["drop_row.spacing_ratio=4"]),
+                        ("single", ["drop_row.count=1", "drop_row.spacing_ratio=4"])):
+        cfg = evapsph.load_config("interacting-evaporation", ["evaporation.frozen=true", "domain.dx=5e-05"] + sets)
+        sim = evapsph.Simulation(cfg)
+        sim.advance(0.02)
+        assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
+        per_drop[label] = sim.evaporated_mass / len(cfg.droplets)
+    assert per_drop["C=2"] < per_drop["C=4"] < per_drop["single"], per_drop

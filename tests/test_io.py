@@ -54,7 +54,7 @@ def test_load_gives_the_same_data_as_run(run_dir):
     again = evapsph.load(out)
     assert again.config == data.config
     for k, v in data.history.items():
-        assert np.array_equal(v, again.history[k])
+        assert np.array_equal(v, again.history[k], equal_nan=True)
     a, b = data.frame(-1), again.frame(-1)
     assert np.array_equal(a["x"], b["x"]) and a["t"] == b["t"]
     assert np.allclose(data.times, [0, 5e-5, 1e-4])

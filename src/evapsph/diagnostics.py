@@ -12,7 +12,8 @@ HISTORY_COLUMNS = (
     "t", "step", "dt", "n_liquid", "n_gas", "liquid_mass", "total_mass", "equivalent_radius",
     "kinetic_energy", "max_speed", "liquid_pressure_mean", "gas_pressure_mean",
     "liquid_density_dev", "gas_density_dev", "momentum_x", "momentum_y", "momentum_error",
-    "liquid_T_mean", "liquid_T_min", "liquid_T_max", "interface_T_mean", "interface_Y_mean", "evaporation_rate",
+    "liquid_T_mean", "liquid_T_min", "liquid_T_max", "interface_T_mean", "interface_T_min", "interface_T_max",
+    "interface_Y_mean", "evaporation_rate",
     "d2", "absorbed_vapour_mass", "gas_vapour_mass", "energy_total", "mass_error", "merges",
 )
 
@@ -65,6 +66,8 @@ def transfer_row(sim, liq) -> dict[str, float]:
         "liquid_T_min": float(T.min()) if T.size else nan,
         "liquid_T_max": float(T.max()) if T.size else nan,
         "interface_T_mean": float(s.T[iface].mean()) if evap and iface.any() else nan,
+        "interface_T_min": float(s.T[iface].min()) if evap and iface.any() else nan,
+        "interface_T_max": float(s.T[iface].max()) if evap and iface.any() else nan,
         "interface_Y_mean": float(s.Y[iface].mean()) if evap and iface.any() else nan,
         "evaporation_rate": float(-sim.mdot[liq].sum()),
         "d2": 4.0 * float(s.m[liq].sum()) / (math.pi * sim.cfg.liquid.rho),

@@ -16,7 +16,9 @@ The full version is the paper's: hours of computing (the 3 s runs take ~6 millio
 steps). ``--quick`` keeps every figure but shortens the runs; its interacting-drop
 study uses the frozen mode (heat and mass transfer without motion), which is what
 sets the drops' interaction through the vapour field. Each run lands in
-``OUT/runs/<name>`` and can be resumed or re-plotted like any run.
+``OUT/runs/<name>``, the two studies are sweeps (:mod:`evapsph.sweep`) in
+``OUT/study_resolution`` and ``OUT/study_spacing``; every run can be resumed or
+re-plotted like any run, and running the command again skips what is complete.
 """
 from __future__ import annotations
 
@@ -31,7 +33,10 @@ from .runner import run
 
 RESOLUTIONS = {2401: 5e-5, 3721: 4e-5, 6561: 3e-5, 14641: 2e-5}
 SPACINGS = (2, 3, 6, 8, 9, 10)
-PAPER_SMALLEST_C = 8  # "when C > 8, the influence between the interacting droplets can be ignored"
+PAPER_SMALLEST_C = 8
+#: end times [s] of the capillary cases, the single-drop runs and the interacting drops
+FULL = {"capillary": 5e-3, "evaporation": 3.0, "interacting": 0.1}
+QUICK = {"capillary": 1e-3, "evaporation": 2e-3, "interacting": 0.1}  # "when C > 8, the influence between the interacting droplets can be ignored"
 
 
 def _run(case, out, sets, end, quiet):
@@ -57,7 +62,8 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     lines = ["# The paper's experiments, reproduced by evapsph", "",
              f"`evapsph paper{' --quick' if quick else ''}`. Our numbers beside the paper's "
              "(Xiao et al. 2023); every number of ours was measured by this run.", ""]
-    cap_end = 1e-3 if quick else 5e-3
+    ends = QUICK if quick else FULL
+    cap_end = ends["capillary"]
     # --- section 4.1: capillary cases
     lines += ["## Section 4.1: surface tension", "", "| figure | case | max/min radius at end | paper |",
               "|---|---|---|---|"]
@@ -71,12 +77,16 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
         _copy(data.path / "figures" / "phase.png", out / f"{fig}_{case}.png")
         lines.append(f"| {fig[3:].lstrip('0')} | {case} | {rnd:.3f} (t = {f['t'] * 1e3:.3g} ms) | round at 5 ms |")
     # --- section 4.2: resolution study and the single drop
-    ev_end = 2e-3 if quick else 3.0
-    study = []
-    for n, dx in RESOLUTIONS.items():
-        study.append((n, _run("single-evaporation", out, [f"domain.dx={dx!r}"], ev_end, quiet)))
+    ev_end = ends["evaporation"]
+    from .sweep import run_name, sweep
+
+    dxs = [repr(dx) for dx in RESOLUTIONS.values()]
+    sweep("single-evaporation", ["domain.dx=" + ",".join(dxs)], out / "study_resolution", end_time=ev_end,
+          log=lambda msg: None)
+    study = [(n, load(out / "study_resolution" / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
     initial_distributions([d for _, d in study], [f"n = {n}" for n, _ in study], out / "fig07_resolutions.png")
-    paths = compare_figures([d for _, d in study], out / "study_resolution", [f"n = {n}" for n, _ in study])
+    paths = compare_figures([d for _, d in study], out / "study_resolution" / "comparison",
+                            [f"n = {n}" for n, _ in study])
     _copy(paths[0], out / "fig08_resolution_liquid_mass.png")
     finals = np.array([d.history["liquid_mass"][-1] / d.history["liquid_mass"][0] for _, d in study])
     spread = float(finals.max() - finals.min()) / float(finals.mean())
@@ -96,20 +106,20 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     h = single.history
     lines += [f"Single drop (Figs. 9-13) at t = {h['t'][-1]:g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, "
               f"liquid T {h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K, surface T "
-              f"{np.nanmin(h['interface_T_mean']):.2f}-{np.nanmax(h['interface_T_mean']):.2f} K. "
+              f"{np.nanmin(h['interface_T_min']):.2f}-{np.nanmax(h['interface_T_max']):.2f} K. "
               "The paper: surface T from 353 K to 321 K over 2.4 s, evaporation time between the 3D D^2-law "
               "lifetimes 4.2835 s and 24.0503 s. Our lines on Fig. 13 add the 2D law, the right reference "
               "for a 2D run (see docs/theory.md).", ""]
     # --- interacting drops
-    inter_end = 0.1
+    inter_end = ends["interacting"]
     frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
-    runs, labels = [], []
-    for C in SPACINGS:
-        runs.append(_run("interacting-evaporation", out, frozen + [f"drop_row.spacing_ratio={C}"], inter_end, quiet))
-        labels.append(f"C = {C}")
+    sweep("interacting-evaporation", ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)],
+          out / "study_spacing", base=frozen, end_time=inter_end, log=lambda msg: None)
+    runs = [load(out / "study_spacing" / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
+    labels = [f"C = {C}" for C in SPACINGS]
     ref = _run("interacting-evaporation", out, frozen + ["drop_row.count=1", "drop_row.spacing_ratio=10",
                                                          "drop_row.box_spacing_ratio=10"], inter_end, quiet)
-    paths = compare_figures(runs + [ref], out / "study_spacing", labels + ["single, C = 10 box"])
+    paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
     _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
     from .plotting import snapshot_grid
 

@@ -165,8 +165,10 @@ def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
     sat = Saturation.from_config(cfg)
     d0 = math.sqrt(h["d2"][0])
     R0 = d0 / 2
-    Ts = h["interface_T_mean"][np.isfinite(h["interface_T_mean"])]
-    temps = (float(Ts.max()), float(Ts.min())) if Ts.size else (liq.T0, liq.T0)
+    hi = h.get("interface_T_max", h["interface_T_mean"])
+    lo = h.get("interface_T_min", h["interface_T_mean"])
+    ok = np.isfinite(hi) & np.isfinite(lo)
+    temps = (float(hi[ok].max()), float(lo[ok].min())) if ok.any() else (liq.T0, liq.T0)
     R_inf = th.conformal_radius_square(min(cfg.domain.width, cfg.domain.height))
     lines = {}
     for T in temps:

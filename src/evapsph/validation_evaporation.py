@@ -154,10 +154,10 @@ def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25) -> tup
     late = hist["t"] >= 0.6 * t_end
     slope = -np.polyfit(hist["t"][late], G[late], 1)[0]
     lifetime = float(hist["t"][-1] + G[-1] / slope)
-    Ts = hist["interface_T_mean"][1:]
+    # the extreme surface temperatures of the run: over the interface particles and the samples
+    T_hi, T_lo = np.nanmax(hist["interface_T_max"][1:]), np.nanmin(hist["interface_T_min"][1:])
     sat = sim.saturation
-    bounds = [th.lifetime_2d(R[0], R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0)
-              for T in (Ts.max(), Ts.min())]
+    bounds = [th.lifetime_2d(R[0], R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0) for T in (T_hi, T_lo)]
     T_wb, _ = th.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D), sat, gas.Y0)
     dT = np.diff(hist["liquid_T_mean"])
     checks = [

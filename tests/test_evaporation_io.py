@@ -1,0 +1,66 @@
+"""Evaporation outputs: history columns, frame fields, figures, comparison plots."""
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+import evapsph
+
+COLUMNS = ("liquid_T_mean liquid_T_min liquid_T_max interface_T_mean interface_Y_mean evaporation_rate d2 "
+           "absorbed_vapour_mass energy_total").split()
+
+
+@pytest.fixture(scope="module")
+def evap_runs(tmp_path_factory):
+    root = tmp_path_factory.mktemp("evap")
+    runs = []
+    for dx in ("6e-5", "4e-5"):
+        runs.append(evapsph.run("single-evaporation", root / f"dx{dx}",
+                                overrides=[f"domain.dx={dx}", "run.output_interval=2.5e-4", "output.vtk=false"],
+                                end_time=1e-3))
+    return runs
+
+
+def test_history_has_the_evaporation_columns(evap_runs):
+    h = evap_runs[0].history
+    for c in COLUMNS:
+        assert c in h and np.isfinite(h[c][1:]).all(), c
+    assert (np.diff(h["d2"]) <= 0).all() and h["evaporation_rate"][-1] > 0
+    assert h["liquid_T_min"][-1] < h["liquid_T_mean"][-1] <= h["liquid_T_max"][-1]
+    assert np.abs(h["mass_error"]).max() < 1e-12
+    assert np.allclose(h["energy_total"], h["energy_total"][0], rtol=1e-12)
+
+
+def test_frames_carry_T_Y_and_vapour_mass(evap_runs):
+    run = evap_runs[0]
+    with h5py.File(run.path / "particles.h5", "r") as f:
+        g = f["frame_00004"]
+        for k in ("T", "Y", "vapour_mass"):
+            assert g[k].shape == (g["x"].shape[0],)
+        gas = g["phase"][()] == 0
+        np.testing.assert_allclose(g["Y"][()][gas], g["vapour_mass"][()][gas] / g["m"][()][gas], rtol=1e-12)
+
+
+def test_plot_makes_the_papers_figures(evap_runs, tmp_path):
+    run = evap_runs[0]
+    for name in ("phase", "temperature", "vapour", "gas_mass", "d2"):
+        assert (run.path / "figures" / f"{name}.png").stat().st_size > 1000
+    out = tmp_path / "cmp"
+    p = subprocess.run([sys.executable, "-m", "evapsph", "plot", str(evap_runs[0].path), str(evap_runs[1].path),
+                        "--out", str(out)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert (out / "liquid_mass.png").exists() and (out / "evaporated_mass.png").exists()
+
+
+def test_theory_lines_of_the_d2_plot(evap_runs):
+    from evapsph.plotting import theory_lines
+
+    t = np.linspace(0, 10.0, 50)
+    lines = theory_lines(evap_runs[0], t)
+    assert len(lines) == 4
+    three_d = [v for k, v in lines.items() if k.startswith("3D")]
+    two_d = [v for k, v in lines.items() if k.startswith("2D")]
+    # the 3D law of a drop at ~353 K is gone by ~4.3 s; the 2D law in the 2.4 mm box lasts ~8.4 s
+    assert three_d[0][t > 4.5].max() == 0.0 and two_d[0][(t > 4.5) & (t < 8.0)].min() > 0.0

@@ -1,0 +1,26 @@
+"""`evapsph paper --quick`, shrunk further: every figure file and the report are written."""
+import evapsph.paper as paper_mod
+
+FIGS = ["fig03_square-droplet.png", "fig04_square-droplet-quintic.png", "fig05_droplet-coalescence.png",
+        "fig07_resolutions.png", "fig08_resolution_liquid_mass.png", "fig09_single_drop.png",
+        "fig10_temperature.png", "fig11_vapour_mass_fraction.png", "fig12_gas_particle_mass.png",
+        "fig13_d2_against_time.png", "fig14_temperature_vs_C.png", "fig15_vapour_vs_C.png",
+        "fig16_evaporated_mass_vs_C.png"]
+
+
+def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
+    monkeypatch.setattr(paper_mod, "QUICK", {"capillary": 1e-4, "evaporation": 2e-4, "interacting": 2e-3})
+    monkeypatch.setattr(paper_mod, "RESOLUTIONS", {2401: 6e-5, 3721: 4e-5})
+    monkeypatch.setattr(paper_mod, "SPACINGS", (2, 6, 10))
+    report = paper_mod.paper(tmp_path, quick=True, quiet=True)
+    for f in FIGS:
+        assert (tmp_path / f).stat().st_size > 1000, f
+    text = report.read_text()
+    assert "| ratio |" in text and "C > 8" in text and "Resolution study" in text
+    # the studies ran as sweeps, with their tables
+    assert (tmp_path / "study_resolution" / "sweep.csv").exists()
+    assert (tmp_path / "study_spacing" / "sweep.csv").exists()
+    # running it again reuses every finished run
+    log = (tmp_path / "study_spacing" / "completions.log").read_text().split()
+    paper_mod.paper(tmp_path, quick=True, quiet=True)
+    assert (tmp_path / "study_spacing" / "completions.log").read_text().split() == log
