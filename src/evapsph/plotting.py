@@ -200,37 +200,32 @@ def d2_figure(run: RunData, path: Path) -> Path:
 
 def compare_figures(runs: list[RunData], out: Path, labels: list[str] | None = None) -> list[Path]:
     """Comparison plots across runs: liquid mass (Fig. 8) and evaporated mass (Fig. 16)."""
-    plt = _plt()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     labels = labels or [r.path.name for r in runs]
-    paths = []
+    return [
+        _curves(runs, labels, lambda r, h: h["liquid_mass"] / h["liquid_mass"][0], "liquid mass / initial",
+                "liquid mass (the paper's Fig. 8)", out / "liquid_mass.png"),
+        _curves(runs, labels, lambda r, h: (h["liquid_mass"][0] - h["liquid_mass"]) / max(len(r.config.droplets), 1),
+                "evaporated mass per drop [kg/m]", "evaporated mass per drop (the paper's Fig. 16)",
+                out / "evaporated_mass.png"),
+    ]
+
+
+def _curves(runs, labels, y_of, ylabel: str, title: str, path: Path) -> Path:
+    """One curve per run of y_of(run, history) against t."""
+    plt = _plt()
     fig, ax = plt.subplots(figsize=(5.6, 4.0))
     for r, lab in zip(runs, labels):
-        h = r.history
-        ax.plot(h["t"], h["liquid_mass"] / h["liquid_mass"][0], label=lab)
+        ax.plot(r.history["t"], y_of(r, r.history), label=lab)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("liquid mass / initial")
-    ax.set_title("liquid mass (the paper's Fig. 8)", fontsize=9)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    paths.append(out / "liquid_mass.png")
-    fig.savefig(paths[-1], dpi=110)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
-    fig, ax = plt.subplots(figsize=(5.6, 4.0))
-    for r, lab in zip(runs, labels):
-        h = r.history
-        n_drops = max(len(r.config.droplets), 1)
-        ax.plot(h["t"], (h["liquid_mass"][0] - h["liquid_mass"]) / n_drops, label=lab)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("evaporated mass per drop [kg/m]")
-    ax.set_title("evaporated mass per drop (the paper's Fig. 16)", fontsize=9)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    paths.append(out / "evaporated_mass.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
-    return paths
+    return path
 
 
 def initial_distributions(runs: list[RunData], labels: list[str], path: Path) -> Path:
