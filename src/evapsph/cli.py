@@ -118,6 +118,12 @@ def _dispatch(args) -> int:
               f"{data.n_frames} frames -> {data.path}")
         if data.message:
             print(data.message)
+        figs = data.path / "figures"
+        if figs.is_dir():
+            names = sorted(p.name for p in figs.glob("*.png"))
+            print(f"figures: {figs}/ ({', '.join(names)})")
+            if "d2.png" in names:
+                print(f"d^2 against time with the 3D D^2 law and the 2D law: {figs / 'd2.png'}")
         return 0
     if args.command == "validate":
         from .validation import validate
