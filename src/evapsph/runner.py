@@ -107,6 +107,9 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
         if not (isinstance(end_time, (int, float)) and end_time > 0):
             raise ConfigError(f"--end-time {end_time!r}: must be a positive time in seconds")
         cfg.run.end_time = float(end_time)
+        chosen = any(o.replace(" ", "").startswith("run.output_interval=") for o in overrides or [])
+        if not resume and not chosen and cfg.run.end_time < 10 * cfg.run.output_interval:
+            cfg.run.output_interval = cfg.run.end_time / 10  # a shortened run still gets 10 frames
         cfg.run.output_interval = min(cfg.run.output_interval, cfg.run.end_time)
     if max_steps is not None:
         if max_steps < 0:
