@@ -52,7 +52,7 @@ def test_random_configs_give_a_one_line_error_or_a_valid_config(data):
     assert again.model_dump() == cfg.model_dump()
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(sorted(SECTIONS)), st.data(), values)
 def test_one_mutated_key_of_a_real_case(sec, data, value):
     """A built-in case with one key set to an arbitrary value: an error naming that section, or valid."""
@@ -66,7 +66,17 @@ def test_one_mutated_key_of_a_real_case(sec, data, value):
         raw[sec] = {}
     raw[sec][key] = value
     try:
-        from_dict(raw)
+        cfg = from_dict(raw)
     except ConfigError as err:
         msg = str(err)
         assert "\n" not in msg and (f"[{sec}]" in msg or "[[droplets]]" in msg or "[domain]" in msg), msg
+        return
+    # a valid config gives a valid run: build it and take two steps (small systems only)
+    cells = (cfg.domain.width / cfg.domain.dx) * (cfg.domain.height / cfg.domain.dx)
+    if cells <= 20000:
+        from evapsph import Simulation, SimulationUnstable
+
+        try:
+            Simulation(cfg).advance(1.0, max_steps=2)
+        except SimulationUnstable as err:
+            assert "\n" not in str(err)

@@ -46,7 +46,6 @@ def _nlist(x):
 @given(systems())
 def test_merge_split_conserves_mass_momentum_energy_and_count(system):
     x, v, rho, m, T, Y, M, phase, dist, dmin = system
-    cp = np.where(phase == LIQUID, 4180.0, 1000.0)
     before = {
         "n": (phase == LIQUID).sum() + (phase == GAS).sum(),
         "mass_l": m[phase == LIQUID].sum(), "mass_g": m[phase == GAS].sum(), "vapour": M[phase == GAS].sum(),

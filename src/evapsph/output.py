@@ -45,6 +45,20 @@ def _atomic_write_text(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+def atomic_write_text(path: Path, text: str) -> None:
+    """Public name of the atomic text writer (reports, tables)."""
+    _atomic_write_text(Path(path), text)
+
+
+def save_figure(fig, path: Path, dpi: int = 110) -> Path:
+    """Save a matplotlib figure through a temporary name."""
+    path = Path(path)
+    tmp = path.with_name(path.stem + ".tmp" + path.suffix)
+    fig.savefig(tmp, dpi=dpi)
+    os.replace(tmp, path)
+    return path
+
+
 def _atomic_h5(path: Path, fill) -> None:
     """Write an HDF5 file through a temporary name: a kill leaves the old file or the new."""
     tmp = path.with_name(path.name + ".tmp")

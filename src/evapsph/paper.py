@@ -22,13 +22,14 @@ re-plotted like any run, and running the command again skips what is complete.
 """
 from __future__ import annotations
 
+import os
 import shutil
 import time
 from pathlib import Path
 
 import numpy as np
 
-from .output import load
+from .output import atomic_write_text, load
 from .runner import run
 
 RESOLUTIONS = {2401: 5e-5, 3721: 4e-5, 6561: 3e-5, 14641: 2e-5}
@@ -48,7 +49,9 @@ def _run(case, out, sets, end, quiet):
 
 
 def _copy(src: Path, dst: Path) -> Path:
-    shutil.copyfile(src, dst)
+    tmp = dst.with_name(dst.stem + ".tmp" + dst.suffix)
+    shutil.copyfile(src, tmp)
+    os.replace(tmp, dst)
     return dst
 
 
@@ -141,5 +144,5 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
               "to the walls, so the box grows with C.", ""]
     lines += [f"Total time {time.perf_counter() - t0:.0f} s.", ""]
     report = out / "report.md"
-    report.write_text("\n".join(lines))
+    atomic_write_text(report, "\n".join(lines))
     return report

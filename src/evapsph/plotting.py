@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import RunData, load
+from .output import RunData, load, save_figure
 from .state import BOUNDARY, GAS, LIQUID
 
 PHASE_COLOURS = {GAS: "#9ecae1", LIQUID: "#08306b", BOUNDARY: "#bdbdbd"}
@@ -88,7 +88,7 @@ def snapshot_figure(run: RunData, field: str, path: Path, label: str, frames: li
         fig.colorbar(sc, ax=axes[0].tolist(), label=label, shrink=0.85)
     fig.suptitle(title or f"{run.config.run.name}: {label}", fontsize=10)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path)
     plt.close(fig)
     return path
 
@@ -110,7 +110,7 @@ def history_figure(run: RunData, path: Path) -> Path:
         ax.set_xlabel("t [ms]")
     fig.suptitle(run.config.run.name, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path)
     plt.close(fig)
     return path
 
@@ -193,7 +193,7 @@ def d2_figure(run: RunData, path: Path) -> Path:
     ax.set_title(f"{run.config.run.name}: d^2 against time (the paper's Fig. 13)", fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path)
     plt.close(fig)
     return path
 
@@ -223,7 +223,7 @@ def _curves(runs, labels, y_of, ylabel: str, title: str, path: Path) -> Path:
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path)
     plt.close(fig)
     return path
 
@@ -236,7 +236,7 @@ def initial_distributions(runs: list[RunData], labels: list[str], path: Path) ->
         draw_particles(ax, r.frame(0), "phase")
         ax.set_title(lab, fontsize=9)
     fig.suptitle("initial particle distributions (the paper's Fig. 7)", fontsize=10)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path)
     plt.close(fig)
     return path
 
@@ -257,6 +257,6 @@ def snapshot_grid(runs: list[RunData], labels: list[str], field: str, path: Path
         ax.set_anchor("W")
         ax.set_title(f"{lab}, t = {f['t']:.3g} s", fontsize=9)
     fig.colorbar(sc, ax=axes[:, 0].tolist(), label=label, shrink=0.8)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path)
     plt.close(fig)
     return path

@@ -123,9 +123,9 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
         writer = RunWriter(out, cfg, resume=mark)
         if end_time is not None:
             from .config import to_toml
-            from .output import _atomic_write_text
+            from .output import atomic_write_text
 
-            _atomic_write_text(out / "config.toml", to_toml(cfg))
+            atomic_write_text(out / "config.toml", to_toml(cfg))
         counters = (int(mark["k_out"]), int(mark["k_hist"]))
     else:
         prepare_directory(out, force=force)

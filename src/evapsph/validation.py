@@ -16,6 +16,7 @@ import numpy as np
 
 from . import diagnostics as dg
 from .config import load_config
+from .output import atomic_write_text, save_figure
 from .solver import Simulation, SimulationUnstable
 from .state import LIQUID
 
@@ -216,7 +217,7 @@ def validate(out: Path, quick: bool = False) -> Path:
         if png:
             lines += [f"![{title}]({png.name})", ""]
     path = out / "report.md"
-    path.write_text("\n".join(lines))
+    atomic_write_text(path, "\n".join(lines))
     return path
 
 
@@ -274,6 +275,6 @@ def _plot_group(out: Path, title: str, checks: list[Check]):
     fig.suptitle(title)
     fig.tight_layout()
     path = out / (title.split(" (")[0].lower().replace(" ", "_").replace("-", "") + ".png")
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, dpi=100)
     plt.close(fig)
     return path
