@@ -96,17 +96,22 @@ def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, en
 
 @njit(cache=True, parallel=True)
 def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
-                   V, field, w0, normalise, smoothed):
+                   V, field, w0, normalise, smoothed, eta2, lap_corr):
     """W_ij and g_ij = W'/r for every listed pair at the current positions (zero beyond
     the support), and, while W_ij is at hand, the kernel sum of a particle field (the
     smoothed colour of eq. 13): smoothed_i = sum_j V_j f_j W_ij (self included),
-    divided by sum_j V_j W_ij if ``normalise``."""
+    divided by sum_j V_j W_ij if ``normalise``. If ``lap_corr`` has an entry per
+    particle, it also gets the Laplacian normalisation of the transport pass,
+    c_i = -2 / sum_j V_j r_ij^2 F_ij, F_ij = g r^2 / (r^2 + eta2): 1 in the continuum,
+    1.026 on the h/dx = 1.3 lattice, where the Cleary Laplacian reads 2.6 % low."""
     r2max = support * support
+    want = lap_corr.size == x.shape[0]
     for i in prange(x.shape[0]):
         xi = x[i, 0]
         yi = x[i, 1]
         sf = V[i] * field[i] * w0
         sv = V[i] * w0
+        mom = 0.0
         for k in range(start[i], end[i]):
             j = nbr[k]
             dx = xi - x[j, 0]
@@ -119,10 +124,15 @@ def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
                 g[k] = dwij / r if r > 0.0 else 0.0
                 sf += V[j] * field[j] * wij
                 sv += V[j] * wij
+                if want:
+                    gk = g[k]
+                    mom += V[j] * r2 * (gk * r2 / (r2 + eta2))
             else:
                 w[k] = 0.0
                 g[k] = 0.0
         smoothed[i] = sf / sv if normalise else sf
+        if want:
+            lap_corr[i] = -2.0 / mom if mom < 0.0 else 1.0
 
 
 @njit(cache=True)
@@ -133,6 +143,9 @@ def max_displacement2(x, x_ref):
         dy = x[i, 1] - x_ref[i, 1]
         d2 = max(d2, dx * dx + dy * dy)
     return d2
+
+
+_NONE = np.zeros(0)
 
 
 class NeighbourList:
@@ -196,13 +209,14 @@ class NeighbourList:
     def needs_rebuild(self, x) -> bool:
         return self.n != x.shape[0] or 4.0 * max_displacement2(x, self.x_ref) >= self.skin * self.skin
 
-    def update(self, x, V, field, normalise, smoothed):
+    def update(self, x, V, field, normalise, smoothed, eta2=0.0, lap_corr=None):
         """Kernel values at positions x (rebuilding the rows if needed); fills ``smoothed``
-        (see :func:`refresh_kernel`)."""
+        and, if given, ``lap_corr`` (see :func:`refresh_kernel`)."""
         if self.needs_rebuild(x):
             self.rebuild(x)
         refresh_kernel(x, self.start, self.end, self.nbr, self.kernel_id, self.h, self.norm, self.radius,
-                       self.w, self.g, V, field, self.w0, normalise, smoothed)
+                       self.w, self.g, V, field, self.w0, normalise, smoothed, eta2,
+                       lap_corr if lap_corr is not None else _NONE)
         return self
 
     def invalidate(self):

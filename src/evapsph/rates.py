@@ -10,7 +10,8 @@ functions of several models for every particle i (physics.md section 10).
    artificial stress (eqs. 17-19, same phase, :mod:`evapsph.artificial_stress`);
 4. :func:`kinematic_pass` -- after the kick, with the new velocities:
    continuity (eq. 3, :mod:`evapsph.continuity`) and XSPH (eq. 21, :mod:`evapsph.xsph`);
-5. :func:`transport_pass` -- heat and mass transfer (evaporation only): conduction and
+5. :func:`transport_pass` -- heat and mass transfer (evaporation only; its Laplacian
+   normalisation c_i is summed with the kernel refresh, :mod:`evapsph.neighbours`): conduction and
    the latent-heat sink (eq. 5, :mod:`evapsph.energy`), gas-liquid and gas-gas transfer
    (eqs. 6, 10, 12, :mod:`evapsph.mass_transfer`).
 
@@ -191,27 +192,6 @@ def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph)
         drho[i] = dr
         xsph[i, 0] = xx
         xsph[i, 1] = xy
-
-
-@njit(cache=True, parallel=True)
-def laplacian_correction_pass(start, end, nbr, g, x, V, eta2, corr):
-    """c_i = -2 / sum_j V_j r_ij^2 F_ij: 1 in the continuum, 1.026 on the h/dx = 1.3
-    lattice, where the Cleary Laplacian reads 2.6 % low (validation.md). The transport
-    pass uses the pair mean (c_i + c_j)/2, which keeps every pair antisymmetric."""
-    for i in prange(V.size):
-        xi = x[i, 0]
-        yi = x[i, 1]
-        mom = 0.0
-        for k in range(start[i], end[i]):
-            gk = g[k]
-            if gk == 0.0:
-                continue
-            j = nbr[k]
-            rx = xi - x[j, 0]
-            ry = yi - x[j, 1]
-            r2 = rx * rx + ry * ry
-            mom += V[j] * r2 * gk * r2 / (r2 + eta2)
-        corr[i] = -2.0 / mom if mom < 0.0 else 1.0
 
 
 @njit(cache=True, parallel=True)

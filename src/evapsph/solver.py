@@ -46,8 +46,7 @@ from .momentum import pair_table
 from .energy import conductivity_table
 from .mass_transfer import STEFAN_Y
 from .merge_split import merge_and_split, split_candidates
-from .rates import (curvature_pass, force_pass, kinematic_pass, laplacian_correction_pass, normals_pass,
-                    smooth_curvature_pass, transport_pass)
+from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass, transport_pass
 from .saturation import Saturation
 from .shepard import shepard_filter
 from .state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
@@ -222,6 +221,7 @@ class Simulation:
         self.dT = np.zeros(n)
         self.interface = np.zeros(n, np.int8)
         self.lap_corr = np.ones(n)
+        self._lap_args = ()           # (eta^2, c_i) when the Laplacian correction is on
         self.ptr = np.zeros((n, 2))
         self.reservoir = 1.0
         self.mirror = None            # optional symmetry walls (see geometry.mirror_map)
@@ -230,6 +230,8 @@ class Simulation:
         self.saturation = Saturation.from_config(cfg)
         self.saturation.update(s)
         self.k_pair = conductivity_table(self.props.k)
+        if ev.laplacian_correction:
+            self._lap_args = ((cfg.numerics.eta * self.h) ** 2, self.lap_corr)
         self.reservoir = 2.0 if ev.reservoir_exchange == "interface" else 1.0
         if self.reservoir != 1.0:
             self.k_pair[GAS, BOUNDARY] = self.k_pair[BOUNDARY, GAS] = 4.0 * self.props.k[GAS]
@@ -249,7 +251,7 @@ class Simulation:
         """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
         s, nl, num, cfg = self.state, self.neighbours, self.cfg.numerics, self.cfg
         np.divide(s.m, s.rho, out=self.V)
-        nl.update(s.x, self.V, self.colour, num.colour_normalised, self.cbar)
+        nl.update(s.x, self.V, self.colour, num.colour_normalised, self.cbar, *self._lap_args)
         csf = self.csf_on
         if csf:
             normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar,
@@ -285,8 +287,6 @@ class Simulation:
             phase[w] = s.phase[src]
         nl = self.neighbours
         eta2 = (self.cfg.numerics.eta * self.h) ** 2
-        if ev.laplacian_correction:
-            laplacian_correction_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, eta2, self.lap_corr)
         transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.v, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
                        self.props.cp, self.props.D, eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
                        ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
@@ -303,7 +303,8 @@ class Simulation:
         s, num = self.state, self.cfg.numerics
         if self.frozen:
             np.divide(s.m, s.rho, out=self.V)
-            self.neighbours.update(s.x, self.V, self.colour, num.colour_normalised, self.cbar)
+            self.neighbours.update(s.x, self.V, self.colour, num.colour_normalised, self.cbar,
+                                  *self._lap_args)
         else:
             self.compute_rates()
         if self.evaporation:
