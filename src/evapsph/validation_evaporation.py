@@ -111,7 +111,7 @@ def stefan_tube(dx: float = 4e-5, n_gas: int = 40, t_end: float = 0.1) -> list[C
     flux = float(-sim.mdot[s.phase == LIQUID].sum()) / (8 * dx)
     gas = sim.cfg.gas
     ref = th.stefan_tube_flux(n_gas * dx, gas.rho, gas.D, float(sim.saturation(sim.cfg.liquid.T0)), gas.Y0)
-    return [Check("Stefan tube: steady vapour flux", flux, ref, 0.05, "kg/(m^2 s)")]
+    return [Check(f"Stefan tube L = {n_gas} dx: steady vapour flux", flux, ref, 0.05, "kg/(m^2 s)")]
 
 
 def frozen_drop(dx: float = 4e-5, t_end: float = 0.05) -> Check:
