@@ -180,10 +180,15 @@ def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
 
 
 def d2_figure(run: RunData, path: Path) -> Path:
+    """d^2/d0^2 with the theory lines (Fig. 13), and the liquid and surface temperatures
+    with the wet-bulb limit."""
+    from . import theory as th
+    from .saturation import Saturation
+
     plt = _plt()
     h = run.history
     t = h["t"]
-    fig, ax = plt.subplots(figsize=(5.6, 4.0))
+    fig, (ax, axT) = plt.subplots(1, 2, figsize=(11.0, 4.0))
     ax.plot(t, h["d2"] / h["d2"][0], "k-", lw=2, label="SPH")
     tt = np.linspace(0, max(float(t[-1]), 1e-12), 200)
     for (label, y), style in zip(theory_lines(run, tt).items(), ("--", ":", "-.", (0, (1, 3)))):
@@ -192,6 +197,19 @@ def d2_figure(run: RunData, path: Path) -> Path:
     ax.set_ylabel("d^2 / d0^2")
     ax.set_title(f"{run.config.run.name}: d^2 against time (the paper's Fig. 13)", fontsize=9)
     ax.legend(fontsize=7)
+    cfg = run.config
+    liq, gas = cfg.liquid, cfg.gas
+    T_wb, _ = th.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D),
+                          Saturation.from_config(cfg), gas.Y0)
+    axT.plot(t, h["liquid_T_mean"], "k-", label="liquid, mean")
+    axT.plot(t, h["liquid_T_min"], "k:", label="liquid, min")
+    if "interface_T_mean" in h:
+        axT.plot(t, h["interface_T_mean"], "C1-", label="surface, mean")
+    axT.axhline(T_wb, color="C0", ls="--", label=f"wet bulb {T_wb:.1f} K")
+    axT.set_xlabel("t [s]")
+    axT.set_ylabel("T [K]")
+    axT.set_title("liquid temperature and its quasi-steady limit", fontsize=9)
+    axT.legend(fontsize=7)
     fig.tight_layout()
     save_figure(fig, path)
     plt.close(fig)
