@@ -43,8 +43,12 @@ QUICK = {"capillary": 1e-3, "evaporation": 2e-3, "interacting": 0.1}  # "when C 
 def _run(case, out, sets, end, quiet):
     path = out / "runs" / (case if not sets else case + "_" + "_".join(s.split("=")[0].split(".")[-1] + "-" +
                                                                      s.split("=")[1] for s in sets))
-    if (path / "status.txt").exists() and load(path).status == "complete":
-        return load(path)
+    if (path / "status.txt").exists():
+        status = load(path).status
+        if status == "complete":
+            return load(path)
+        if status in ("running", "interrupted") and (path / "checkpoint.h5").exists():
+            return run(None, path, resume=True, progress=not quiet)
     return run(case, path, overrides=sets, end_time=end, progress=not quiet, force=True)
 
 
