@@ -104,6 +104,8 @@ def test_budgets_to_round_off_over_thousands_of_steps():
     assert sim.step_count == 3000
     assert sim.evaporated_mass > 0 and sim.absorbed_mass > 0
     assert max(worst) < 1e-12, worst
+    # the transferred mass carries its momentum: fluid momentum + wall and CSF impulse conserved
+    assert np.abs(sim.momentum_error()).max() < 1e-12 * float((sim.state.m * np.abs(sim.state.v).max()).sum())
     assert sim.state.n == n0 and (sim.state.count(LIQUID), sim.state.count(GAS)) == counts
     # pairwise antisymmetry: the transfer and conduction rates sum to zero over all particles
     assert abs(sim.mdot.sum()) < 1e-12 * np.abs(sim.mdot).sum()
@@ -174,3 +176,34 @@ def test_interacting_drops_trend_and_budget():
         assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
         per_drop[label] = sim.evaporated_mass / len(cfg.droplets)
     assert per_drop["C=2"] < per_drop["C=4"] < per_drop["single"], per_drop
+
+
+def test_laplacian_normalisation_on_a_lattice():
+    """The Cleary Laplacian 2 sum_j V_j (f_i - f_j) F_ij of f = x^2 + y^2 (exact: 4) reads
+    2.6 % low at h/dx = 1.3 without the eta regularisation (validation.md) and 3.6 % low
+    with it; with the moment normalisation c_i of the kernel refresh it is exact to
+    round-off on the lattice."""
+    from evapsph.kernels import KERNEL_IDS, normalisation, support_radius
+    from evapsph.neighbours import NeighbourList
+
+    dx, h = 1.0, 1.3
+    kid = KERNEL_IDS["hyperbolic"]
+    ii, jj = np.meshgrid(np.arange(21), np.arange(21), indexing="ij")
+    x = np.column_stack([ii.ravel(), jj.ravel()]).astype(float) * dx
+    V = np.full(x.shape[0], dx * dx)
+    eta2 = (0.1 * h) ** 2
+    corr = np.ones(x.shape[0])
+    nl = NeighbourList(x.min(axis=0) - 3, x.max(axis=0) + 3, support_radius(kid, h), kid, h,
+                       normalisation(kid, h, 2), dx)
+    nl.update(x, V, np.zeros_like(V), False, np.zeros_like(V), eta2, corr)
+    i = 10 * 21 + 10  # the centre
+    f = (x ** 2).sum(axis=1)
+    js = nl.nbr[nl.start[i]:nl.end[i]]
+    g = nl.g[nl.start[i]:nl.end[i]]
+    r2 = ((x[i] - x[js]) ** 2).sum(axis=1)
+    F = g * r2 / (r2 + eta2)
+    unregularised = 2 * np.sum(V[js] * (f[i] - f[js]) * g)
+    plain = 2 * np.sum(V[js] * (f[i] - f[js]) * F)
+    assert unregularised / 4 - 1 == pytest.approx(-0.026, abs=0.002)  # validation.md's figure
+    assert plain / 4 - 1 == pytest.approx(-0.036, abs=0.002)          # with eta^2 = 0.01 h^2 in F
+    assert corr[i] * plain == pytest.approx(4.0, rel=1e-12)

@@ -141,7 +141,7 @@ class Evaporation(_Section):
         "mean", "-", "Y* in the Stefan factor 1/(1-Y*) of eq. 10: pair mean (default), interface Y_s, or gas Y (paper)")
     saturation_cap: float = _f(0.95, "-", "upper bound of Y_s (Clausius-Clapeyron gives Y_s -> 1 at T_b)", gt=0, lt=1)
     laplacian_correction: bool = _f(
-        True, "-", "rescale the Cleary Laplacian of eqs. 5, 6 by its lattice moment, pair-averaged (false: as printed, 2.6 % low)")
+        True, "-", "rescale the Cleary Laplacian of eqs. 5, 6 by its lattice moment, pair-averaged (false: as printed, 3.6 % low on a lattice)")
     reservoir_exchange: Literal["interface", "centre"] = _f(
         "interface", "-", "Y_s (liquid) and the wall T, Y held at the interface: pair coefficient doubled, gas-side "
         "resistance only, as harmonic k gives for k_l >> k_g (default); 'centre': at the particle centres (eq. 10 as printed)")

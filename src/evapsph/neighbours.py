@@ -103,7 +103,8 @@ def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
     divided by sum_j V_j W_ij if ``normalise``. If ``lap_corr`` has an entry per
     particle, it also gets the Laplacian normalisation of the transport pass,
     c_i = -2 / sum_j V_j r_ij^2 F_ij, F_ij = g r^2 / (r^2 + eta2): 1 in the continuum,
-    1.026 on the h/dx = 1.3 lattice, where the Cleary Laplacian reads 2.6 % low."""
+    1.037 on the h/dx = 1.3 lattice, where the Cleary Laplacian with F_ij reads 3.6 % low
+    (2.6 % without eta, validation.md; both measured in the tests)."""
     r2max = support * support
     want = lap_corr.size == x.shape[0]
     for i in prange(x.shape[0]):

@@ -240,36 +240,32 @@ def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D,
                 flag = 1 if ph_i == LIQUID else 2
                 if not mass:
                     continue
-                # gas-liquid (eq. 10); rho D of the pair from the gas side
+                # gas-liquid (eq. 10): rho D of the pair and Y* from the gas side
                 if ph_i == GAS:
                     ys = stefan_Y(stefan_mode, Y_i, Y[j])
                     rd = 2.0 * reservoir * D[GAS] * rho_i
                 else:
                     ys = stefan_Y(stefan_mode, Y[j], Y_i)
                     rd = 2.0 * reservoir * D[GAS] * rho[j]
-                dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
-                md += dm
-                if vapour_enthalpy and ph_i == GAS:
-                    hs += dm * (T[j] - T_i)
-                if dm > 0.0:
-                    px += dm * v[j, 0]
-                    py += dm * v[j, 1]
-                else:
-                    px += dm * vix
-                    py += dm * viy
             elif mass:
                 # gas-gas and gas-wall (eq. 12, pair-mean Stefan factor)
+                ys = 0.5 * (Y_i + Y[j])
                 rd = D[ph_i] * rho_i + D[ph_j] * rho[j]
                 if ph_i == BOUNDARY or ph_j == BOUNDARY:
                     rd *= reservoir
-                dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], 0.5 * (Y_i + Y[j]), F)
-                md += dm
-                if dm > 0.0:
-                    px += dm * v[j, 0]
-                    py += dm * v[j, 1]
-                else:
-                    px += dm * vix
-                    py += dm * viy
+            else:
+                continue
+            dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
+            md += dm
+            if vapour_enthalpy and ph_i == GAS and ph_j == LIQUID:
+                hs += dm * (T[j] - T_i)
+            # the transferred mass carries the velocity of the particle it leaves
+            if dm > 0.0:
+                px += dm * v[j, 0]
+                py += dm * v[j, 1]
+            else:
+                px += dm * vix
+                py += dm * viy
         qdot[i] = q
         mdot[i] = md
         ptr[i, 0] = px

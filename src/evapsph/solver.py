@@ -97,11 +97,13 @@ def drift(dt, x, v, rho, phase, drho, xsph):
 
 
 @njit(cache=True)
-def integrate_transfer(dt, m, rho, T, Y, M, phase, mdot, dT, cp, frozen, drho):
+def integrate_transfer(dt, m, rho, T, Y, M, phase, mdot, qdot, dT, cp, frozen, drho):
     """T, m, M, Y of the fluid (walls are Dirichlet); the mass source of eq. (3) goes
     into ``drho`` (or, frozen, straight into rho). Returns the budget increments
-    (absorbed by walls, evaporated, sum of mdot c_p T_new)."""
+    (vapour absorbed by the walls, heat conducted into them, evaporated mass, sum of
+    mdot c_p T_new)."""
     absorbed = 0.0
+    wall_heat = 0.0
     evaporated = 0.0
     enthalpy = 0.0
     for i in range(m.size):
@@ -109,6 +111,7 @@ def integrate_transfer(dt, m, rho, T, Y, M, phase, mdot, dT, cp, frozen, drho):
         md = mdot[i]
         if ph == BOUNDARY:
             absorbed += dt * md
+            wall_heat += dt * qdot[i]
             continue
         T[i] += dt * dT[i]
         if ph == GAS:
@@ -128,16 +131,7 @@ def integrate_transfer(dt, m, rho, T, Y, M, phase, mdot, dT, cp, frozen, drho):
         enthalpy += dt * md * cp[ph] * T[i]
         if ph == GAS:
             Y[i] = M[i] / m[i]
-    return absorbed, evaporated, enthalpy
-
-
-@njit(cache=True)
-def wall_heat_rate(qdot, phase):
-    q = 0.0
-    for i in range(phase.size):
-        if phase[i] == BOUNDARY:
-            q += qdot[i]
-    return q
+    return absorbed, wall_heat, evaporated, enthalpy
 
 
 @njit(cache=True)
@@ -196,6 +190,7 @@ class Simulation:
         self.limits = fixed_limits(cfg, self.h)
         self.dt_fixed = min(self.limits.values())
         self.gravity = tuple(float(g) for g in cfg.domain.gravity)
+        self.eta2 = (num.eta * self.h) ** 2
         self.t = 0.0
         self.step_count = 0
         self.dt = 0.0
@@ -231,7 +226,7 @@ class Simulation:
         self.saturation.update(s)
         self.k_pair = conductivity_table(self.props.k)
         if ev.laplacian_correction:
-            self._lap_args = ((cfg.numerics.eta * self.h) ** 2, self.lap_corr)
+            self._lap_args = (self.eta2, self.lap_corr)
         self.reservoir = 2.0 if ev.reservoir_exchange == "interface" else 1.0
         if self.reservoir != 1.0:
             self.k_pair[GAS, BOUNDARY] = self.k_pair[BOUNDARY, GAS] = 4.0 * self.props.k[GAS]
@@ -250,8 +245,7 @@ class Simulation:
     def compute_rates(self):
         """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
         s, nl, num, cfg = self.state, self.neighbours, self.cfg.numerics, self.cfg
-        np.divide(s.m, s.rho, out=self.V)
-        nl.update(s.x, self.V, self.colour, num.colour_normalised, self.cbar, *self._lap_args)
+        self.refresh_neighbours()
         csf = self.csf_on
         if csf:
             normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar,
@@ -265,12 +259,20 @@ class Simulation:
                 self.kappa[:] = self.kappa_raw
         p0 = num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0
         force_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V, s.p,
-                   s.phase, self.mu_pair, (num.eta * self.h) ** 2, num.pressure_average == "density",
+                   s.phase, self.mu_pair, self.eta2, num.pressure_average == "density",
                    csf and num.cross_phase_pressure == "capillary",
                    num.artificial_stress_eps, num.artificial_stress_n, p0, 1.0 / self.w_dx,
                    csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
                    self.normal, self.unit_normal, self.kappa,
                    self.acc, self.acc_st)
+
+    def refresh_neighbours(self):
+        """Volumes, then the pair kernel values with the smoothed colour (and the
+        Laplacian normalisation of the transport pass when it is on)."""
+        s = self.state
+        np.divide(s.m, s.rho, out=self.V)
+        self.neighbours.update(s.x, self.V, self.colour, self.cfg.numerics.colour_normalised, self.cbar,
+                               *self._lap_args)
 
     def compute_transfer(self):
         """Y_s(T_l), then the transport pass (eqs. 5, 6, 10, 12)."""
@@ -286,9 +288,8 @@ class Simulation:
             phase = s.phase.copy()
             phase[w] = s.phase[src]
         nl = self.neighbours
-        eta2 = (self.cfg.numerics.eta * self.h) ** 2
         transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.v, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
-                       self.props.cp, self.props.D, eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
+                       self.props.cp, self.props.D, self.eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
                        ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
                        self.qdot, self.mdot, self.dT, self.interface, self.ptr)
 
@@ -302,9 +303,7 @@ class Simulation:
         """Advance one step (at most ``dt_max``); returns the step taken."""
         s, num = self.state, self.cfg.numerics
         if self.frozen:
-            np.divide(s.m, s.rho, out=self.V)
-            self.neighbours.update(s.x, self.V, self.colour, num.colour_normalised, self.cbar,
-                                  *self._lap_args)
+            self.refresh_neighbours()
         else:
             self.compute_rates()
         if self.evaporation:
@@ -323,10 +322,11 @@ class Simulation:
             kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
                            num.xsph_eps, self.drho, self.xsph)
         if self.evaporation:
-            self.wall_heat += dt * wall_heat_rate(self.qdot, s.phase)
-            absorbed, evaporated, enthalpy = integrate_transfer(
-                dt, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.dT, self.props.cp, self.frozen, self.drho)
+            absorbed, wall_heat, evaporated, enthalpy = integrate_transfer(
+                dt, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.qdot, self.dT, self.props.cp, self.frozen,
+                self.drho)
             self.absorbed_mass += absorbed
+            self.wall_heat += wall_heat
             self.evaporated_mass += evaporated
             self.transfer_enthalpy += enthalpy
         if not self.frozen:
@@ -425,10 +425,9 @@ class Simulation:
     def mass_error(self) -> float:
         """(fluid + absorbed mass) / initial - 1 (frozen: liquid + gas vapour + absorbed,
         since a frozen gas cell gives up air to the vapour it receives)."""
-        s = self.state
         if self.frozen:
-            now = float(s.m[s.phase == LIQUID].sum() + s.M[s.phase == GAS].sum())
-            return (now + self.absorbed_mass) / (self.liquid_mass0 + self.vapour0) - 1.0
+            return self.vapour_error()
+        s = self.state
         return (float(s.m[s.phase != BOUNDARY].sum()) + self.absorbed_mass) / self.mass0 - 1.0
 
     def vapour_error(self) -> float:
@@ -458,9 +457,8 @@ class Simulation:
             i = int(fluid[np.argmax(out)])
             raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): particle {i} left the domain "
                                      f"at ({s.x[i, 0]:.4g}, {s.x[i, 1]:.4g}) m; reduce numerics.cfl")
-        for ph, name in ((LIQUID, "liquid"), (GAS, "gas")):
-            if self.frozen:
-                break  # frozen particles keep their volume: density follows the transferred mass
+        # frozen particles keep their volume: density follows the transferred mass
+        for ph, name in () if self.frozen else ((LIQUID, "liquid"), (GAS, "gas")):
             sel = fluid[s.phase[fluid] == ph]
             if sel.size == 0:
                 continue

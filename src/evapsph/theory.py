@@ -8,14 +8,14 @@ Evaporation of a drop in stagnant gas with a Spalding number B = (Y_s - Y_inf)/(
 * :func:`rate_2d`, :func:`lifetime_2d`, :func:`radius_2d` -- the **2D** quasi-steady law
   for a cylinder inside a Dirichlet circle of radius R_inf, the right reference for a
   2D simulation: mdot' = 2 pi rho_g D ln(1+B) / ln(R_inf/R).
-* :func:`conformal_radius_square` -- R_inf of a square Dirichlet box (0.5902 a).
+* :func:`conformal_radius_square` -- R_inf of a square Dirichlet box (0.5394 a).
 
 Why the paper's comparison is 3D theory against a 2D simulation: the paper simulates a
 plane (a cylinder of infinite length) but compares with the spherical D^2 law. In 2D
 the diffusion field of a cylinder has no steady state in unbounded gas (the logarithm
 grows without limit), so the rate depends on the distance to the Dirichlet boundary,
 ln(R_inf/R), and d^2 is not linear in time. In the paper's 2.4 mm box the 2D lifetime
-is about twice the 3D one (8.79 s against 4.28 s at Y_s = 0.3545).
+is about twice the 3D one (8.40 s against 4.28 s at Y_s = 0.3545).
 
 Also: the wet-bulb temperature, the Stefan tube flux, transient 1D Stefan diffusion,
 the contact temperature of two media and the erf profiles.
