@@ -17,11 +17,60 @@ def disc(radius, dx, centre=(0.0, 0.0), square=False):
     return x, phase, np.ones(len(x))
 
 
+def ring_disc(radius, dx, stretch=0.0, seed=0):
+    """A particle at the centre and concentric rings k dx (spacing dx, as a relaxed drop
+    arranges them), liquid out to the ring at radius - dx/2, four gas rings outside, then the area-preserving map
+    (x, y) -> (x (1 + stretch), y / (1 + stretch)): an ellipse of axis ratio (1 + stretch)^2."""
+    rng = np.random.default_rng(seed)
+    pts, ph = [], []
+    for k in range(int(radius / dx) + 5):
+        r = k * dx
+        n = max(1, round(2 * math.pi * r / dx))
+        a = rng.random() * 2 * math.pi + np.arange(n) * 2 * math.pi / n
+        pts.append(np.column_stack([r * np.cos(a), r * np.sin(a)]))
+        ph += [LIQUID if r + 0.5 * dx <= radius + 1e-9 * dx else GAS] * n
+    x = np.vstack(pts)
+    x[:, 0] *= 1 + stretch
+    x[:, 1] /= 1 + stretch
+    return x, np.array(ph), np.ones(len(x))
+
+
+def test_contour_radius_reads_a_relaxed_disc_and_an_ellipse():
+    """The colour-contour radius on ring-built shapes, R/dx = 8.5 (the square drop's):
+    a disc reads round to 0.2 % (measured 0.016 %) at its radius (-0.5 %), an ellipse its
+    axis ratio to 0.5 % (measured -0.07 % and -0.13 % at 1.1 and 1.21)."""
+    x, ph, m = ring_disc(8.5, 1.0)
+    r = dg.interface_radii(x, ph, m, 1.0)
+    assert dg.roundness(x, ph, m, 1.0) < 1.002
+    assert abs(np.nanmean(r) / 8.5 - 1) < 0.01
+    for eps in (0.05, 0.1):
+        x, ph, m = ring_disc(8.5, 1.0, stretch=eps, seed=1)
+        a, b = 8.5 * (1 + eps), 8.5 / (1 + eps)
+        th = -math.pi + (np.arange(36) + 0.5) * 2 * math.pi / 36
+        exact = a * b / np.sqrt((b * np.cos(th)) ** 2 + (a * np.sin(th)) ** 2)
+        assert abs(dg.roundness(x, ph, m, 1.0) / (exact.max() / exact.min()) - 1) < 0.005
+
+
+def test_contour_radius_ignores_a_lone_particle_off_the_surface():
+    """One liquid particle on the third gas ring (3 dx outside the last liquid ring) moves
+    the outermost-particle measure by about 3 dx, the colour contour by less than 1 %
+    (measured 0.57 %)."""
+    x, ph, m = ring_disc(8.5, 1.0)
+    before = dg.interface_radii(x, ph, m, 1.0)
+    out = np.argmin(np.hypot(x[:, 0] - 11.5, x[:, 1]))
+    ph[out] = LIQUID
+    after = dg.interface_radii(x, ph, m, 1.0)
+    assert np.nanmax(np.abs(after / before - 1)) < 0.01
+    assert np.nanmax(dg.particle_radii(x, ph, m, 1.0)) > 8.5 + 2.5
+
+
 def test_roundness_of_a_lattice_disc_and_a_square():
     x, ph, m = disc(15.0, 1.0)
-    assert dg.roundness(x, ph, m, 1.0) < 1.08
+    assert dg.roundness(x, ph, m, 1.0, method="particles") < 1.08
+    assert dg.roundness(x, ph, m, 1.0) < 1.05
     x, ph, m = disc(10.0, 1.0, square=True)
-    assert abs(dg.roundness(x, ph, m, 1.0) - math.sqrt(2)) < 0.1
+    assert abs(dg.roundness(x, ph, m, 1.0, method="particles") - math.sqrt(2)) < 0.1
+    assert dg.roundness(x, ph, m, 1.0) > 1.3
 
 
 def test_gas_penetration_detects_a_gas_particle_inside():

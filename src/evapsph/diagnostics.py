@@ -84,36 +84,96 @@ def liquid_centroid(x, phase, m):
     return (m[liq, None] * x[liq]).sum(axis=0) / m[liq].sum()
 
 
-def interface_radii(x, phase, m, dx, n_bins: int = 36, centre=None):
+def _sector(d, n_bins):
+    """Angular sector (0 .. n_bins-1) of offsets ``d`` from a centre; sector k is centred
+    on the ray at angle -pi + (k + 1/2) 2 pi / n_bins."""
+    return ((np.arctan2(d[:, 1], d[:, 0]) + math.pi) / (2 * math.pi) * n_bins).astype(int) % n_bins
+
+
+def particle_radii(x, phase, m, dx, n_bins: int = 36, centre=None):
     """Outermost liquid radius in each of ``n_bins`` angular sectors about the centroid
     (plus dx/2, the half-spacing that the outer particle represents). Empty sectors
-    give NaN."""
+    give NaN. A coarse measure: on a lattice-cut circle it scatters by about dx/R
+    (max/min 1.09-1.15 at R/dx = 7.5-8.5), and one liquid particle that left the surface
+    moves its sector outwards."""
     c = liquid_centroid(x, phase, m) if centre is None else np.asarray(centre)
     liq = phase == LIQUID
     d = x[liq] - c
     r = np.hypot(d[:, 0], d[:, 1])
-    b = ((np.arctan2(d[:, 1], d[:, 0]) + math.pi) / (2 * math.pi) * n_bins).astype(int) % n_bins
     out = np.full(n_bins, np.nan)
-    np.fmax.at(out, b, r + 0.5 * dx)
+    np.fmax.at(out, _sector(d, n_bins), r + 0.5 * dx)
     return out
 
 
-def roundness(x, phase, m, dx, n_bins: int = 36) -> float:
-    """max/min of the interface radius over angular sectors (1 for a circle)."""
-    r = interface_radii(x, phase, m, dx, n_bins)
+def colour_field(points, x, phase, V, h):
+    """Shepard-interpolated colour c(p) = sum_j V_j c_j W(p - x_j) / sum_j V_j W(p - x_j)
+    at ``points`` (c_j = 1 liquid, 0 otherwise), with the cubic spline of smoothing
+    length h: the instrument's own kernel, the same whichever kernel the run used."""
+    from scipy.spatial import cKDTree
+
+    from .kernels import CUBIC, kernel_values, normalisation, support_radius
+
+    pairs = cKDTree(points).sparse_distance_matrix(cKDTree(x), support_radius(CUBIC, h), output_type="coo_matrix")
+    w = kernel_values(CUBIC, np.ascontiguousarray(pairs.data, dtype=np.float64), h, normalisation(CUBIC, h))[0]
+    w *= V[pairs.col]
+    num = np.bincount(pairs.row, w * (phase[pairs.col] == LIQUID), minlength=len(points))
+    den = np.bincount(pairs.row, w, minlength=len(points))
+    return np.divide(num, den, out=np.zeros(len(points)), where=den > 0)
+
+
+def interface_radii(x, phase, m, dx, n_bins: int = 36, centre=None, rho=None, h_factor: float = 1.3,
+                    level: float = 0.5):
+    """Interface radius along ``n_bins`` rays from the liquid centroid, at the centres of
+    the sectors of :func:`particle_radii`: the outermost radius where the interpolated
+    colour (:func:`colour_field`, h = h_factor dx) falls through ``level``, sampled every
+    dx/20 and interpolated linearly. Sub-particle: at R/dx = 8.5 it reads a ring-built
+    disc (a relaxed drop's arrangement) as round to 0.02 % and an ellipse's axis ratio to
+    0.15 %, and a single liquid particle that left the surface (its own colour stays
+    below 1/2) moves it by 0.6 % (tests/test_diagnostics.py). A lattice-cut circle reads
+    1.03-1.06 at R/dx = 7.5-10: the contour follows the staircase that the cut leaves. Particle volumes
+    m/rho, or dx^2 where ``rho`` is not given. Rays with no crossing give NaN."""
+    c = liquid_centroid(x, phase, m) if centre is None else np.asarray(centre)
+    h = h_factor * dx
+    V = m / rho if rho is not None else np.full(len(m), dx * dx)
+    liq = phase == LIQUID
+    r_out = float(np.hypot(*(x[liq] - c).T).max()) + 2.5 * h
+    rs = np.arange(0.0, r_out, dx / 20)
+    th = -math.pi + (np.arange(n_bins) + 0.5) * 2 * math.pi / n_bins
+    rays = np.column_stack([np.cos(th), np.sin(th)])
+    pts = (c + rs[None, :, None] * rays[:, None, :]).reshape(-1, 2)
+    col = colour_field(pts, x, phase, V, h).reshape(n_bins, rs.size)
+    out = np.full(n_bins, np.nan)
+    inside = col >= level
+    for k in range(n_bins):
+        down = np.flatnonzero(inside[k, :-1] & ~inside[k, 1:])
+        if down.size:
+            i = down[-1]
+            a, b = col[k, i], col[k, i + 1]
+            out[k] = rs[i] + (a - level) / (a - b) * (rs[i + 1] - rs[i])
+    return out
+
+
+def roundness(x, phase, m, dx, n_bins: int = 36, rho=None, method: str = "contour") -> float:
+    """max/min of the interface radius over ``n_bins`` directions (1 for a circle):
+    ``method`` "contour" (:func:`interface_radii`, default) or "particles"
+    (:func:`particle_radii`, the outermost particle per sector)."""
+    if method == "particles":
+        r = particle_radii(x, phase, m, dx, n_bins)
+    else:
+        r = interface_radii(x, phase, m, dx, n_bins, rho=rho)
     return float(np.nanmax(r) / np.nanmin(r))
 
 
-def gas_penetration(x, phase, m, dx, n_bins: int = 72, centre=None) -> float:
-    """Deepest gas particle inside the liquid, measured from the interface along its ray
-    from the centre (for liquid bodies star-shaped about that centre; 0 if none)."""
+def gas_penetration(x, phase, m, dx, n_bins: int = 72, centre=None, rho=None) -> float:
+    """Deepest gas particle inside the liquid, measured from the interface
+    (:func:`interface_radii`) along its ray from the centre (for liquid bodies
+    star-shaped about that centre; 0 if none)."""
     c = liquid_centroid(x, phase, m) if centre is None else np.asarray(centre)
-    r_int = interface_radii(x, phase, m, dx, n_bins, centre=c)
+    r_int = interface_radii(x, phase, m, dx, n_bins, centre=c, rho=rho)
     gas = phase == GAS
     d = x[gas] - c
     r = np.hypot(d[:, 0], d[:, 1])
-    b = ((np.arctan2(d[:, 1], d[:, 0]) + math.pi) / (2 * math.pi) * n_bins).astype(int) % n_bins
-    depth = r_int[b] - r
+    depth = r_int[_sector(d, n_bins)] - r
     depth = depth[np.isfinite(depth)]
     return float(max(depth.max(), 0.0)) if depth.size else 0.0
 

@@ -80,7 +80,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
                       ("fig05", "droplet-coalescence")):
         data = _run(case, out, [], cap_end, quiet)
         f = data.frame(-1)
-        rnd = dg.roundness(f["x"], f["phase"], f["m"], data.config.domain.dx)
+        rnd = dg.roundness(f["x"], f["phase"], f["m"], data.config.domain.dx, rho=f["rho"])
         _copy(data.path / "figures" / "phase.png", out / f"{fig}_{case}.png")
         lines.append(f"| {fig[3:].lstrip('0')} | {case} | {rnd:.3f} (t = {f['t'] * 1e3:.3g} ms) | round at 5 ms |")
     # --- section 4.2: resolution study and the single drop
