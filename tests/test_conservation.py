@@ -56,3 +56,17 @@ def test_rest_state_stays_at_rest_without_surface_tension(small_drop_config):
     for _ in range(200):
         sim.step()
     assert np.abs(sim.state.v).max() < 1e-9
+
+
+def test_advance_in_chunks_ends(small_drop_config):
+    """A loop ``while sim.t < end: sim.advance(min(sim.t + end / 13, end))`` ends: where
+    the chunks' sum falls a round-off short of ``end`` (here by 4e-20 s after 13 calls),
+    the next call lands on it (before the fix that call did nothing, for ever)."""
+    from evapsph.solver import Simulation
+
+    sim = Simulation(small_drop_config())
+    end, calls = 1e-4, 0
+    while sim.t < end and calls < 100:
+        sim.advance(min(sim.t + end / 13, end))
+        calls += 1
+    assert calls <= 14 and sim.t == end

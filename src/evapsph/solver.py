@@ -377,6 +377,8 @@ class Simulation:
             self.step(t_end - self.t)
             if max_steps and self.step_count - n0 >= max_steps:
                 break
+        if self.t < t_end and self.t >= t_end * (1 - 1e-12):
+            self.t = t_end  # land on t_end, so that a loop "while sim.t < t: sim.advance(t)" ends
 
     # --- restart ------------------------------------------------------------------
     _SCALARS = ("t", "step_count", "dt", "absorbed_mass", "evaporated_mass", "wall_heat", "transfer_enthalpy",
