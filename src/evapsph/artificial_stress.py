@@ -12,7 +12,7 @@ physics.md's 0.3: applied between same-phase particles only, a compressive S_k p
 liquid's interface band outwards by about 0.3 x the Laplace gauge pressure that nothing on
 the gas side answers. Measured with the balanced pair pressure: eps2 = 0.3 takes the static
 drop's jump from +2.7 % to -6.9 % at R/dx = 15 and leaves the square drop at max/min radius
-1.148 with a liquid particle 3 h out of the surface at 5 ms; with eps2 = 0 1.114 and none.
+1.148 (outermost-particle measure) with a liquid particle 3 h out of the surface at 5 ms; with eps2 = 0 1.114 and none.
 
 The pressure in S_k is the gauge pressure p - p_r by default
 (``numerics.artificial_stress_pressure = "gauge"``). With the absolute pressure (the
