@@ -56,12 +56,22 @@ def test_mode2_oscillation_period():
     _assert(period)
 
 
+def test_mode4_oscillation_period_default_h():
+    """Mode 4 at the default h = 1.3 dx, R = 0.3385 mm (the square drop's) at R/dx = 17:
+    period within 2 % of the 2D Rayleigh value 0.592 ms over 1.5 ms (measured +0.6 %;
+    +9 % at R/dx = 8.5). Unlike mode 2, it converges with R/dx at this h."""
+    (period,) = V.oscillating_drop(16.925, 1.5e-3, 3.385e-4, mode=4)
+    _assert(period)
+    assert abs(period.error) < 0.02, period.error
+
+
 @NOT_MET
 def test_mode2_oscillation_period_default_h():
     """With the default h = 1.3 dx the period is short by a margin that does not shrink
     with R/dx (-10.7 / -10.5 / -10.0 % at R/dx = 10 / 15 / 20 over 3.2 ms; -12 % over
     2.5 ms at 15): it converges with h/dx instead (-2.4 / +0.6 / +0.1 % at h = 1.4 / 1.5 / 1.6 dx,
-    R/dx = 10)."""
+    R/dx = 10), and grows with the background pressure (-7.3 / -10.9 / -15.5 % at
+    p_r = 50 / 150 / 300 Pa, R/dx = 10): the pair pressure's zero-order error (README)."""
     (period,) = V.oscillating_drop(15, 2.5e-3)
     _assert(period)
 

@@ -88,3 +88,18 @@ def test_pressure_jump_and_second_moment():
     assert abs(dg.second_moment_difference(x, ph, m)) < 1e-9
     x[:, 0] *= 1.1
     assert dg.second_moment_difference(x, ph, m) > 0
+    assert abs(dg.mode_moment(x, ph, m, 2) / dg.second_moment_difference(x, ph, m) - 1) < 1e-12
+
+
+def test_mode_moment_picks_its_mode():
+    """sum m r^n cos(n theta): a ring-built disc perturbed by r -> r (1 + 0.05 cos 4 theta)
+    has a mode-4 moment near 4 (0.05) / 2 = 0.1 of the mean r^4 (first order) and none in
+    mode 2."""
+    x, ph, m = ring_disc(8.5, 1.0)
+    th = np.arctan2(x[:, 1], x[:, 0])
+    x4 = x * (1 + 0.05 * np.cos(4 * th))[:, None]
+    liq = ph == LIQUID
+    r4 = (np.hypot(*x[liq].T) ** 4).mean()
+    assert abs(dg.mode_moment(x, ph, m, 4)) < 1e-3 * r4
+    assert 0.08 * r4 < dg.mode_moment(x4, ph, m, 4) < 0.12 * r4
+    assert abs(dg.mode_moment(x4, ph, m, 2)) < 1e-3 * abs(dg.mode_moment(x4, ph, m, 4))

@@ -188,6 +188,15 @@ def pressure_jump(x, phase, p, centre, radius, margin):
     return float(p[inner].mean() - p[outer].mean())
 
 
+def mode_moment(x, phase, m, n: int):
+    """sum m r^n cos(n theta) / sum m of the liquid about its centroid: the signal of a
+    surface mode n (n = 2: I_xx - I_yy)."""
+    liq = phase == LIQUID
+    c = liquid_centroid(x, phase, m)
+    z = (x[liq, 0] - c[0]) + 1j * (x[liq, 1] - c[1])
+    return float((m[liq] * (z ** n).real).sum() / m[liq].sum())
+
+
 def second_moment_difference(x, phase, m):
     """I_xx - I_yy of the liquid about its centroid (the mode-2 oscillation signal)."""
     liq = phase == LIQUID

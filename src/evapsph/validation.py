@@ -107,23 +107,26 @@ def oscillation_period(t: np.ndarray, signal: np.ndarray) -> float:
 
 
 def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4,
-                     amplitude: float = 0.1, **over) -> list[Check]:
+                     amplitude: float = 0.1, mode: int = 2, **over) -> list[Check]:
+    """A drop started with the potential flow of surface mode ``mode`` (amplitude in m/s
+    at the surface): its period from the zero crossings of the moment sum m r^n cos(n theta)
+    against the 2D Rayleigh value."""
     dx = radius / r_over_dx
     box = 2 * round(0.8e-3 / dx) * dx
     sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
             f"droplets.0.x={box / 2!r}", f"droplets.0.y={box / 2!r}", f"droplets.0.radius={radius!r}",
-            f"droplets.0.amplitude={amplitude!r}"]
+            f"droplets.0.amplitude={amplitude!r}", f"droplets.0.mode={mode}"]
     sets += [f"{k}={v}" for k, v in over.items()]
     cfg = load_config("oscillating-droplet", sets)
     sim = Simulation(cfg)
     rows = np.array(_advance_sampling(sim, end_time, end_time / 200,
-                                      lambda s: (s.t, dg.second_moment_difference(s.state.x, s.state.phase,
-                                                                                  s.state.m))))
+                                      lambda s: (s.t, dg.mode_moment(s.state.x, s.state.phase, s.state.m, mode))))
     t, d = rows.T
     T = oscillation_period(t, d)
-    ref = rayleigh_period(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
-    return [Check(f"mode-2 oscillation R/dx={r_over_dx:g}, h={cfg.domain.h_factor:g} dx: period", T, ref, 0.10, "s",
-                  series={"t": t, "Ixx-Iyy": d})]
+    ref = rayleigh_period(mode, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
+    key = "Ixx-Iyy" if mode == 2 else f"mode-{mode} moment"
+    return [Check(f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx: period", T, ref, 0.10,
+                  "s", series={"t": t, key: d})]
 
 
 def _shape_case(case: str, end_time: float, overrides: list[str]):
@@ -210,10 +213,13 @@ def validate(out: Path, quick: bool = False) -> Path:
     groups.append(("Static drop", _guard("static drop R/dx=7.5", static_drop, 7.5, end)
                    + _guard("static drop R/dx=15", static_drop, 15, end)))
     t_osc = 3.2e-3 if quick else 5e-3
-    groups.append(("Mode-2 oscillation", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
+    groups.append(("Drop oscillations", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
                    # the period converges with h/dx, not with R/dx (README): also at h = 1.5 dx
                    + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
-                            lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))))
+                            lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
+                   # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
+                   + _guard("mode-4 oscillation R/dx=17",
+                            lambda: oscillating_drop(16.925, 3e-3, 3.385e-4, mode=4))))
     groups.append(("Square drop (Figs. 3, 4)", _guard("square drop (hyperbolic)", square_drop, "hyperbolic", end)
                    + _guard("square drop (quintic)", square_drop, "quintic", end)))
     groups.append(("Coalescence (Fig. 5)", _guard("coalescence", coalescence, end)
@@ -285,7 +291,7 @@ def _plot_group(out: Path, title: str, checks: list[Check]):
             ax.set_title(c.name.split(":")[0], fontsize=8)
             ax.legend(fontsize=7)
     else:
-        keys = [k for k in seen[0] if k != "t"]
+        keys = list(dict.fromkeys(k for series in seen for k in series if k != "t"))
         fig, axes = plt.subplots(1, len(keys), figsize=(4.2 * len(keys), 3.4), squeeze=False)
         for series, c in zip(seen, [c for c in checks if c.series][:: max(1, len(checks) // len(seen))]):
             for ax, k in zip(axes[0], keys):
