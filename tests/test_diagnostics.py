@@ -64,6 +64,13 @@ def test_contour_radius_ignores_a_lone_particle_off_the_surface():
     assert np.nanmax(dg.particle_radii(x, ph, m, 1.0)) > 8.5 + 2.5
 
 
+def test_interface_radii_without_liquid_are_nan():
+    x, ph, m = ring_disc(4.5, 1.0)
+    ph[:] = GAS
+    assert np.isnan(dg.interface_radii(x, ph, m, 1.0)).all()
+    assert dg.gas_penetration(x, ph, m, 1.0) == 0.0
+
+
 def test_roundness_of_a_lattice_disc_and_a_square():
     x, ph, m = disc(15.0, 1.0)
     assert dg.roundness(x, ph, m, 1.0, method="particles") < 1.08

@@ -131,11 +131,14 @@ def interface_radii(x, phase, m, dx, n_bins: int = 36, centre=None, rho=None, h_
     0.15 %, and a single liquid particle that left the surface (its own colour stays
     below 1/2) moves it by 0.6 % (tests/test_diagnostics.py). A lattice-cut circle reads
     1.03-1.06 at R/dx = 7.5-10: the contour follows the staircase that the cut leaves. Particle volumes
-    m/rho, or dx^2 where ``rho`` is not given. Rays with no crossing give NaN."""
+    m/rho, or dx^2 where ``rho`` is not given. Rays with no crossing (and every ray
+    where there is no liquid) give NaN."""
+    liq = phase == LIQUID
+    if not liq.any():
+        return np.full(n_bins, np.nan)
     c = liquid_centroid(x, phase, m) if centre is None else np.asarray(centre)
     h = h_factor * dx
     V = m / rho if rho is not None else np.full(len(m), dx * dx)
-    liq = phase == LIQUID
     r_out = float(np.hypot(*(x[liq] - c).T).max()) + 2.5 * h
     rs = np.arange(0.0, r_out, dx / 20)
     th = -math.pi + (np.arange(n_bins) + 0.5) * 2 * math.pi / n_bins
@@ -167,7 +170,9 @@ def roundness(x, phase, m, dx, n_bins: int = 36, rho=None, method: str = "contou
 def gas_penetration(x, phase, m, dx, n_bins: int = 72, centre=None, rho=None) -> float:
     """Deepest gas particle inside the liquid, measured from the interface
     (:func:`interface_radii`) along its ray from the centre (for liquid bodies
-    star-shaped about that centre; 0 if none)."""
+    star-shaped about that centre; 0 if none, or if there is no liquid)."""
+    if not (phase == LIQUID).any():
+        return 0.0
     c = liquid_centroid(x, phase, m) if centre is None else np.asarray(centre)
     r_int = interface_radii(x, phase, m, dx, n_bins, centre=c, rho=rho)
     gas = phase == GAS
