@@ -130,9 +130,9 @@ def interface_radii(x, phase, m, dx, n_bins: int = 36, centre=None, rho=None, h_
     disc (a relaxed drop's arrangement) as round to 0.02 % and an ellipse's axis ratio to
     0.15 %, and a single liquid particle that left the surface (its own colour stays
     below 1/2) moves it by 0.6 % (tests/test_diagnostics.py). A lattice-cut circle reads
-    1.03-1.06 at R/dx = 7.5-10: the contour follows the staircase that the cut leaves. Particle volumes
-    m/rho, or dx^2 where ``rho`` is not given. Rays with no crossing (and every ray
-    where there is no liquid) give NaN."""
+    1.03-1.06 at R/dx = 7.5-10: the contour follows the staircase that the cut leaves.
+    Particle volumes m/rho, or dx^2 where ``rho`` is not given. Rays with no crossing
+    (and every ray where there is no liquid) give NaN."""
     liq = phase == LIQUID
     if not liq.any():
         return np.full(n_bins, np.nan)
