@@ -121,6 +121,24 @@ def test_viscous_coalescence_rounds():
         _assert(c)
 
 
+def test_mode2_period_deficit_follows_the_background_pressure():
+    """The cause of the h = 1.3 dx deficit (README): the period error grows with p_r at
+    h = 1.3 dx and hardly at h = 1.5 dx. R/dx = 7.5, 2.5 ms, p_r = 50 and 300 Pa (the
+    latter with c_g = 30 m/s for the gas's stability). Measured: -10.3 -> -18.7 % at
+    h = 1.3 dx, -3.5 -> -5.0 % at h = 1.5 dx."""
+    def err(p_ref, h_factor):
+        over = {"numerics.p_ref": p_ref, "domain.h_factor": h_factor}
+        if p_ref > 200:
+            over["numerics.sound_speed_gas"] = 30
+        (c,) = V.oscillating_drop(7.5, 2.5e-3, **over)
+        return c.measured / c.reference - 1
+
+    growth_13 = err(50, 1.3) - err(300, 1.3)
+    growth_15 = err(50, 1.5) - err(300, 1.5)
+    assert growth_13 > 0.05, growth_13
+    assert growth_15 < 0.03, growth_15
+
+
 def test_rayleigh_period_formula():
     """validation.md: T_2 = 1.56 ms, T_3 = 0.78 ms for R = 0.3 mm."""
     assert abs(V.rayleigh_period(2, 0.0728, 1000, 1.2, 3e-4) - 1.56e-3) < 0.01e-3

@@ -1,6 +1,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from evapsph import diagnostics as dg
 from evapsph.state import GAS, LIQUID
@@ -78,6 +79,8 @@ def test_roundness_of_a_lattice_disc_and_a_square():
     x, ph, m = disc(10.0, 1.0, square=True)
     assert abs(dg.roundness(x, ph, m, 1.0, method="particles") - math.sqrt(2)) < 0.1
     assert dg.roundness(x, ph, m, 1.0) > 1.3
+    with pytest.raises(ValueError, match="method"):
+        dg.roundness(x, ph, m, 1.0, method="outermost")
 
 
 def test_gas_penetration_detects_a_gas_particle_inside():
@@ -89,13 +92,16 @@ def test_gas_penetration_detects_a_gas_particle_inside():
 
 
 def test_pressure_jump_and_second_moment():
+    """The mode-2 moment is I_xx - I_yy about the liquid's centroid."""
     x, ph, m = disc(15.0, 1.0)
     p = np.where(ph == LIQUID, 392.7, 150.0)
     assert abs(dg.pressure_jump(x, ph, p, (0, 0), 15.0, 3.0) - 242.7) < 1e-9
-    assert abs(dg.second_moment_difference(x, ph, m)) < 1e-9
+    assert abs(dg.mode_moment(x, ph, m, 2)) < 1e-9
     x[:, 0] *= 1.1
-    assert dg.second_moment_difference(x, ph, m) > 0
-    assert abs(dg.mode_moment(x, ph, m, 2) / dg.second_moment_difference(x, ph, m) - 1) < 1e-12
+    assert dg.mode_moment(x, ph, m, 2) > 0
+    liq = ph == LIQUID
+    d = x[liq] - x[liq].mean(axis=0)
+    assert abs(dg.mode_moment(x, ph, m, 2) / (d[:, 0] ** 2 - d[:, 1] ** 2).mean() - 1) < 1e-12
 
 
 def test_mode_moment_picks_its_mode():

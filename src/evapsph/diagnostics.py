@@ -162,8 +162,10 @@ def roundness(x, phase, m, dx, n_bins: int = 36, rho=None, method: str = "contou
     (:func:`particle_radii`, the outermost particle per sector)."""
     if method == "particles":
         r = particle_radii(x, phase, m, dx, n_bins)
-    else:
+    elif method == "contour":
         r = interface_radii(x, phase, m, dx, n_bins, rho=rho)
+    else:
+        raise ValueError(f'roundness: method must be "contour" or "particles", not {method!r}')
     return float(np.nanmax(r) / np.nanmin(r))
 
 
@@ -200,11 +202,3 @@ def mode_moment(x, phase, m, n: int):
     c = liquid_centroid(x, phase, m)
     z = (x[liq, 0] - c[0]) + 1j * (x[liq, 1] - c[1])
     return float((m[liq] * (z ** n).real).sum() / m[liq].sum())
-
-
-def second_moment_difference(x, phase, m):
-    """I_xx - I_yy of the liquid about its centroid (the mode-2 oscillation signal)."""
-    liq = phase == LIQUID
-    c = liquid_centroid(x, phase, m)
-    d = x[liq] - c
-    return float((m[liq] * (d[:, 0] ** 2 - d[:, 1] ** 2)).sum() / m[liq].sum())

@@ -213,8 +213,8 @@ class RunWriter:
     def _write_pvd(self) -> None:
         items = "\n".join(f'    <DataSet timestep="{t:.9g}" group="" part="0" file="{f}"/>' for t, f in self._pvd)
         atomic_write_text(self.out / "particles.pvd",
-                           '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
-                           f"  <Collection>\n{items}\n  </Collection>\n</VTKFile>\n")
+                          '<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+                          f"  <Collection>\n{items}\n  </Collection>\n</VTKFile>\n")
 
     def close(self) -> None:
         self.flush_history()

@@ -373,12 +373,13 @@ class Simulation:
     def advance(self, t_end: float, max_steps: int = 0) -> None:
         """Step until ``t_end`` (exactly) or ``max_steps`` steps."""
         n0 = self.step_count
-        while self.t < t_end * (1 - 1e-12):
+        while self.t < t_end:
+            if t_end - self.t <= 1e-12 * t_end:
+                self.t = t_end  # a round-off short: land on t_end (a loop "while sim.t < t" then ends)
+                break
             self.step(t_end - self.t)
             if max_steps and self.step_count - n0 >= max_steps:
                 break
-        if self.t < t_end and self.t >= t_end * (1 - 1e-12):
-            self.t = t_end  # land on t_end, so that a loop "while sim.t < t: sim.advance(t)" ends
 
     # --- restart ------------------------------------------------------------------
     _SCALARS = ("t", "step_count", "dt", "absorbed_mass", "evaporated_mass", "wall_heat", "transfer_enthalpy",
