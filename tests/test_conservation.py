@@ -1,6 +1,7 @@
 """Mass and momentum are conserved to round-off (pair forces are antisymmetric; the
 walls' share is tallied as the wall impulse, the CSF's as the CSF impulse)."""
 import numpy as np
+import pytest
 
 from evapsph.solver import Simulation
 from evapsph.state import BOUNDARY
@@ -22,8 +23,9 @@ def test_momentum_without_surface_tension_is_conserved_to_round_off(small_drop_c
     assert np.array_equal(sim.csf_impulse, np.zeros(2))
 
 
-def test_momentum_balance_with_surface_tension(small_drop_config):
-    sim = moving_drop(small_drop_config)
+@pytest.mark.parametrize("viscosity", ["laplacian", "full"])
+def test_momentum_balance_with_surface_tension(small_drop_config, viscosity):
+    sim = moving_drop(small_drop_config, f'numerics.viscosity="{viscosity}"', "liquid.mu=0.01")
     scale = np.abs(sim.state.m * np.hypot(*sim.state.v.T)).sum()
     for _ in range(300):
         sim.step()

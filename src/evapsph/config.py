@@ -36,6 +36,8 @@ class Domain(_Section):
     height: float = _f(2.4e-3, "m", "height of the fluid domain", gt=0)
     dx: float = _f(4.0e-5, "m", "initial particle spacing", gt=0)
     h_factor: float = _f(1.3, "-", "smoothing length h = h_factor * dx", ge=0.8, le=3.0)
+    lattice: Literal["square", "hexagonal"] = _f(
+        "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
     gravity: tuple[float, float] = _f((0.0, 0.0), "m/s^2", "gravitational acceleration (gx, gy); zero in every paper case")
 
@@ -72,6 +74,7 @@ class Droplet(_Section):
     velocity: tuple[float, float] = _f((0.0, 0.0), "m/s", "initial velocity of the drop")
     mode: int = _f(0, "-", "surface-oscillation mode n of an initial velocity perturbation (0 = none)", ge=0, le=20)
     amplitude: float = _f(0.0, "m/s", "velocity amplitude of the mode-n perturbation at the surface", ge=0)
+    mode_angle: float = _f(0.0, "degree", "direction of the mode's first crest from the x axis", ge=-180, le=180)
 
     @model_validator(mode="after")
     def _one_shape(self):
@@ -113,6 +116,8 @@ class Numerics(_Section):
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
     pressure_average: Literal["volume", "density"] = _f(
         "volume", "-", "pair pressure of eq. 4: V_i^2 p_i + V_j^2 p_j (Hu & Adams 2006) or the density-weighted p~_ij (physics.md)")
+    viscosity: Literal["laplacian", "full"] = _f(
+        "laplacian", "-", "viscous pair term: mu~ F_ij u_ij of eq. 4 (laplacian, physics.md) or (d+2) mu~ (u_ij.r_ij) grad W/(r^2+eta^2) (full, Monaghan-Cleary: the viscous stress of an incompressible flow, its dissipation and its free-surface traction)")
     cross_phase_pressure: Literal["balanced", "capillary", "plain"] = _f(
         "balanced", "-", "liquid pressure in gas-liquid pairs: p_l - sigma kappa, never below the gas pressure (balanced, default); p_l - sigma kappa; or p_l (plain, the paper)")
     surface_tension: bool = _f(True, "-", "CSF surface tension (eqs. 13-16)")

@@ -195,10 +195,11 @@ def pressure_jump(x, phase, p, centre, radius, margin):
     return float(p[inner].mean() - p[outer].mean())
 
 
-def mode_moment(x, phase, m, n: int):
-    """sum m r^n cos(n theta) / sum m of the liquid about its centroid: the signal of a
-    surface mode n (n = 2: I_xx - I_yy)."""
+def mode_moment(x, phase, m, n: int, angle: float = 0.0):
+    """sum m r^n cos(n (theta - angle)) / sum m of the liquid about its centroid, angle in
+    degrees: the signal of a surface mode n with a crest at ``angle`` (n = 2, angle 0:
+    I_xx - I_yy)."""
     liq = phase == LIQUID
     c = liquid_centroid(x, phase, m)
-    z = (x[liq, 0] - c[0]) + 1j * (x[liq, 1] - c[1])
+    z = ((x[liq, 0] - c[0]) + 1j * (x[liq, 1] - c[1])) * np.exp(-1j * np.radians(angle))
     return float((m[liq] * (z ** n).real).sum() / m[liq].sum())

@@ -1,9 +1,22 @@
 """Initial particle layouts: a lattice filling the box, drops cut out of it, and the
 fixed wall layers around it (physics.md section 8).
 
-Particles sit at the centres of a square lattice of spacing dx, so each carries the
-volume dx^2 and mass rho0 dx^2. A drop claims the lattice sites inside its shape; the
-walls are ``boundary_layers`` rows of sites outside the box on every side.
+``domain.lattice = "square"``: particles at the centres of a square lattice of spacing dx,
+each with the volume dx^2 and the mass rho0 dx^2. ``"hexagonal"``: rows of a triangular
+lattice with the same area per particle (nearest neighbours 1.075 dx apart, rows 0.931 dx
+apart), its spacings stretched by less than half a spacing over the box so that it fills
+the box exactly; each particle carries that cell's area (within a few per cent of dx^2).
+A drop claims the lattice sites inside its shape; the walls are the sites outside the box,
+at least ``boundary_layers`` dx deep on every side.
+
+Why a choice of lattice: under a uniform pressure p the pair pressure of eq. 4 makes the
+arrangement an elastic solid. Its shear modulus from the lattice sum (the stress
+p V sum_j W'(r) r_a r_b / r of a sheared lattice) is, for the hyperbolic kernel at
+h = 1.3 dx, 0.235 p on the square lattice for a strain along its axes and 0.035 p along
+its diagonals, against 0.029 p for either on the hexagonal lattice (tests/test_lattice.py).
+A drop's mode-2 oscillation strains the liquid homogeneously, so that modulus adds to the
+capillary stiffness: on the square lattice the period comes out 11 % short, on the
+hexagonal 2-4 % (README, Status of verification).
 """
 from __future__ import annotations
 
@@ -23,6 +36,7 @@ class Layout:
     n_layers: int
     lo: np.ndarray  # bounding box of all particles, walls included
     hi: np.ndarray
+    cell_area: float = 0.0  # area per particle of the initial lattice (dx^2 on the square one)
 
 
 def wall_layers(cfg: Config) -> int:
@@ -41,6 +55,25 @@ def lattice(nx: int, ny: int, dx: float, pad: int = 0) -> np.ndarray:
     return np.column_stack([X.ravel(), Y.ravel()])
 
 
+def hexagonal_lattice(width: float, height: float, dx: float, depth: float) -> tuple[np.ndarray, float]:
+    """Rows of a triangular lattice with about dx^2 per particle, fitted to the box
+    [0, width] x [0, height] (whole columns, an even number of rows) and continued at least
+    ``depth`` beyond it on every side; returns the points and the area per particle.
+    Alternate rows are offset by a quarter and three quarters of a spacing, so the
+    lattice is symmetric about each wall."""
+    ax0 = dx * math.sqrt(2.0 / math.sqrt(3.0))
+    ay0 = dx * dx / ax0
+    nx = max(1, round(width / ax0))
+    ny = max(2, 2 * round(height / (2.0 * ay0)))
+    ax, ay = width / nx, height / ny
+    px, py = math.ceil(depth / ax), math.ceil(depth / ay)
+    px += px % 2  # keep the row parity of the box's first row
+    py += py % 2
+    I, J = np.meshgrid(np.arange(-px, nx + px), np.arange(-py, ny + py), indexing="xy")
+    pts = np.column_stack([((I + 0.25 + 0.5 * (J % 2)) * ax).ravel(), ((J + 0.5) * ay).ravel()])
+    return pts, ax * ay
+
+
 def inside(drop: Droplet, pts: np.ndarray) -> np.ndarray:
     dx = pts[:, 0] - drop.x
     dy = pts[:, 1] - drop.y
@@ -51,16 +84,18 @@ def inside(drop: Droplet, pts: np.ndarray) -> np.ndarray:
 
 
 def mode_velocity(drop: Droplet, pts: np.ndarray) -> np.ndarray:
-    """Potential-flow velocity of surface mode n: u_r = A (r/R)^(n-1) cos(n theta),
-    u_theta = -A (r/R)^(n-1) sin(n theta) (for n = 2: u = (A/R)(x, -y))."""
+    """Potential-flow velocity of surface mode n: u_r = A (r/R)^(n-1) cos(n (theta - theta0)),
+    u_theta = -A (r/R)^(n-1) sin(n (theta - theta0)), theta0 = ``mode_angle`` (for n = 2,
+    theta0 = 0: u = (A/R)(x, -y))."""
     n, A, R = drop.mode, drop.amplitude, drop.equivalent_radius
     rx = pts[:, 0] - drop.x
     ry = pts[:, 1] - drop.y
     r = np.hypot(rx, ry)
     th = np.arctan2(ry, rx)
     fac = A * (r / R) ** (n - 1)
-    ur = fac * np.cos(n * th)
-    ut = -fac * np.sin(n * th)
+    phase = n * (th - np.radians(drop.mode_angle))
+    ur = fac * np.cos(phase)
+    ut = -fac * np.sin(phase)
     return np.column_stack([ur * np.cos(th) - ut * np.sin(th), ur * np.sin(th) + ut * np.cos(th)])
 
 
@@ -70,7 +105,10 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     nx = round(d.width / dx)
     ny = round(d.height / dx)
     nb = wall_layers(cfg)
-    pts = lattice(nx, ny, dx, pad=nb)
+    if d.lattice == "hexagonal":
+        pts, area = hexagonal_lattice(d.width, d.height, dx, nb * dx)
+    else:
+        pts, area = lattice(nx, ny, dx, pad=nb), dx * dx
     in_box = (pts[:, 0] > 0) & (pts[:, 0] < d.width) & (pts[:, 1] > 0) & (pts[:, 1] < d.height)
     phase = np.where(in_box, GAS, BOUNDARY).astype(np.int64)
     n = pts.shape[0]
@@ -90,7 +128,7 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     # fluid first, walls last: keeps the fluid block contiguous for output and loops
     order = np.argsort(phase == BOUNDARY, kind="stable")
     pts, phase, rho, v = pts[order], phase[order], rho[order], v[order]
-    m = rho * dx * dx
+    m = rho * area
     T = np.where(phase == LIQUID, cfg.liquid.T0, cfg.gas.T0).astype(np.float64)
     Y = np.where(phase == LIQUID, 0.0, cfg.gas.Y0).astype(np.float64)
     p = np.empty(n)
@@ -99,9 +137,9 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
         p[sel] = c * c * (rho[sel] - rref) + num.p_ref
     p[phase == BOUNDARY] = num.p_ref
     parts = Particles(x=pts.copy(), v=v, rho=rho, m=m, p=p, phase=phase, T=T, Y=Y, M=m * Y)
-    lo = np.array([-(nb + 1) * dx, -(nb + 1) * dx])
-    hi = np.array([d.width + (nb + 1) * dx, d.height + (nb + 1) * dx])
-    return parts, Layout(n_layers=nb, lo=lo, hi=hi)
+    lo = pts.min(axis=0) - 1.5 * dx  # on the square lattice -(nb + 1) dx, as before
+    hi = pts.max(axis=0) + 1.5 * dx
+    return parts, Layout(n_layers=nb, lo=lo, hi=hi, cell_area=area)
 
 
 def mirror_map(x: np.ndarray, phase: np.ndarray, width: float, height: float, dx: float,

@@ -17,6 +17,13 @@ square drop at the paper's resolution, the drop disintegrates within 1.5 ms at d
 ratio 1000 (and at 100), while the volume form keeps it round (max/min radius 1.096 at
 3 ms, no gas inside). At density ratio 10 both forms work. ``"density"`` stays available.
 
+Viscous pair term (``numerics.viscosity``). ``"laplacian"`` (default) is eq. 4's
+mu~ F_ij u_ij, which dissipates mu |grad u|^2: right for a shear, half of 2 mu e:e for the
+irrotational strain of a drop oscillation, and it damps a rigid rotation. ``"full"`` is the
+Monaghan-Cleary term along r_ij, (d + 2) mu~ (u_ij . r_ij) grad_i W_ij / (r^2 + eta^2),
+which dissipates 2 mu e:e (docs/theory.md; tests/test_viscosity.py). Measured on a mode-2
+drop (R/dx = 10, mu_l = 0.01 Pa s): decay rates 255 and 485 1/s against Lamb's 444.
+
 Cross-phase pair pressure (``numerics.cross_phase_pressure``). At rest the liquid sits at
 p_g + sigma kappa and the gas at p_g. In the volume form a gas particle next to the liquid
 then feels -(V^2/m_g) sum_j p_j grad W, i.e. the Laplace jump sigma kappa over one kernel
@@ -47,18 +54,24 @@ from numba import njit
 
 @njit(cache=True, inline="always")
 def pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p_j, mu_t, g, rx, ry,
-                          uijx, uijy, eta2, density_weighted):
+                          uijx, uijy, eta2, density_weighted, full_stress):
     """Force (times m_i) on i from j: returns (fx, fy); mu_t from :func:`harmonic_mean`.
 
     ``density_weighted``: (V_i^2 + V_j^2) p~_ij (physics.md); otherwise Hu & Adams'
     2006 form V_i^2 p_i + V_j^2 p_j. For a gas-liquid pair the caller passes the liquid's
-    pressure as :func:`cross_phase_liquid_pressure` gives it."""
+    pressure as :func:`cross_phase_liquid_pressure` gives it.
+
+    ``full_stress``: the viscous pair term along r_ij, (d + 2) mu~ (u_ij . r_ij) grad_i W /
+    (r^2 + eta^2), in place of eq. 4's mu~ F_ij u_ij (``numerics.viscosity = "full"``)."""
     c = Vi2 + Vj2
     if density_weighted:
         pp = c * (rho_j * p_i + rho_i * p_j) / (rho_i + rho_j)
     else:
         pp = Vi2 * p_i + Vj2 * p_j
     r2 = rx * rx + ry * ry
+    if full_stress:
+        s = 4.0 * c * mu_t * g * (uijx * rx + uijy * ry) / (r2 + eta2)
+        return (s - pp * g) * rx, (s - pp * g) * ry
     F = g * r2 / (r2 + eta2)
     return -pp * g * rx + c * mu_t * F * uijx, -pp * g * ry + c * mu_t * F * uijy
 

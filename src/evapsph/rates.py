@@ -122,7 +122,7 @@ def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0,
 
 @njit(cache=True, parallel=True)
 def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
-               cross_shift, limited,
+               full_stress, cross_shift, limited,
                as_eps, as_eps2, as_n, as_p0, inv_w_dx,
                csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad,
                acc, acc_st):
@@ -161,7 +161,7 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
                     p_b = cross_phase_liquid_pressure(p_b, sigma * kappa[j], p_a, limited)
             ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a, p_b, mu_pair[ph_i, phase[j]],
                                            gk, rxk, ryk, vix - v[j, 0], viy - v[j, 1], eta2,
-                                           density_weighted)
+                                           density_weighted, full_stress)
             fx += ax
             fy += ay
             if use_as and phase[j] == ph_i:

@@ -236,8 +236,8 @@ class Simulation:
         if self.frozen:
             self.limits = {k: v for k, v in self.limits.items() if k in ("conduction", "diffusion")}
         self.dt_fixed = min(self.limits.values())
-        dx2 = cfg.domain.dx ** 2
-        self.m_ref = (cfg.liquid.rho * dx2, cfg.gas.rho * dx2)
+        area = self.layout.cell_area or cfg.domain.dx ** 2  # the paper's V = (spacing)^2 on the square lattice
+        self.m_ref = (cfg.liquid.rho * area, cfg.gas.rho * area)
         self.energy0 = self.energy_total()
         self.liquid_mass0 = float(s.m[s.phase == LIQUID].sum())
         self.vapour0 = float(s.M[s.phase == GAS].sum())
@@ -268,7 +268,7 @@ class Simulation:
         p0 = num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0
         force_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V, s.p,
                    s.phase, self.mu_pair, self.eta2, num.pressure_average == "density",
-                   csf and num.cross_phase_pressure != "plain", num.cross_phase_pressure == "balanced",
+                   num.viscosity == "full", csf and num.cross_phase_pressure != "plain", num.cross_phase_pressure == "balanced",
                    num.artificial_stress_eps, num.artificial_stress_eps2, num.artificial_stress_n, p0, 1.0 / self.w_dx,
                    csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
                    self.unit_normal, self.kappa,

@@ -106,27 +106,79 @@ def oscillation_period(t: np.ndarray, signal: np.ndarray) -> float:
     return float(2 * np.mean(np.diff(crossings)))
 
 
-def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4,
-                     amplitude: float = 0.1, mode: int = 2, **over) -> list[Check]:
-    """A drop started with the potential flow of surface mode ``mode`` (amplitude in m/s
-    at the surface): its period from the zero crossings of the moment sum m r^n cos(n theta)
-    against the 2D Rayleigh value."""
+def decay_rate(t: np.ndarray, signal: np.ndarray) -> float:
+    """Exponential decay rate (1/s) of an oscillating signal: least-squares slope of the
+    log of its extreme |values| between successive zero crossings."""
+    s = signal - signal.mean()
+    idx = np.flatnonzero(np.diff(np.sign(s)) != 0)
+    peaks = [(t[a + 1 + np.argmax(np.abs(s[a + 1:b + 1]))], np.abs(s[a + 1:b + 1]).max())
+             for a, b in zip(idx[:-1], idx[1:])]
+    if len(peaks) < 3:
+        return float("nan")
+    tp, ap = np.array(peaks).T
+    return float(-np.polyfit(tp, np.log(ap), 1)[0])
+
+
+def _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle=0.0):
+    """Run a drop started with the potential flow of surface mode ``mode`` with a crest at
+    ``angle`` degrees; returns the resolved config and the sampled (t, m r^n cos(n (theta -
+    angle)) moment)."""
     dx = radius / r_over_dx
     box = 2 * round(0.8e-3 / dx) * dx
     sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
             f"droplets.0.x={box / 2!r}", f"droplets.0.y={box / 2!r}", f"droplets.0.radius={radius!r}",
-            f"droplets.0.amplitude={amplitude!r}", f"droplets.0.mode={mode}"]
+            f"droplets.0.amplitude={amplitude!r}", f"droplets.0.mode={mode}",
+            f"droplets.0.mode_angle={angle!r}"]
     sets += [f"{k}={v}" for k, v in over.items()]
     cfg = load_config("oscillating-droplet", sets)
     sim = Simulation(cfg)
-    rows = np.array(_advance_sampling(sim, end_time, end_time / 200,
-                                      lambda s: (s.t, dg.mode_moment(s.state.x, s.state.phase, s.state.m, mode))))
-    t, d = rows.T
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 200, lambda s: (
+        s.t, dg.mode_moment(s.state.x, s.state.phase, s.state.m, mode, angle))))
+    return cfg, rows[:, 0], rows[:, 1]
+
+
+def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4,
+                     amplitude: float = 0.1, mode: int = 2, angle: float = 0.0, **over) -> list[Check]:
+    """A drop started with the potential flow of surface mode ``mode`` (amplitude in m/s
+    at the surface, a crest at ``angle`` degrees from the lattice's x axis): its period from
+    the zero crossings of the moment sum m r^n cos(n (theta - angle)) against the 2D
+    Rayleigh value."""
+    cfg, t, d = _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle)
     T = oscillation_period(t, d)
     ref = rayleigh_period(mode, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
     key = "Ixx-Iyy" if mode == 2 else f"mode-{mode} moment"
-    return [Check(f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx: period", T, ref, 0.10,
-                  "s", series={"t": t, key: d})]
+    name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx"
+    if cfg.numerics.kernel != "hyperbolic":
+        name += f", {cfg.numerics.kernel} kernel"
+    if angle:
+        name += f", crest at {angle:g} deg"
+    return [Check(name + ": period", T, ref, 0.10, "s", series={"t": t, key: d})]
+
+
+def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.01, radius: float = 3e-4,
+                  amplitude: float = 0.1, mode: int = 2, **over) -> list[Check]:
+    """Viscous decay of a mode-n oscillation with each viscous pair term, against the
+    irrotational (Lamb) rate 2 n (n - 1) nu / R^2 of validation.md.
+
+    Eq. 4's Laplacian term dissipates mu |grad u|^2, half of the 2 mu e:e of an
+    irrotational flow; the ``"full"`` term dissipates 2 mu e:e. The two runs share the
+    numerical damping, so their difference in rate is predicted to be half the Lamb rate."""
+    nu = mu / load_config("oscillating-droplet").liquid.rho
+    lamb = 2 * mode * (mode - 1) * nu / radius**2
+    rates, series = {}, {}
+    for form in ("laplacian", "full"):
+        _, t, d = _mode_signal(r_over_dx, end_time, radius, amplitude, mode,
+                               {"liquid.mu": mu, "numerics.viscosity": f'"{form}"', **over})
+        rates[form] = decay_rate(t, d)
+        series["t"] = t
+        series[f"moment ({form})"] = d
+    tag = f"mode-{mode} decay R/dx={r_over_dx:.3g}, mu_l={mu:g} Pa s"
+    return [Check(f"{tag}, viscosity=full: decay rate (numerical damping included)", rates["full"], lamb, 0.20,
+                  "1/s", series=series),
+            Check(f"{tag}, viscosity=laplacian: decay rate (numerical damping included)", rates["laplacian"],
+                  lamb, 0.20, "1/s", series=series),
+            Check(f"{tag}: rate(full) - rate(laplacian), predicted half the Lamb rate",
+                  rates["full"] - rates["laplacian"], lamb / 2, 0.15, "1/s", series=series)]
 
 
 def _shape_case(case: str, end_time: float, overrides: list[str]):
@@ -152,11 +204,12 @@ def _shape_case(case: str, end_time: float, overrides: list[str]):
 SQUARE_CASES = {"hyperbolic": "square-droplet", "quintic": "square-droplet-quintic"}
 
 
-def square_drop(kernel: str = "hyperbolic", end_time: float = 5e-3, dx: float | None = None) -> list[Check]:
-    """The paper's square drop (Fig. 3; Fig. 4 with the quintic kernel and its case's h)."""
+def square_drop(kernel: str = "hyperbolic", end_time: float = 5e-3, dx: float | None = None, **over) -> list[Check]:
+    """The paper's square drop (Fig. 3; Fig. 4 with the quintic kernel and its case's h);
+    ``over``: further config overrides, e.g. ``**{"domain.lattice": '"square"'}``."""
     case = SQUARE_CASES.get(kernel, "square-droplet")
-    over = [f'numerics.kernel="{kernel}"'] + ([f"domain.dx={dx!r}"] if dx else [])
-    sim, rows, area0 = _shape_case(case, end_time, over)
+    sets = [f'numerics.kernel="{kernel}"'] + ([f"domain.dx={dx!r}"] if dx else [])
+    sim, rows, area0 = _shape_case(case, end_time, sets + [f"{k}={v}" for k, v in over.items()])
     return _shape_checks(f"square drop ({kernel})", sim, rows, area0, math.sqrt(area0 / math.pi))
 
 
@@ -166,11 +219,12 @@ def square_drop(kernel: str = "hyperbolic", end_time: float = 5e-3, dx: float | 
 VISCOUS_MU = 0.1
 
 
-def coalescence(end_time: float = 5e-3, dx: float | None = None, mu: float | None = None) -> list[Check]:
+def coalescence(end_time: float = 5e-3, dx: float | None = None, mu: float | None = None, **over) -> list[Check]:
     """Fig. 5: two touching drops merge into one of radius sqrt(2) R; ``mu`` overrides
-    the liquid viscosity (the viscous variant, whose mode 2 decays within the run)."""
-    over = ([f"domain.dx={dx!r}"] if dx else []) + ([f"liquid.mu={mu!r}"] if mu else [])
-    sim, rows, area0 = _shape_case("droplet-coalescence", end_time, over)
+    the liquid viscosity (the viscous variant, whose mode 2 decays within the run);
+    ``over``: further config overrides."""
+    sets = ([f"domain.dx={dx!r}"] if dx else []) + ([f"liquid.mu={mu!r}"] if mu else [])
+    sim, rows, area0 = _shape_case("droplet-coalescence", end_time, sets + [f"{k}={v}" for k, v in over.items()])
     name = "coalescence" + (f" (mu_l = {mu:g} Pa s)" if mu else "")
     return _shape_checks(name, sim, rows, area0, math.sqrt(2) * sim.cfg.droplets[0].radius)
 
@@ -218,8 +272,12 @@ def validate(out: Path, quick: bool = False) -> Path:
                    + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
                    # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
+                   # the deficit belongs to the hyperbolic kernel at h = 1.3 dx (README)
+                   + _guard("mode-2 oscillation R/dx=15, cubic kernel",
+                            lambda: oscillating_drop(15, t_osc, **{"numerics.kernel": '"cubic"'}))
                    + _guard("mode-4 oscillation R/dx=17",
                             lambda: oscillating_drop(16.925, 3e-3, 3.385e-4, mode=4))))
+    groups.append(("Viscous decay of drop oscillations", _guard("mode-2 viscous decay", viscous_decay, 10, t_osc)))
     groups.append(("Square drop (Figs. 3, 4)", _guard("square drop (hyperbolic)", square_drop, "hyperbolic", end)
                    + _guard("square drop (quintic)", square_drop, "quintic", end)))
     groups.append(("Coalescence (Fig. 5)", _guard("coalescence", coalescence, end)
