@@ -67,11 +67,11 @@ def test_mode4_oscillation_period_default_h():
 
 @NOT_MET
 def test_mode2_oscillation_period_default_h():
-    """With the default h = 1.3 dx the period is short by a margin that does not shrink
-    with R/dx (-10.7 / -10.5 / -10.0 % at R/dx = 10 / 15 / 20 over 3.2 ms; -12 % over
-    2.5 ms at 15): it converges with h/dx instead (-2.4 / +0.6 / +0.1 % at h = 1.4 / 1.5 / 1.6 dx,
-    R/dx = 10), and grows with the background pressure (-7.3 / -10.9 / -15.5 % at
-    p_r = 50 / 150 / 300 Pa, R/dx = 10): the pair pressure's zero-order error (README)."""
+    """With the default h = 1.3 dx on the default square lattice the period is short by a
+    margin that does not shrink with R/dx (-10.7 / -10.5 / -10.0 % at R/dx = 10 / 15 / 20
+    over 3.2 ms; -12 % over 2.5 ms at 15). It is the elasticity of the square particle
+    lattice under the pressure (tests/test_lattice.py): on the hexagonal lattice the same
+    drop is -3.5 % at R/dx = 15 (5 ms, the report)."""
     (period,) = V.oscillating_drop(15, 2.5e-3)
     _assert(period)
 
@@ -119,24 +119,6 @@ def test_viscous_coalescence_rounds():
     area within 2 %, no gas deeper than h; measured 1.047, 0.23 %, 0.055 h."""
     for c in _coalescence(V.VISCOUS_MU)[:3]:
         _assert(c)
-
-
-def test_mode2_period_deficit_follows_the_background_pressure():
-    """The cause of the h = 1.3 dx deficit (README): the period error grows with p_r at
-    h = 1.3 dx and hardly at h = 1.5 dx. R/dx = 7.5, 2.5 ms, p_r = 50 and 300 Pa (the
-    latter with c_g = 30 m/s for the gas's stability). Measured: -10.3 -> -18.7 % at
-    h = 1.3 dx, -3.5 -> -5.0 % at h = 1.5 dx."""
-    def err(p_ref, h_factor):
-        over = {"numerics.p_ref": p_ref, "domain.h_factor": h_factor}
-        if p_ref > 200:
-            over["numerics.sound_speed_gas"] = 30
-        (c,) = V.oscillating_drop(7.5, 2.5e-3, **over)
-        return c.measured / c.reference - 1
-
-    growth_13 = err(50, 1.3) - err(300, 1.3)
-    growth_15 = err(50, 1.5) - err(300, 1.5)
-    assert growth_13 > 0.05, growth_13
-    assert growth_15 < 0.03, growth_15
 
 
 def test_rayleigh_period_formula():

@@ -264,15 +264,20 @@ def validate(out: Path, quick: bool = False) -> Path:
     end = 2e-3 if quick else 5e-3
     groups = []
     t0 = time.perf_counter()
+    hexagonal = {"domain.lattice": '"hexagonal"'}
     groups.append(("Static drop", _guard("static drop R/dx=7.5", static_drop, 7.5, end)
-                   + _guard("static drop R/dx=15", static_drop, 15, end)))
+                   + _guard("static drop R/dx=15", static_drop, 15, end)
+                   + _renamed(", hexagonal lattice",
+                              _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal)))))
     t_osc = 3.2e-3 if quick else 5e-3
     groups.append(("Drop oscillations", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
                    # the period converges with h/dx, not with R/dx (README): also at h = 1.5 dx
                    + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
                    # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
-                   # the deficit belongs to the hyperbolic kernel at h = 1.3 dx (README)
+                   # the deficit is the square lattice's elasticity (lattice.py, README)
+                   + _renamed(", hexagonal lattice", _guard("mode-2 oscillation R/dx=15 (hexagonal)",
+                                                            lambda: oscillating_drop(15, t_osc, **hexagonal)))
                    + _guard("mode-2 oscillation R/dx=15, cubic kernel",
                             lambda: oscillating_drop(15, t_osc, **{"numerics.kernel": '"cubic"'}))
                    + _guard("mode-4 oscillation R/dx=17",
@@ -302,9 +307,43 @@ def validate(out: Path, quick: bool = False) -> Path:
         png = _plot_group(out, title, checks)
         if png:
             lines += [f"![{title}]({png.name})", ""]
+    lines += _lattice_table()
     path = out / "report.md"
     atomic_write_text(path, "\n".join(lines))
     return path
+
+
+def _renamed(suffix: str, checks: list[Check]) -> list[Check]:
+    """Tag checks of a variant run (the name's part before the colon gets ``suffix``)."""
+    for c in checks:
+        head, _, tail = c.name.partition(":")
+        c.name = f"{head}{suffix}:{tail}"
+    return checks
+
+
+def _lattice_table() -> list[str]:
+    """G/p of the initial lattices under the pair pressure (evapsph.lattice), and the
+    mode-2 period the liquid's share of it predicts for R = 0.3 mm at p_r + sigma/R."""
+    from .lattice import mode2_period_ratio, shear_modulus
+
+    cfg = load_config("oscillating-droplet")
+    R, sigma = 3e-4, cfg.liquid.sigma
+    p = cfg.numerics.p_ref + sigma / R
+    lines = ["## Lattice elasticity under the pair pressure", "",
+             "Shear modulus G/p of the initial particle lattice under a uniform pressure "
+             "(`evapsph.lattice.shear_modulus`), and the mode-2 period error that the liquid's "
+             f"share predicts, (1 + 2 G R / (3 sigma))^(-1/2) - 1, for R = 0.3 mm at p = {p:.0f} Pa. "
+             "A negative modulus is an unstable arrangement, for which the prediction does not hold.", "",
+             "| kernel, h/dx | lattice, strain direction | G/p | predicted mode-2 period error |",
+             "|---|---|---|---|"]
+    for kernel, hf in (("hyperbolic", 1.3), ("hyperbolic", 1.4), ("hyperbolic", 1.5), ("cubic", 1.3),
+                       ("quintic", 1.0)):
+        for kind, angle in (("square", 0.0), ("square", 45.0), ("hexagonal", 0.0)):
+            g = shear_modulus(kind, kernel, hf, angle)
+            where = f"{kind}, {angle:g} deg" if kind == "square" else f"{kind}, any"
+            pred = f"{100 * (mode2_period_ratio(g * p, R, sigma) - 1):+.1f} %" if g > 0 else "-"
+            lines.append(f"| {kernel}, {hf:g} | {where} | {g:+.3f} | {pred} |")
+    return lines + [""]
 
 
 def _evaporation_groups(quick: bool) -> list:

@@ -29,6 +29,7 @@ def strip(nx: int, n_liquid: int, n_gas: int, dx: float, *, heat: bool, mass: bo
     (the lower medium's far state) and above (the gas's)."""
     width, height = nx * dx, (n_liquid + n_gas) * dx
     sets = [f"domain.dx={dx!r}", f"domain.width={width!r}", f"domain.height={height!r}",
+            'domain.lattice="square"',  # rows of dx and the mirror walls need the square lattice
             "evaporation.enabled=true", "evaporation.frozen=true", "evaporation.merge_split=false",
             f"evaporation.heat_transfer={'true' if heat else 'false'}",
             f"evaporation.mass_transfer={'true' if mass else 'false'}",
@@ -121,7 +122,7 @@ def frozen_drop(dx: float = 4e-5, t_end: float = 0.05) -> Check:
     sim = Simulation(cfg)
     s = sim.state
     liq = s.phase == LIQUID
-    R = math.sqrt(liq.sum() * dx * dx / math.pi)  # radius of the liquid's lattice area
+    R = math.sqrt(liq.sum() * sim.layout.cell_area / math.pi)  # radius of the liquid's lattice area
     gas = cfg.gas
     Y_s = float(sim.saturation(cfg.liquid.T0))
     R_inf = th.conformal_radius_square(cfg.domain.width)

@@ -1,0 +1,81 @@
+"""Elasticity of a particle lattice under the pair pressure of eq. (4).
+
+A uniform pressure p acting through the volume-form pair pressure -(V_i^2 + V_j^2) p
+grad_i W_ij gives a lattice particle the stress (virial)
+
+    sigma_ab = p V sum_j W'(r_j) r_j,a r_j,b / r_j      (r_j the neighbour offsets)
+
+which tends to -p delta_ab in the continuum, whatever the arrangement. On a lattice the sum
+depends on how the lattice is strained: the arrangement responds to a pure shear of strain e
+along a direction n with a deviatoric stress (n.sigma.n - t.sigma.t)/2 = G e, an elastic
+shear modulus G in proportion to p that the continuum does not have. A drop oscillating in
+mode 2 strains its liquid homogeneously, so G adds to the capillary stiffness; that is the
+period deficit of the square lattice at h = 1.3 dx (geometry.py, README).
+
+Pure geometry and kernel: no solver state. ``shear_modulus("square", "hyperbolic", 1.3)``
+returns G / p.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .kernels import KERNEL_IDS, kernel_values, normalisation, support_radius
+
+
+def lattice_offsets(kind: str, dx: float, reach: float) -> tuple[np.ndarray, float]:
+    """Offsets from one site to every other site within ``reach`` of a square lattice
+    (spacing dx) or a triangular ("hexagonal") one with the same area dx^2 per site;
+    returns the offsets and the area per site."""
+    if kind == "square":
+        a1, a2 = np.array([dx, 0.0]), np.array([0.0, dx])
+    elif kind == "hexagonal":
+        a = dx * math.sqrt(2.0 / math.sqrt(3.0))
+        a1, a2 = np.array([a, 0.0]), np.array([0.5 * a, 0.5 * math.sqrt(3.0) * a])
+    else:
+        raise ValueError(f"unknown lattice {kind!r}: use 'square' or 'hexagonal'")
+    n = int(math.ceil(reach / (0.5 * dx))) + 2
+    i, j = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1))
+    pts = i.reshape(-1, 1) * a1 + j.reshape(-1, 1) * a2
+    r = np.hypot(pts[:, 0], pts[:, 1])
+    return pts[(r > 0) & (r < reach)], float(abs(a1[0] * a2[1] - a1[1] * a2[0]))
+
+
+def pair_pressure_stress(offsets: np.ndarray, area: float, kernel: str, h: float,
+                         F: np.ndarray | None = None) -> np.ndarray:
+    """sigma / p = V sum_j W'(r_j) r_j r_j / r_j of a site whose neighbours sit at ``offsets``
+    mapped by the deformation gradient F (default: none)."""
+    kid = KERNEL_IDS[kernel]
+    q = offsets if F is None else offsets @ np.asarray(F).T
+    r = np.hypot(q[:, 0], q[:, 1])
+    _, dw = kernel_values(kid, r, h, normalisation(kid, h))
+    V = area * (1.0 if F is None else abs(np.linalg.det(F)))
+    return V * np.einsum("k,ka,kb->ab", dw / r, q, q)
+
+
+def shear_modulus(kind: str, kernel: str, h_factor: float, angle: float = 0.0, strain: float = 1e-4) -> float:
+    """G / p of the lattice for a pure shear (stretch 1 + e along ``angle`` degrees from
+    the lattice's first axis, 1 / (1 + e) across it), by central differences."""
+    dx = 1.0
+    h = h_factor * dx
+    offsets, area = lattice_offsets(kind, dx, support_radius(KERNEL_IDS[kernel], h) * 1.1)
+    c, s = math.cos(math.radians(angle)), math.sin(math.radians(angle))
+    Rm = np.array([[c, -s], [s, c]])
+    n, t = Rm[:, 0], Rm[:, 1]
+
+    def deviator(e):
+        F = Rm @ np.diag([1.0 + e, 1.0 / (1.0 + e)]) @ Rm.T
+        sig = pair_pressure_stress(offsets, area, kernel, h, F)
+        return 0.5 * (n @ sig @ n - t @ sig @ t)
+
+    return float((deviator(strain) - deviator(-strain)) / (2.0 * strain))
+
+
+def mode2_period_ratio(modulus: float, radius: float, sigma: float) -> float:
+    """T / T_Rayleigh of a 2D drop's mode 2 when its liquid arrangement has the shear
+    modulus ``modulus`` (Pa, G/p from :func:`shear_modulus` times the liquid's pressure).
+    The mode strains the liquid homogeneously, x (1 + e), y / (1 + e): the arrangement
+    stores G e^2 pi R^2 against the capillary (3/2) pi sigma R e^2, so
+    omega^2 / omega_Rayleigh^2 = 1 + 2 G R / (3 sigma). The gas's share is left out."""
+    return (1.0 + 2.0 * modulus * radius / (3.0 * sigma)) ** -0.5

@@ -1,0 +1,102 @@
+"""The elasticity of a particle lattice under the pair pressure (evapsph.lattice), and
+the mode-2 period it predicts against the simulated one."""
+from functools import lru_cache
+
+import pytest
+
+from evapsph import validation as V
+from evapsph.config import load_config
+from evapsph.lattice import lattice_offsets, mode2_period_ratio, pair_pressure_stress, shear_modulus
+
+
+@pytest.mark.parametrize("kind", ["square", "hexagonal"])
+def test_the_continuum_has_no_shear_modulus(kind):
+    """At h = 5 dx the lattice sum is near the continuum: stress -p to 1 %, |G| < 0.005 p."""
+    offsets, area = lattice_offsets(kind, 1.0, 11.0)
+    sig = pair_pressure_stress(offsets, area, "hyperbolic", 5.0)
+    assert sig[0, 0] == pytest.approx(-1.0, abs=0.01) and sig[1, 1] == pytest.approx(-1.0, abs=0.01)
+    assert abs(sig[0, 1]) < 1e-12
+    for angle in (0, 30, 45):
+        assert abs(shear_modulus(kind, "hyperbolic", 5.0, angle)) < 0.005
+
+
+def test_hexagonal_lattice_is_isotropic_and_the_square_one_is_not():
+    """Hyperbolic kernel, h = 1.3 dx: the hexagonal lattice's G/p is 0.030 in every
+    direction; the square lattice's is 0.235 along its axes and 0.070 along its diagonals."""
+    hexa = [shear_modulus("hexagonal", "hyperbolic", 1.3, a) for a in (0, 15, 30, 45)]
+    assert max(hexa) - min(hexa) < 1e-6 * abs(hexa[0])
+    square_axes = shear_modulus("square", "hyperbolic", 1.3, 0)
+    square_diag = shear_modulus("square", "hyperbolic", 1.3, 45)
+    assert square_axes > 3 * square_diag > 6 * hexa[0] > 0
+
+
+def test_quintic_lattice_is_nearly_continuum():
+    """The quintic spline (support 3h) at h = 1.0 dx: |G/p| < 0.01 on both lattices."""
+    for kind in ("square", "hexagonal"):
+        assert abs(shear_modulus(kind, "quintic", 1.0)) < 0.01
+
+
+def _period_error(lattice="square", angle=0.0, p_ref=150.0):
+    """Mode-2 period error at R/dx = 7.5, h = 1.3 dx, 2.5 ms; and the liquid-lattice
+    prediction T/T_R - 1 = (1 + 2 G R / (3 sigma))^(-1/2) - 1, G = (G/p)(p_r + sigma/R)."""
+    over = {"domain.lattice": f'"{lattice}"', "numerics.p_ref": p_ref}
+    if p_ref > 150:
+        over["numerics.sound_speed_gas"] = 30.0  # the gas's stability at this p_r (momentum.py)
+    (c,) = V.oscillating_drop(7.5, 2.5e-3, angle=angle, **over)
+    cfg = load_config("oscillating-droplet")
+    R, sigma = 3e-4, cfg.liquid.sigma
+    G = shear_modulus(lattice, "hyperbolic", cfg.domain.h_factor, angle) * (p_ref + sigma / R)
+    return c.measured / c.reference - 1, mode2_period_ratio(G, R, sigma) - 1
+
+
+@lru_cache(maxsize=None)
+def _square_axes():
+    return _period_error()
+
+
+@pytest.mark.parametrize("variant", [{"angle": 45.0}, {"lattice": "hexagonal"}, {"p_ref": 300.0}])
+def test_mode2_period_change_follows_the_lattice_modulus(variant):
+    """Changing the lattice's stiffness changes the mode-2 period as the liquid lattice's
+    shear modulus predicts: against the square lattice strained along its axes at
+    p_r = 150 Pa, the mode along its diagonal, the hexagonal lattice and p_r = 300 Pa
+    (R/dx = 7.5, 2.5 ms; the change within 2 points of the predicted one). Measured changes
+    +6.7, +8.5 and -4.8 points against +7.1, +9.1 and -3.3 predicted. At R/dx = 10 (3 ms)
+    the periods themselves sit within 1.5 points of the prediction: -10.9 % (predicted
+    -10.6 %), -5.0 % (-3.5 %), -2.3 % (-1.6 %), -15.5 % (-14.0 %); at R/dx = 7.5 all are
+    about 3.5 points shorter still. This is the background-pressure dependence of the
+    default's deficit, and why it does not converge with R/dx."""
+    base_measured, base_predicted = _square_axes()
+    measured, predicted = _period_error(**variant)
+    change, expected = measured - base_measured, predicted - base_predicted
+    assert change == pytest.approx(expected, abs=0.02), f"change {change:+.4f}, predicted {expected:+.4f}"
+
+
+def test_hexagonal_layout_fills_the_box_with_dx2_per_particle():
+    """The hexagonal layout of a case: every particle carries about dx^2 (the fitted cell,
+    within 3 %), the nearest neighbours are 1.075 dx apart all through the box and its walls
+    (within 2 %), the walls are at least as deep as on the square lattice, and the drop's
+    particles hold its area to 2 %."""
+    import numpy as np
+    from scipy.spatial import cKDTree
+
+    from evapsph.geometry import build_particles
+
+    cfg = load_config("static-droplet", ['domain.lattice="hexagonal"'])
+    dx, W, H = cfg.domain.dx, cfg.domain.width, cfg.domain.height
+    parts, layout = build_particles(cfg)
+    assert layout.cell_area == pytest.approx(dx * dx, rel=0.03)
+    fluid = parts.phase != 2
+    assert np.allclose(parts.m[fluid] / parts.rho[fluid], layout.cell_area)
+    d, _ = cKDTree(parts.x).query(parts.x, k=2)
+    assert np.allclose(d[:, 1], 1.0746 * dx, rtol=0.02)
+    x = parts.x[fluid]
+    assert x[:, 0].min() > 0 and x[:, 0].max() < W and x[:, 1].min() > 0 and x[:, 1].max() < H
+    walls = parts.x[~fluid]
+    depth = min(-walls[:, 0].min(), walls[:, 0].max() - W, -walls[:, 1].min(), walls[:, 1].max() - H)
+    square, _ = build_particles(load_config("static-droplet"))
+    square_depth = -square.x[square.phase == 2][:, 0].min()
+    assert depth >= square_depth - 1e-12
+    R = cfg.droplets[0].radius
+    liquid_area = (parts.phase == 1).sum() * layout.cell_area
+    assert liquid_area == pytest.approx(np.pi * R * R, rel=0.02)
+    assert np.all(layout.lo < parts.x.min(axis=0)) and np.all(layout.hi > parts.x.max(axis=0))
