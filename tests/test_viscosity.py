@@ -61,10 +61,23 @@ def test_decay_rate_of_a_damped_cosine():
 def test_viscous_decay_of_mode2():
     """Mode 2 at R/dx = 10, mu_l = 0.01 Pa s, 4 ms, h = 1.3 dx. The two pair terms share the
     numerical damping, so their difference in decay rate should be half Lamb's rate
-    (the Laplacian term misses half the dissipation, tests above): measured 1.04 x at 5 ms.
-    The full term's rate, numerical damping included, measured 1.09 x Lamb's at 5 ms; the
-    Laplacian term's (the default) 0.57 x."""
+    (the Laplacian term misses half the dissipation, tests above): measured 0.99 x (4 ms;
+    1.04 x over 5 ms). The full term's rate, numerical damping included, is 1.08 x Lamb's
+    (478 1/s against 444); the Laplacian term's (the default) 0.58 x (258 1/s)."""
     full, laplacian, difference = V.viscous_decay(10, 4e-3)
     for c in (full, difference):
         assert c.passed, f"{c.name}: measured {c.measured:.4g}, reference {c.reference:.4g}"
     assert laplacian.measured < 0.75 * laplacian.reference
+
+
+def test_decay_rate_of_a_short_record_is_not_biased_by_its_mean():
+    """A drop started round with the mode's flow gives a decaying sine, whose mean over
+    3.5 periods is a few per cent of its first crest. Measured about zero the rate comes out
+    right; about the mean it would be off by more than 5 % (on the mode-2 drop, R/dx = 10,
+    mu_l = 0.01 Pa s, 5 ms: 539 and 267 1/s about the mean, 485 and 255 about zero)."""
+    t = np.linspace(0, 5e-3, 201)
+    lam = 450.0
+    signal = np.exp(-lam * t) * np.sin(2 * np.pi * t / 1.4e-3)
+    assert abs(signal.mean()) > 0.02
+    assert V.decay_rate(t, signal) == pytest.approx(lam, rel=0.01)
+    assert abs(V.decay_rate(t, signal - signal.mean()) / lam - 1) > 0.05

@@ -10,13 +10,14 @@ A drop claims the lattice sites inside its shape; the walls are the sites outsid
 at least ``boundary_layers`` dx deep on every side.
 
 Why a choice of lattice: under a uniform pressure p the pair pressure of eq. 4 makes the
-arrangement an elastic solid. Its shear modulus from the lattice sum (the stress
-p V sum_j W'(r) r_a r_b / r of a sheared lattice) is, for the hyperbolic kernel at
-h = 1.3 dx, 0.235 p on the square lattice for a strain along its axes and 0.035 p along
-its diagonals, against 0.029 p for either on the hexagonal lattice (tests/test_lattice.py).
-A drop's mode-2 oscillation strains the liquid homogeneously, so that modulus adds to the
-capillary stiffness: on the square lattice the period comes out 11 % short, on the
-hexagonal 2-4 % (README, Status of verification).
+arrangement an elastic solid (:mod:`evapsph.lattice`). For the hyperbolic kernel at
+h = 1.3 dx its shear modulus is 0.235 p on the square lattice for a pure shear along its
+axes and 0.070 p along its diagonals, against 0.030 p in any direction on the hexagonal
+lattice. A drop's mode-2 oscillation strains the liquid homogeneously, so that modulus adds
+to the capillary stiffness: on the square lattice the period comes out 11 % short, on the
+hexagonal 2-4 %. The hexagonal lattice is softer everywhere, and its static drop has about
+4x the spurious speed, so the square lattice (the paper's) stays the default (README,
+Status of verification).
 """
 from __future__ import annotations
 

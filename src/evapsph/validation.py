@@ -107,9 +107,11 @@ def oscillation_period(t: np.ndarray, signal: np.ndarray) -> float:
 
 
 def decay_rate(t: np.ndarray, signal: np.ndarray) -> float:
-    """Exponential decay rate (1/s) of an oscillating signal: least-squares slope of the
-    log of its extreme |values| between successive zero crossings."""
-    s = signal - signal.mean()
+    """Exponential decay rate (1/s) of a signal oscillating about zero (a mode moment about
+    a round drop): least-squares slope of the log of its extreme |values| between successive
+    zero crossings. The mean is not removed: over a decaying record it is not the level the
+    signal oscillates about, and removing it makes alternate crests high and low."""
+    s = np.asarray(signal)
     idx = np.flatnonzero(np.diff(np.sign(s)) != 0)
     peaks = [(t[a + 1 + np.argmax(np.abs(s[a + 1:b + 1]))], np.abs(s[a + 1:b + 1]).max())
              for a, b in zip(idx[:-1], idx[1:])]
@@ -271,15 +273,15 @@ def validate(out: Path, quick: bool = False) -> Path:
                               _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal)))))
     t_osc = 3.2e-3 if quick else 5e-3
     groups.append(("Drop oscillations", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
-                   # the period converges with h/dx, not with R/dx (README): also at h = 1.5 dx
+                   # a larger h makes the square lattice's modulus small (README): also at h = 1.5 dx
                    + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
-                   # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
                    # the deficit is the square lattice's elasticity (lattice.py, README)
                    + _renamed(", hexagonal lattice", _guard("mode-2 oscillation R/dx=15 (hexagonal)",
                                                             lambda: oscillating_drop(15, t_osc, **hexagonal)))
                    + _guard("mode-2 oscillation R/dx=15, cubic kernel",
                             lambda: oscillating_drop(15, t_osc, **{"numerics.kernel": '"cubic"'}))
+                   # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
                    + _guard("mode-4 oscillation R/dx=17",
                             lambda: oscillating_drop(16.925, 3e-3, 3.385e-4, mode=4))))
     groups.append(("Viscous decay of drop oscillations", _guard("mode-2 viscous decay", viscous_decay, 10, t_osc)))
