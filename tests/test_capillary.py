@@ -78,17 +78,17 @@ def test_mode2_oscillation_period_default_h():
 
 def test_square_drop_rounds():
     """Paper resolution, 5 ms: round (max/min interface radius <= 1.1), area within 2 %,
-    no gas deeper than h inside the liquid at any output time. Measured: 1.040, 0.05 %, 0.
-    (The outermost-particle measure reads 1.114; it scatters by dx/R, 1.095-1.148 on a
-    lattice-cut circle of this size. Linear theory: the mode-4 oscillation, period 0.59 ms,
-    decays in R^2/(24 nu) = 4.8 ms.)"""
+    no gas deeper than h inside the liquid at any output time. Measured: 1.030, 0.05 %, 0.
+    (The outermost-particle measure read 1.114 on the previous build; it scatters by dx/R,
+    1.095-1.148 on a lattice-cut circle of this size. Linear theory: the mode-4
+    oscillation, period 0.59 ms, decays in R^2/(24 nu) = 4.8 ms.)"""
     for c in _square_drop()[:3]:
         _assert(c)
 
 
 def test_square_drop_quintic_rounds():
-    """Fig. 4, the quintic spline at its case's h = 1.0 dx: measured 1.031 at 5 ms, area
-    0.04 %, deepest gas 0.17 h (at h = 1.3 dx a liquid particle stood 4 h out of the surface)."""
+    """Fig. 4, the quintic spline at its case's h = 1.0 dx: measured 1.028 at 5 ms, area
+    0.05 %, deepest gas 0.17 h (at h = 1.3 dx a liquid particle stood 4 h out of the surface)."""
     for c in _square_drop("quintic")[:3]:
         _assert(c)
 
@@ -100,14 +100,14 @@ def _coalescence(mu=None):
 
 def test_coalescence_keeps_area_and_phases():
     """Fig. 5 to 5 ms: area within 2 %, no gas deeper than h inside the liquid at any
-    output time (measured 0.26 %, 0.094 h)."""
+    output time (measured 0.26 %, 0.085 h)."""
     for c in _coalescence()[1:3]:
         _assert(c)
 
 
 @NOT_MET
 def test_coalescence_rounds():
-    """Measured at 5 ms: max/min radius 1.61. The merged drop (R_m = 0.42 mm) is in its
+    """Measured at 5 ms: max/min radius 1.58. The merged drop (R_m = 0.42 mm) is in its
     mode-2 oscillation, as water's is: the roundness swings between 1.07 and 2.28 with a
     period near 3 ms (linear 2D Rayleigh: 2.6 ms), and the viscous decay time
     R_m^2 / (4 nu) is 45 ms."""
