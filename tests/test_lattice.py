@@ -62,7 +62,7 @@ def test_mode2_period_change_follows_the_lattice_modulus(variant):
     (R/dx = 7.5, 2.5 ms; the change within 2 points of the predicted one). Measured changes
     +6.7, +8.5 and -4.8 points against +7.1, +9.1 and -3.3 predicted. At R/dx = 10 (3 ms)
     the periods themselves sit within 1.5 points of the prediction: -10.9 % (predicted
-    -10.6 %), -5.0 % (-3.5 %), -2.3 % (-1.6 %), -15.5 % (-14.0 %); at R/dx = 7.5 all are
+    -10.6 %), -5.0 % (-3.5 %), -2.2 % (-1.6 %), -15.5 % (-14.0 %); at R/dx = 7.5 all are
     about 3.5 points shorter still. This is the background-pressure dependence of the
     default's deficit, and why it does not converge with R/dx."""
     base_measured, base_predicted = _square_axes()

@@ -5,6 +5,7 @@ import pytest
 
 from evapsph import validation as V
 from evapsph.kernels import HYPERBOLIC, kernel_values, normalisation, support_radius
+from evapsph.lattice import lattice_offsets
 from evapsph.momentum import pressure_viscous_pair
 
 FLOWS = {  # velocity gradient G (u = G r) and 2 e:e, the dissipation of an incompressible flow / mu
@@ -19,8 +20,7 @@ def _dissipation(G, full, h_over_dx=5.0, mu=1.0):
     rate per unit volume of the pair term, for the linear flow u = G r."""
     dx = 1.0
     h = h_over_dx * dx
-    n = int(np.ceil(support_radius(HYPERBOLIC, h) / dx)) + 1
-    ij = np.array([(a, b) for a in range(-n, n + 1) for b in range(-n, n + 1) if (a, b) != (0, 0)], float) * dx
+    ij, _ = lattice_offsets("square", dx, support_radius(HYPERBOLIC, h) * 1.1)
     r = np.hypot(ij[:, 0], ij[:, 1])
     _, dw = kernel_values(HYPERBOLIC, r, h, normalisation(HYPERBOLIC, h))
     V2 = dx**4

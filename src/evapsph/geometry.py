@@ -15,7 +15,7 @@ h = 1.3 dx its shear modulus is 0.235 p on the square lattice for a pure shear a
 axes and 0.070 p along its diagonals, against 0.030 p in any direction on the hexagonal
 lattice. A drop's mode-2 oscillation strains the liquid homogeneously, so that modulus adds
 to the capillary stiffness: on the square lattice the period comes out 11 % short, on the
-hexagonal 2-4 %. The hexagonal lattice is softer everywhere, and its static drop has about
+hexagonal 2.2 % (R/dx = 10) to 4.3 % (R/dx = 15). The hexagonal lattice is softer everywhere, and its static drop has about
 4x the spurious speed, so the square lattice (the paper's) stays the default (README,
 Status of verification).
 """
@@ -29,6 +29,7 @@ import numpy as np
 from .config import Config, Droplet
 from .equation_of_state import density_for_pressure
 from .kernels import KERNEL_IDS, SUPPORT
+from .lattice import hexagonal_spacing
 from .state import BOUNDARY, GAS, LIQUID, Particles
 
 
@@ -37,7 +38,7 @@ class Layout:
     n_layers: int
     lo: np.ndarray  # bounding box of all particles, walls included
     hi: np.ndarray
-    cell_area: float = 0.0  # area per particle of the initial lattice (dx^2 on the square one)
+    cell_area: float  # area per particle of the initial lattice (dx^2 on the square one)
 
 
 def wall_layers(cfg: Config) -> int:
@@ -62,7 +63,7 @@ def hexagonal_lattice(width: float, height: float, dx: float, depth: float) -> t
     ``depth`` beyond it on every side; returns the points and the area per particle.
     Alternate rows are offset by a quarter and three quarters of a spacing, so the
     lattice is symmetric about each wall."""
-    ax0 = dx * math.sqrt(2.0 / math.sqrt(3.0))
+    ax0 = hexagonal_spacing(dx)
     ay0 = dx * dx / ax0
     nx = max(1, round(width / ax0))
     ny = max(2, 2 * round(height / (2.0 * ay0)))

@@ -24,6 +24,11 @@ import numpy as np
 from .kernels import KERNEL_IDS, kernel_values, normalisation, support_radius
 
 
+def hexagonal_spacing(dx: float) -> float:
+    """Nearest-neighbour spacing of the triangular lattice with the area dx^2 per site."""
+    return dx * math.sqrt(2.0 / math.sqrt(3.0))
+
+
 def lattice_offsets(kind: str, dx: float, reach: float) -> tuple[np.ndarray, float]:
     """Offsets from one site to every other site within ``reach`` of a square lattice
     (spacing dx) or a triangular ("hexagonal") one with the same area dx^2 per site;
@@ -31,7 +36,7 @@ def lattice_offsets(kind: str, dx: float, reach: float) -> tuple[np.ndarray, flo
     if kind == "square":
         a1, a2 = np.array([dx, 0.0]), np.array([0.0, dx])
     elif kind == "hexagonal":
-        a = dx * math.sqrt(2.0 / math.sqrt(3.0))
+        a = hexagonal_spacing(dx)
         a1, a2 = np.array([a, 0.0]), np.array([0.5 * a, 0.5 * math.sqrt(3.0) * a])
     else:
         raise ValueError(f"unknown lattice {kind!r}: use 'square' or 'hexagonal'")

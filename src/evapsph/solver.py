@@ -236,7 +236,7 @@ class Simulation:
         if self.frozen:
             self.limits = {k: v for k, v in self.limits.items() if k in ("conduction", "diffusion")}
         self.dt_fixed = min(self.limits.values())
-        area = self.layout.cell_area or cfg.domain.dx ** 2  # the paper's V = (spacing)^2 on the square lattice
+        area = self.layout.cell_area  # the paper's V = (spacing)^2 on the square lattice
         self.m_ref = (cfg.liquid.rho * area, cfg.gas.rho * area)
         self.energy0 = self.energy_total()
         self.liquid_mass0 = float(s.m[s.phase == LIQUID].sum())

@@ -45,6 +45,12 @@ class Check:
         return bool(self.error <= self.tolerance)
 
 
+def _variant(cfg) -> str:
+    """Name suffix for a run off the default kernel or lattice."""
+    tag = f", {cfg.numerics.kernel} kernel" if cfg.numerics.kernel != "hyperbolic" else ""
+    return tag + (f", {cfg.domain.lattice} lattice" if cfg.domain.lattice != "square" else "")
+
+
 def _advance_sampling(sim: Simulation, end: float, every: float, sample) -> list:
     out = [sample(sim)]
     k = 1
@@ -84,9 +90,9 @@ def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3
     u_cap = math.sqrt(sigma / (rho_l * radius))
     series = {"t": t, "jump": jump, "vmax": vmax}
     return [
-        Check(f"static drop R/dx={r_over_dx:g}: Laplace jump", dp, sigma / radius,
+        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: Laplace jump", dp, sigma / radius,
               0.10 if r_over_dx < 15 else 0.05, "Pa", details={"R/dx": r_over_dx}, series=series),
-        Check(f"static drop R/dx={r_over_dx:g}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
+        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
               0.0, 0.05, "", kind="max", details={"u_cap": u_cap}, series=series),
     ]
 
@@ -96,10 +102,15 @@ def rayleigh_period(n: int, sigma: float, rho_l: float, rho_g: float, radius: fl
     return 2 * math.pi / math.sqrt(n * (n * n - 1) * sigma / ((rho_l + rho_g) * radius**3))
 
 
+def _sign_changes(s: np.ndarray) -> np.ndarray:
+    """Indices k with s[k] and s[k + 1] of opposite sign."""
+    return np.flatnonzero(np.diff(np.sign(s)) != 0)
+
+
 def oscillation_period(t: np.ndarray, signal: np.ndarray) -> float:
     """Mean period from the upward and downward zero crossings of a (mean-removed) signal."""
     s = signal - signal.mean()
-    idx = np.flatnonzero(np.diff(np.sign(s)) != 0)
+    idx = _sign_changes(s)
     crossings = t[idx] - s[idx] * (t[idx + 1] - t[idx]) / (s[idx + 1] - s[idx])
     if crossings.size < 3:
         return float("nan")
@@ -112,7 +123,7 @@ def decay_rate(t: np.ndarray, signal: np.ndarray) -> float:
     zero crossings. The mean is not removed: over a decaying record it is not the level the
     signal oscillates about, and removing it makes alternate crests high and low."""
     s = np.asarray(signal)
-    idx = np.flatnonzero(np.diff(np.sign(s)) != 0)
+    idx = _sign_changes(s)
     peaks = [(t[a + 1 + np.argmax(np.abs(s[a + 1:b + 1]))], np.abs(s[a + 1:b + 1]).max())
              for a, b in zip(idx[:-1], idx[1:])]
     if len(peaks) < 3:
@@ -149,9 +160,7 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
     T = oscillation_period(t, d)
     ref = rayleigh_period(mode, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
     key = "Ixx-Iyy" if mode == 2 else f"mode-{mode} moment"
-    name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx"
-    if cfg.numerics.kernel != "hyperbolic":
-        name += f", {cfg.numerics.kernel} kernel"
+    name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx{_variant(cfg)}"
     if angle:
         name += f", crest at {angle:g} deg"
     return [Check(name + ": period", T, ref, 0.10, "s", series={"t": t, key: d})]
@@ -165,15 +174,14 @@ def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.0
     Eq. 4's Laplacian term dissipates mu |grad u|^2, half of the 2 mu e:e of an
     irrotational flow; the ``"full"`` term dissipates 2 mu e:e. The two runs share the
     numerical damping, so their difference in rate is predicted to be half the Lamb rate."""
-    nu = mu / load_config("oscillating-droplet").liquid.rho
-    lamb = 2 * mode * (mode - 1) * nu / radius**2
     rates, series = {}, {}
     for form in ("laplacian", "full"):
-        _, t, d = _mode_signal(r_over_dx, end_time, radius, amplitude, mode,
+        cfg, t, d = _mode_signal(r_over_dx, end_time, radius, amplitude, mode,
                                {"liquid.mu": mu, "numerics.viscosity": f'"{form}"', **over})
         rates[form] = decay_rate(t, d)
         series["t"] = t
         series[f"moment ({form})"] = d
+    lamb = 2 * mode * (mode - 1) * (mu / cfg.liquid.rho) / radius**2
     tag = f"mode-{mode} decay R/dx={r_over_dx:.3g}, mu_l={mu:g} Pa s"
     return [Check(f"{tag}, viscosity=full: decay rate (numerical damping included)", rates["full"], lamb, 0.20,
                   "1/s", series=series),
@@ -269,16 +277,14 @@ def validate(out: Path, quick: bool = False) -> Path:
     hexagonal = {"domain.lattice": '"hexagonal"'}
     groups.append(("Static drop", _guard("static drop R/dx=7.5", static_drop, 7.5, end)
                    + _guard("static drop R/dx=15", static_drop, 15, end)
-                   + _renamed(", hexagonal lattice",
-                              _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal)))))
+                   + _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal))))
     t_osc = 3.2e-3 if quick else 5e-3
     groups.append(("Drop oscillations", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
                    # a larger h makes the square lattice's modulus small (README): also at h = 1.5 dx
                    + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
                    # the deficit is the square lattice's elasticity (lattice.py, README)
-                   + _renamed(", hexagonal lattice", _guard("mode-2 oscillation R/dx=15 (hexagonal)",
-                                                            lambda: oscillating_drop(15, t_osc, **hexagonal)))
+                   + _guard("mode-2 oscillation R/dx=15 (hexagonal)", lambda: oscillating_drop(15, t_osc, **hexagonal))
                    + _guard("mode-2 oscillation R/dx=15, cubic kernel",
                             lambda: oscillating_drop(15, t_osc, **{"numerics.kernel": '"cubic"'}))
                    # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
@@ -313,14 +319,6 @@ def validate(out: Path, quick: bool = False) -> Path:
     path = out / "report.md"
     atomic_write_text(path, "\n".join(lines))
     return path
-
-
-def _renamed(suffix: str, checks: list[Check]) -> list[Check]:
-    """Tag checks of a variant run (the name's part before the colon gets ``suffix``)."""
-    for c in checks:
-        head, _, tail = c.name.partition(":")
-        c.name = f"{head}{suffix}:{tail}"
-    return checks
 
 
 def _lattice_table() -> list[str]:
