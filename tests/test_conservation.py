@@ -23,9 +23,12 @@ def test_momentum_without_surface_tension_is_conserved_to_round_off(small_drop_c
     assert np.array_equal(sim.csf_impulse, np.zeros(2))
 
 
-@pytest.mark.parametrize("viscosity", ["laplacian", "full"])
-def test_momentum_balance_with_surface_tension(small_drop_config, viscosity):
-    sim = moving_drop(small_drop_config, f'numerics.viscosity="{viscosity}"', "liquid.mu=0.01")
+@pytest.mark.parametrize("viscosity, corrected", [("laplacian", False), ("full", False), ("laplacian", True)])
+def test_momentum_balance_with_surface_tension(small_drop_config, viscosity, corrected):
+    """Also with the corrected pair pressure (numerics.gradient_correction), whose pair
+    gradient 1/2 (L_i + L_j) grad_i W_ij is antisymmetric."""
+    sim = moving_drop(small_drop_config, f'numerics.viscosity="{viscosity}"', "liquid.mu=0.01",
+                      f"numerics.gradient_correction={str(corrected).lower()}")
     scale = np.abs(sim.state.m * np.hypot(*sim.state.v.T)).sum()
     for _ in range(300):
         sim.step()

@@ -28,7 +28,7 @@ def _dissipation(G, full, h_over_dx=5.0, mu=1.0):
     for (xj, yj), rj, dwj in zip(ij, r, dw):
         rx, ry = -xj, -yj                      # r_ij = r_i - r_j, particle i at the origin
         ux, uy = G @ np.array([rx, ry])        # u_ij = G r_ij
-        fx, fy = pressure_viscous_pair(V2, V2, 1.0, 1.0, 0.0, 0.0, mu, dwj / rj, rx, ry, ux, uy,
+        fx, fy = pressure_viscous_pair(V2, V2, 1.0, 1.0, 0.0, 0.0, mu, dwj / rj, rx, ry, rx, ry, ux, uy,
                                        0.01 * h * h, False, full)
         total += fx * ux + fy * uy
     return -0.5 * total / dx**2

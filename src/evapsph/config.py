@@ -118,6 +118,8 @@ class Numerics(_Section):
         "volume", "-", "pair pressure of eq. 4: V_i^2 p_i + V_j^2 p_j (Hu & Adams 2006) or the density-weighted p~_ij (physics.md)")
     viscosity: Literal["laplacian", "full"] = _f(
         "laplacian", "-", "viscous pair term: mu~ F_ij u_ij of eq. 4 (laplacian, physics.md) or (d+2) mu~ (u_ij.r_ij) grad W/(r^2+eta^2) (full, Monaghan-Cleary: the viscous stress of an incompressible flow, its dissipation and its free-surface traction)")
+    gradient_correction: bool = _f(
+        False, "-", "kernel gradient correction (Bonet & Lok) of the pair pressure and the CSF colour gradient: removes the lattice's shear modulus (false = eq. 4 as printed)")
     cross_phase_pressure: Literal["balanced", "capillary", "plain"] = _f(
         "balanced", "-", "liquid pressure in gas-liquid pairs: p_l - sigma kappa, never below the gas pressure (balanced, default); p_l - sigma kappa; or p_l (plain, the paper)")
     surface_tension: bool = _f(True, "-", "CSF surface tension (eqs. 13-16)")

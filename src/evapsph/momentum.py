@@ -53,9 +53,11 @@ from numba import njit
 
 
 @njit(cache=True, inline="always")
-def pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p_j, mu_t, g, rx, ry,
+def pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p_j, mu_t, g, rx, ry, qx, qy,
                           uijx, uijy, eta2, density_weighted, full_stress):
     """Force (times m_i) on i from j: returns (fx, fy); mu_t from :func:`harmonic_mean`.
+    The pressure acts along g (qx, qy): (qx, qy) = r_ij for eq. 4's grad_i W_ij, or the
+    corrected offset of :mod:`evapsph.gradient_correction`.
 
     ``density_weighted``: (V_i^2 + V_j^2) p~_ij (physics.md); otherwise Hu & Adams'
     2006 form V_i^2 p_i + V_j^2 p_j. For a gas-liquid pair the caller passes the liquid's
@@ -71,9 +73,9 @@ def pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p_j, mu_t, g, rx, ry,
     r2 = rx * rx + ry * ry
     if full_stress:
         s = 4.0 * c * mu_t * g * (uijx * rx + uijy * ry) / (r2 + eta2)
-        return (s - pp * g) * rx, (s - pp * g) * ry
+        return s * rx - pp * g * qx, s * ry - pp * g * qy
     F = g * r2 / (r2 + eta2)
-    return -pp * g * rx + c * mu_t * F * uijx, -pp * g * ry + c * mu_t * F * uijy
+    return -pp * g * qx + c * mu_t * F * uijx, -pp * g * qy + c * mu_t * F * uijy
 
 
 @njit(cache=True, inline="always")

@@ -6,7 +6,8 @@ functions of several models for every particle i (physics.md section 10).
 2. :func:`curvature_pass` -- eq. (15), then :func:`smooth_curvature_pass` (band average);
 3. :func:`force_pass`    -- before the velocity kick:
    CSF (eq. 16, with the band-smoothed curvature, :mod:`evapsph.surface_tension`),
-   pressure and viscosity (eq. 4, :mod:`evapsph.momentum`),
+   pressure and viscosity (eq. 4, :mod:`evapsph.momentum`; optionally with the corrected
+   gradient of :mod:`evapsph.gradient_correction`, whose L_i a pass before the normals sums),
    artificial stress (eqs. 17-19, same phase, :mod:`evapsph.artificial_stress`);
 4. :func:`kinematic_pass` -- after the kick, with the new velocities:
    continuity (eq. 3, :mod:`evapsph.continuity`) and XSPH (eq. 21, :mod:`evapsph.xsph`);
@@ -31,6 +32,7 @@ from numba import njit, prange
 from .artificial_stress import artificial_stress_pair, stress_coefficient
 from .continuity import density_rate_pair
 from .energy import conduction_pair, latent_rate
+from .gradient_correction import corrected_offset
 from .mass_transfer import stefan_Y, transfer_pair
 from .momentum import cross_phase_liquid_pressure, pressure_viscous_pair
 from .state import BOUNDARY, GAS, LIQUID
@@ -39,9 +41,10 @@ from .xsph import xsph_pair
 
 
 @njit(cache=True, parallel=True)
-def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, normal, unit_normal, cgrad):
+def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, L, normal, unit_normal, cgrad):
     """Eq. (14): colour gradient n_i and the thresholded unit normal; ``cgrad``: eq. (14)
-    on the raw colour instead of c_bar (the force distribution of ``csf_gradient = "colour"``)."""
+    on the raw colour instead of c_bar (the force distribution of ``csf_gradient = "colour"``),
+    with the corrected gradient if ``kgc`` (:mod:`evapsph.gradient_correction`)."""
     for i in prange(V.size):
         nx = 0.0
         ny = 0.0
@@ -58,6 +61,8 @@ def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, normal, unit
             a, b = normal_pair(V[j], ci, cbar[j], g[k], rx, ry)
             nx += a
             ny += b
+            if kgc:
+                rx, ry = corrected_offset(L, i, j, phase, rx, ry)
             a, b = normal_pair(V[j], c0, colour[j], g[k], rx, ry)
             gx += a
             gy += b
@@ -122,12 +127,13 @@ def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0,
 
 @njit(cache=True, parallel=True)
 def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
-               full_stress, cross_shift, limited,
+               full_stress, kgc, L, cross_shift, limited,
                as_eps, as_eps2, as_n, as_p0, inv_w_dx,
                csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad,
                acc, acc_st):
     """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration
-    (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band)."""
+    (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
+    pair pressure with the corrected gradient if ``kgc``."""
     use_as = as_eps > 0.0 or as_eps2 > 0.0
     for i in prange(rho.size):
         rho_i = rho[i]
@@ -159,8 +165,9 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
                     p_a = cross_phase_liquid_pressure(p_a, sigma * kappa[i], p_b, limited)
                 else:
                     p_b = cross_phase_liquid_pressure(p_b, sigma * kappa[j], p_a, limited)
+            qx, qy = corrected_offset(L, i, j, phase, rxk, ryk) if kgc else (rxk, ryk)
             ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a, p_b, mu_pair[ph_i, phase[j]],
-                                           gk, rxk, ryk, vix - v[j, 0], viy - v[j, 1], eta2,
+                                           gk, rxk, ryk, qx, qy, vix - v[j, 0], viy - v[j, 1], eta2,
                                            density_weighted, full_stress)
             fx += ax
             fy += ay

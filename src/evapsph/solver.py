@@ -46,6 +46,7 @@ from .momentum import pair_table
 from .energy import conductivity_table
 from .mass_transfer import STEFAN_Y
 from .merge_split import merge_and_split, split_candidates
+from .gradient_correction import correction_pass
 from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass, transport_pass
 from .saturation import Saturation
 from .shepard import shepard_filter
@@ -182,6 +183,8 @@ class Simulation:
         self.kappa = np.zeros(n)
         self.kappa_raw = np.zeros(n)
         self.acc_st = np.zeros((n, 2))
+        self.kgc = bool(num.gradient_correction)
+        self.L = np.zeros((n if self.kgc else 1, 3))  # gradient correction (xx, xy, yy)
         self.acc = np.zeros((n, 2))
         self.drho = np.zeros(n)
         self.xsph = np.zeros((n, 2))
@@ -247,10 +250,13 @@ class Simulation:
         """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
         s, nl, num = self.state, self.neighbours, self.cfg.numerics
         self.refresh_neighbours()
+        if self.kgc:
+            correction_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.L)
         csf = self.csf_on
         if csf:
             normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar, self.colour,
-                         num.normal_threshold / self.h, self.normal, self.unit_normal, self.colour_gradient)
+                         num.normal_threshold / self.h, s.phase, self.kgc, self.L,
+                         self.normal, self.unit_normal, self.colour_gradient)
             curvature_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, s.phase, self.unit_normal,
                            num.curvature == "corrected", self.kappa_raw)
             if num.curvature_smoothing:
@@ -268,7 +274,7 @@ class Simulation:
         p0 = num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0
         force_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V, s.p,
                    s.phase, self.mu_pair, self.eta2, num.pressure_average == "density",
-                   num.viscosity == "full", csf and num.cross_phase_pressure != "plain", num.cross_phase_pressure == "balanced",
+                   num.viscosity == "full", self.kgc, self.L, csf and num.cross_phase_pressure != "plain", num.cross_phase_pressure == "balanced",
                    num.artificial_stress_eps, num.artificial_stress_eps2, num.artificial_stress_n, p0, 1.0 / self.w_dx,
                    csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
                    self.unit_normal, self.kappa,

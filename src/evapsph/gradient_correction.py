@@ -1,0 +1,75 @@
+"""Kernel gradient correction of the pair pressure (``numerics.gradient_correction``), an
+option beside paper eq. (4); off by default.
+
+    M_i = sum_j V_j r_ij (x) grad_i W_ij,   L_i = -M_i^{-1}          (Bonet & Lok 1999)
+    grad~_i W_ij = 1/2 (L_i + L_j) grad_i W_ij
+
+-M_i is the identity in the continuum; L_i makes sum_j V_j (f_j - f_i) L_i grad_i W_ij exact
+for a linear f on any arrangement. The pair average keeps grad~_i W_ij = -grad~_j W_ji, so the
+corrected pair pressure stays antisymmetric and momentum is conserved pair by pair.
+
+Why it is here: a uniform pressure p gives a lattice particle the virial stress
+p V sum_j r_ij (x) grad_i W_ij = p M_i (:mod:`evapsph.lattice`), which depends on how the
+lattice is strained: an elastic shear modulus G in proportion to p (0.235 p on the square
+lattice at h = 1.3 dx), the mode-2 period deficit of the default. With the corrected
+gradient the same stress is p M_i L_i^T = -p I under any homogeneous strain, so G = 0.
+
+The correction applies to the pair pressure of eq. (4) and to the raw-colour gradient that
+the CSF force uses (``numerics.csf_gradient = "colour"``), so that the particle-by-particle
+balance of the two at a static interface (:mod:`evapsph.surface_tension`) holds with the
+same corrected gradient. Viscosity, artificial stress, continuity and transport keep the
+plain gradient. A wall particle's support is cut off at the box edge, so a wall-fluid pair
+uses the fluid member's L for both (still antisymmetric).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from .state import BOUNDARY
+
+
+@njit(cache=True)
+def pair_matrix(L, i, j, phase):
+    """1/2 (L_i + L_j) as (xx, xy, yy); a wall-fluid pair takes the fluid member's L."""
+    i = np.int64(i)  # the prange index (unsigned) and a neighbour index (int32) would unify to float
+    j = np.int64(j)
+    li = j if phase[i] == BOUNDARY and phase[j] != BOUNDARY else i
+    lj = i if phase[j] == BOUNDARY and phase[i] != BOUNDARY else j
+    return (0.5 * (L[li, 0] + L[lj, 0]), 0.5 * (L[li, 1] + L[lj, 1]), 0.5 * (L[li, 2] + L[lj, 2]))
+
+
+@njit(cache=True)
+def corrected_offset(L, i, j, phase, rx, ry):
+    """1/2 (L_i + L_j) r_ij: with g_ij = W'/r, g_ij times this is grad~_i W_ij."""
+    lxx, lxy, lyy = pair_matrix(L, i, j, phase)
+    return lxx * rx + lxy * ry, lxy * rx + lyy * ry
+
+
+@njit(cache=True, parallel=True)
+def correction_pass(start, end, nbr, g, x, V, L):
+    """L_i = -M_i^{-1}, stored as (xx, xy, yy) (M_i is symmetric); the identity where
+    M_i is singular (an isolated particle)."""
+    for i in prange(V.size):
+        mxx = 0.0
+        mxy = 0.0
+        myy = 0.0
+        xi = x[i, 0]
+        yi = x[i, 1]
+        for k in range(start[i], end[i]):
+            j = nbr[k]
+            rx = xi - x[j, 0]
+            ry = yi - x[j, 1]
+            c = V[j] * g[k]
+            mxx += c * rx * rx
+            mxy += c * rx * ry
+            myy += c * ry * ry
+        det = mxx * myy - mxy * mxy
+        if det > 1e-12 * (mxx * mxx + myy * myy) and det > 0.0:
+            L[i, 0] = -myy / det
+            L[i, 1] = mxy / det
+            L[i, 2] = -mxx / det
+        else:
+            L[i, 0] = 1.0
+            L[i, 1] = 0.0
+            L[i, 2] = 1.0
