@@ -71,7 +71,8 @@ def test_mode2_oscillation_period_default_h():
     margin that does not shrink with R/dx (-10.7 / -10.5 / -10.0 % at R/dx = 10 / 15 / 20
     over 3.2 ms; -12 % over 2.5 ms at 15). It is the elasticity of the square particle
     lattice under the pressure (tests/test_lattice.py): on the hexagonal lattice the same
-    drop is -3.5 % at R/dx = 15 (5 ms, the report)."""
+    drop is -4.3 % at R/dx = 15 (5 ms, the report), and with the corrected pair gradient
+    (numerics.gradient_correction, tests/test_gradient_correction.py) -2.0 %."""
     (period,) = V.oscillating_drop(15, 2.5e-3)
     _assert(period)
 

@@ -45,10 +45,11 @@ class Check:
         return bool(self.error <= self.tolerance)
 
 
-def _variant(cfg) -> str:
-    """Name suffix for a run off the default kernel or lattice."""
-    tag = f", {cfg.numerics.kernel} kernel" if cfg.numerics.kernel != "hyperbolic" else ""
-    return tag + (f", {cfg.domain.lattice} lattice" if cfg.domain.lattice != "square" else "")
+def _variant(cfg, kernel: bool = True) -> str:
+    """Name suffix for a run off the default kernel (if ``kernel``), lattice or pair gradient."""
+    tag = f", {cfg.numerics.kernel} kernel" if kernel and cfg.numerics.kernel != "hyperbolic" else ""
+    tag += f", {cfg.domain.lattice} lattice" if cfg.domain.lattice != "square" else ""
+    return tag + (", gradient-corrected" if cfg.numerics.gradient_correction else "")
 
 
 def _advance_sampling(sim: Simulation, end: float, every: float, sample) -> list:
@@ -245,6 +246,7 @@ def _shape_checks(name, sim, rows, area0, r_expected):
     r_final = dg.interface_radii(s.x, s.phase, s.m, sim.cfg.domain.dx, rho=s.rho)
     series = {"t": t, "roundness": rnd, "roundness (outermost particle)": rnd_particles,
               "area_change": darea, "penetration_h": pen}
+    name += _variant(sim.cfg, kernel=False)
     return [
         Check(f"{name}: max/min interface radius at end", float(rnd[-1]), 1.0, 0.10, "", series=series),
         Check(f"{name}: liquid area change", float(abs(darea[-1])), 0.0, 0.02, "", kind="max", series=series),
@@ -275,9 +277,11 @@ def validate(out: Path, quick: bool = False) -> Path:
     groups = []
     t0 = time.perf_counter()
     hexagonal = {"domain.lattice": '"hexagonal"'}
+    corrected = {"numerics.gradient_correction": "true"}
     groups.append(("Static drop", _guard("static drop R/dx=7.5", static_drop, 7.5, end)
                    + _guard("static drop R/dx=15", static_drop, 15, end)
-                   + _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal))))
+                   + _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal))
+                   + _guard("static drop R/dx=15 (gradient-corrected)", lambda: static_drop(15, end, **corrected))))
     t_osc = 3.2e-3 if quick else 5e-3
     groups.append(("Drop oscillations", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
                    # a larger h makes the square lattice's modulus small (README): also at h = 1.5 dx
@@ -285,6 +289,9 @@ def validate(out: Path, quick: bool = False) -> Path:
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
                    # the deficit is the square lattice's elasticity (lattice.py, README)
                    + _guard("mode-2 oscillation R/dx=15 (hexagonal)", lambda: oscillating_drop(15, t_osc, **hexagonal))
+                   # the corrected pair gradient has no lattice modulus (gradient_correction.py)
+                   + _guard("mode-2 oscillation R/dx=15 (gradient-corrected)",
+                            lambda: oscillating_drop(15, t_osc, **corrected))
                    + _guard("mode-2 oscillation R/dx=15, cubic kernel",
                             lambda: oscillating_drop(15, t_osc, **{"numerics.kernel": '"cubic"'}))
                    # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
@@ -292,9 +299,11 @@ def validate(out: Path, quick: bool = False) -> Path:
                             lambda: oscillating_drop(16.925, 3e-3, 3.385e-4, mode=4))))
     groups.append(("Viscous decay of drop oscillations", _guard("mode-2 viscous decay", viscous_decay, 10, t_osc)))
     groups.append(("Square drop (Figs. 3, 4)", _guard("square drop (hyperbolic)", square_drop, "hyperbolic", end)
-                   + _guard("square drop (quintic)", square_drop, "quintic", end)))
+                   + _guard("square drop (quintic)", square_drop, "quintic", end)
+                   + _guard("square drop (gradient-corrected)", lambda: square_drop("hyperbolic", end, **corrected))))
     groups.append(("Coalescence (Fig. 5)", _guard("coalescence", coalescence, end)
-                   + _guard("coalescence, viscous", lambda: coalescence(end, mu=VISCOUS_MU))))
+                   + _guard("coalescence, viscous", lambda: coalescence(end, mu=VISCOUS_MU))
+                   + _guard("coalescence (gradient-corrected)", lambda: coalescence(end, **corrected))))
     groups += _evaporation_groups(quick)
     elapsed = time.perf_counter() - t0
     lines = ["# evapsph validation report", "",
