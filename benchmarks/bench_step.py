@@ -36,11 +36,11 @@ TARGETS = {"capillary": 2.5e6, "evaporation": 1.5e6}
 CASES = {"capillary": "square-droplet", "evaporation": "single-evaporation"}
 
 
-def measure(model: str, dx: float, steps: int) -> dict:
+def measure(model: str, dx: float, steps: int, sets=()) -> dict:
     from evapsph.config import load_config
     from evapsph.solver import Simulation
 
-    sim = Simulation(load_config(CASES[model], [f"domain.dx={dx!r}"]))
+    sim = Simulation(load_config(CASES[model], [f"domain.dx={dx!r}", *sets]))
     for _ in range(20):  # JIT and first neighbour build
         sim.step()
     r0 = sim.neighbours.rebuilds
@@ -61,18 +61,22 @@ def main() -> int:
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--layers", default="all")
     ap.add_argument("--models", default="capillary,evaporation")
+    ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                    help="config override for every run, as in `evapsph run --set`")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args()
     models = args.models.split(",")
     if args.child:
         rows = []
         for model in models:
-            rows += [measure(model, 4e-5, args.steps), measure(model, 2e-5, max(args.steps // 4, 50))]
+            rows += [measure(model, 4e-5, args.steps, args.set),
+                     measure(model, 2e-5, max(args.steps // 4, 50), args.set)]
         print(json.dumps(rows))
         return 0
     layers = list(LAYERS) if args.layers == "all" else args.layers.split(",")
     print(f"evapsph step benchmark, {os.cpu_count()} cores; targets at the paper's resolution: "
-          + ", ".join(f"{m} {TARGETS[m] / 1e6:.1f} M particle-steps/s" for m in models))
+          + ", ".join(f"{m} {TARGETS[m] / 1e6:.1f} M particle-steps/s" for m in models)
+          + (f"; overrides: {' '.join(args.set)}" if args.set else ""))
     print(f"{'threading':12s} {'model':12s} {'dx [mm]':>8s} {'particles':>9s} {'us/step':>9s} {'M p-steps/s':>12s} "
           f"{'(fluid only)':>12s} {'rebuilds/step':>13s} {'vs paper res':>12s}")
     for name in layers:
@@ -80,7 +84,7 @@ def main() -> int:
                if k not in ("NUMBA_THREADING_LAYER", "GOMP_SPINCOUNT", "OMP_WAIT_POLICY")}
         env.update(LAYERS[name])
         out = subprocess.run([sys.executable, __file__, "--child", "1", "--steps", str(args.steps),
-                              "--models", args.models], env=env, capture_output=True, text=True, check=True)
+                              "--models", args.models, *(f"--set={o}" for o in args.set)], env=env, capture_output=True, text=True, check=True)
         rows = json.loads(out.stdout.strip().splitlines()[-1])
         for r in rows:
             base = next(q for q in rows if q["model"] == r["model"])["particle_steps_per_s"]

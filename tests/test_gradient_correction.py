@@ -54,12 +54,11 @@ def test_corrected_gradient_of_a_linear_field_is_exact_on_a_disordered_cloud():
 def _virial(x, nl, V, L, i, corrected):
     """sigma / p of particle i under a uniform p: V sum_j r_ij (x) grad~_i W_ij, with the
     solver's pair gradient (corrected_offset) or the plain one."""
-    phase = np.zeros(len(x), np.int8)
     s = np.zeros((2, 2))
     for k in range(nl.start[i], nl.end[i]):
         j = nl.nbr[k]
         r = x[i] - x[j]
-        q = np.array(corrected_offset(L, i, j, phase, r[0], r[1])) if corrected else r
+        q = np.array(corrected_offset(L[i, 0], L[i, 1], L[i, 2], L, j, False, False, r[0], r[1])) if corrected else r
         s += V[j] * nl.g[k] * np.outer(r, q)
     return s
 

@@ -23,26 +23,19 @@ uses the fluid member's L for both (still antisymmetric).
 """
 from __future__ import annotations
 
-import numpy as np
 from numba import njit, prange
 
-from .state import BOUNDARY
 
-
-@njit(cache=True)
-def pair_matrix(L, i, j, phase):
-    """1/2 (L_i + L_j) as (xx, xy, yy); a wall-fluid pair takes the fluid member's L."""
-    i = np.int64(i)  # the prange index (unsigned) and a neighbour index (int32) would unify to float
-    j = np.int64(j)
-    li = j if phase[i] == BOUNDARY and phase[j] != BOUNDARY else i
-    lj = i if phase[j] == BOUNDARY and phase[i] != BOUNDARY else j
-    return (0.5 * (L[li, 0] + L[lj, 0]), 0.5 * (L[li, 1] + L[lj, 1]), 0.5 * (L[li, 2] + L[lj, 2]))
-
-
-@njit(cache=True)
-def corrected_offset(L, i, j, phase, rx, ry):
-    """1/2 (L_i + L_j) r_ij: with g_ij = W'/r, g_ij times this is grad~_i W_ij."""
-    lxx, lxy, lyy = pair_matrix(L, i, j, phase)
+@njit(cache=True, inline="always")
+def corrected_offset(lxx, lxy, lyy, L, j, wall_i, wall_j, rx, ry):
+    """1/2 (L_i + L_j) r_ij, L_i = (lxx, lxy, lyy) and L_j = L[j]; with g_ij = W'/r, g_ij times
+    this is grad~_i W_ij. A wall-fluid pair takes the fluid member's L for both."""
+    if wall_i and not wall_j:
+        lxx, lxy, lyy = L[j, 0], L[j, 1], L[j, 2]
+    if wall_j == wall_i:
+        lxx = 0.5 * (lxx + L[j, 0])
+        lxy = 0.5 * (lxy + L[j, 1])
+        lyy = 0.5 * (lyy + L[j, 2])
     return lxx * rx + lxy * ry, lxy * rx + lyy * ry
 
 

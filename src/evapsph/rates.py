@@ -54,6 +54,10 @@ def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, 
         c0 = colour[i]
         xi = x[i, 0]
         yi = x[i, 1]
+        wall_i = phase[i] == BOUNDARY
+        lxx = L[i, 0]
+        lxy = L[i, 1]
+        lyy = L[i, 2]
         for k in range(start[i], end[i]):
             j = nbr[k]
             rx = xi - x[j, 0]
@@ -62,7 +66,7 @@ def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, 
             nx += a
             ny += b
             if kgc:
-                rx, ry = corrected_offset(L, i, j, phase, rx, ry)
+                rx, ry = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rx, ry)
             a, b = normal_pair(V[j], c0, colour[j], g[k], rx, ry)
             gx += a
             gy += b
@@ -148,6 +152,10 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
         nix = unit_normal[i, 0]
         niy = unit_normal[i, 1]
         do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0)
+        wall_i = ph_i == BOUNDARY
+        lxx = L[i, 0]
+        lxy = L[i, 1]
+        lyy = L[i, 2]
         fx = 0.0
         fy = 0.0
         for k in range(start[i], end[i]):
@@ -165,7 +173,10 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
                     p_a = cross_phase_liquid_pressure(p_a, sigma * kappa[i], p_b, limited)
                 else:
                     p_b = cross_phase_liquid_pressure(p_b, sigma * kappa[j], p_a, limited)
-            qx, qy = corrected_offset(L, i, j, phase, rxk, ryk) if kgc else (rxk, ryk)
+            qx = rxk
+            qy = ryk
+            if kgc:
+                qx, qy = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rxk, ryk)
             ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a, p_b, mu_pair[ph_i, phase[j]],
                                            gk, rxk, ryk, qx, qy, vix - v[j, 0], viy - v[j, 1], eta2,
                                            density_weighted, full_stress)

@@ -184,7 +184,7 @@ class Simulation:
         self.kappa_raw = np.zeros(n)
         self.acc_st = np.zeros((n, 2))
         self.kgc = bool(num.gradient_correction)
-        self.L = np.zeros((n if self.kgc else 1, 3))  # gradient correction (xx, xy, yy)
+        self.L = np.zeros((n, 3))  # gradient correction L_i (xx, xy, yy), filled if self.kgc
         self.acc = np.zeros((n, 2))
         self.drho = np.zeros(n)
         self.xsph = np.zeros((n, 2))
