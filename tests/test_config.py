@@ -18,6 +18,10 @@ BAD = [
     (['numerics.kernel="gaussian"'], "[numerics] kernel"),
     (["run.end_time=-1"], "[run] end_time"),
     (["numerics.cfl=3"], "[numerics] cfl"),
+    # TOML has inf and nan: a bound like gt=0 lets inf through, and nan drops a drop silently
+    (["liquid.rho=inf"], "[liquid] rho: input should be a finite number"),
+    (["droplets.0.x=nan"], "x: input should be a finite number"),
+    (["domain.gravity=[0.0, -inf]"], "[domain] gravity.1: input should be a finite number"),
 ]
 
 

@@ -28,7 +28,7 @@ def _f(default, unit: str, desc: str, **kw):
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False)
 
 
 class Domain(_Section):
