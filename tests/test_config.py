@@ -22,6 +22,8 @@ BAD = [
     (["liquid.rho=inf"], "[liquid] rho: input should be a finite number"),
     (["droplets.0.x=nan"], "x: input should be a finite number"),
     (["domain.gravity=[0.0, -inf]"], "[domain] gravity.1: input should be a finite number"),
+    # a dx mistyped by a factor 100 would ask for 5.8e8 particles (about 1.4 TB)
+    (["domain.dx=1e-7"], "above [domain] max_particles"),
 ]
 
 

@@ -40,6 +40,9 @@ class Domain(_Section):
         "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
     gravity: tuple[float, float] = _f((0.0, 0.0), "m/s^2", "gravitational acceleration (gx, gy); zero in every paper case")
+    max_particles: int = _f(
+        5_000_000, "-", "refuse a domain with more fluid particles than this (a guard against a mistyped dx: a particle "
+        "takes about 2.4 kB with evaporation on); raise it on a machine with the memory", ge=1)
 
 
 class Liquid(_Section):
@@ -201,6 +204,11 @@ class Config(_Section):
             if round(cells) < 8:
                 raise ValueError(f"[domain] {name}/dx = {cells:g} is below 8 particles; reduce [domain] dx "
                                  f"(lengths are in metres: 0.04 mm is 4e-5)")
+        n_fluid = round(d.width / d.dx) * round(d.height / d.dx)
+        if n_fluid > d.max_particles:
+            raise ValueError(f"[domain] dx = {d.dx:g} m gives {n_fluid:.3g} fluid particles, above [domain] max_particles "
+                             f"= {d.max_particles:.3g} (about 2.4 kB each); check dx (lengths are in metres: 0.04 mm "
+                             f"is 4e-5) or raise [domain] max_particles")
         for n, drop in enumerate(self.droplets):
             a = drop.half_extent
             if drop.x - a < 0 or drop.x + a > d.width or drop.y - a < 0 or drop.y + a > d.height:
