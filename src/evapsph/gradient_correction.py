@@ -20,6 +20,10 @@ balance of the two at a static interface (:mod:`evapsph.surface_tension`) holds 
 same corrected gradient. Viscosity, artificial stress, continuity and transport keep the
 plain gradient. A wall particle's support is cut off at the box edge, so a wall-fluid pair
 uses the fluid member's L for both (still antisymmetric).
+
+It is not energy-conserving: the corrected pair force is not the gradient of a pair
+potential. Measured on a mode-2 drop, the oscillation grows at about 60-100 1/s, where eq.
+(4) as printed decays at about 100 1/s (README, Status of verification).
 """
 from __future__ import annotations
 
