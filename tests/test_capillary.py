@@ -128,6 +128,23 @@ def test_rayleigh_period_formula():
     assert abs(V.rayleigh_period(3, 0.0728, 1000, 1.2, 3e-4) - 0.78e-3) < 0.01e-3
 
 
+def test_damped_sine_fit_recovers_period_decay_and_offset():
+    """A decaying (and a growing) sine with an offset over 3.3 periods: the fit gives the
+    period to 1e-4, the rate to 1 % and the offset; the crossings less the record's mean are
+    biased by the decay (the flaw the report's figures carry at the 1-point level)."""
+    import numpy as np
+    t = np.linspace(0, 5e-3, 400)
+    T = 1.5e-3
+    for lam in (150.0, -80.0):
+        s = 0.02 + np.exp(-lam * t) * np.sin(2 * np.pi * t / T)
+        fit = V.damped_sine_fit(t, s)
+        assert abs(fit["period"] / T - 1) < 1e-4
+        assert fit["decay_rate"] == pytest.approx(lam, rel=0.01)
+        assert fit["offset"] == pytest.approx(0.02, abs=1e-4)
+    s = np.exp(-150.0 * t) * np.sin(2 * np.pi * t / T)
+    assert abs(V.oscillation_period(t, s) / T - 1) > 2e-3  # measured 0.30 %
+
+
 def test_period_from_zero_crossings():
     import numpy as np
     t = np.linspace(0, 5.2e-3, 800)  # four whole periods

@@ -118,6 +118,42 @@ def oscillation_period(t: np.ndarray, signal: np.ndarray) -> float:
     return float(2 * np.mean(np.diff(crossings)))
 
 
+def damped_sine_fit(t: np.ndarray, signal: np.ndarray) -> dict:
+    """Least-squares fit of c + A exp(-lambda t) sin(omega t + phi) to the whole record;
+    returns the period 2 pi / omega, the decay rate lambda (negative: growing), the offset c
+    and the amplitude A. Unlike :func:`oscillation_period` it is not biased by a decaying
+    amplitude over a record that is not a whole number of periods. The crossings give the
+    starting guess; nan if there are fewer than three or the fit does not converge."""
+    from scipy.optimize import curve_fit
+
+    t = np.asarray(t, dtype=float)
+    s = np.asarray(signal, dtype=float)
+    T0 = oscillation_period(t, s)
+    nan = {"period": float("nan"), "decay_rate": float("nan"), "offset": float("nan"), "amplitude": float("nan")}
+    if not np.isfinite(T0):
+        return nan
+    scale = float(np.abs(s - s.mean()).max()) or 1.0
+
+    def model(tt, c, a, lam, w, ph):
+        return c + a * np.exp(-lam * tt) * np.sin(w * tt + ph)
+
+    w0 = 2 * np.pi / T0
+    best = None
+    for ph in (0.0, 0.5 * np.pi, np.pi, 1.5 * np.pi):  # the phase is the one guess the crossings do not give
+        try:
+            p, _ = curve_fit(model, t - t[0], s / scale, p0=[0.0, 1.0, 0.0, w0, ph], maxfev=20000)
+        except RuntimeError:
+            continue
+        res = float(np.sum((model(t - t[0], *p) - s / scale) ** 2))
+        if best is None or res < best[0]:
+            best = (res, p)
+    if best is None:
+        return nan
+    c, a, lam, w, _ = best[1]
+    return {"period": float(2 * np.pi / abs(w)), "decay_rate": float(lam), "offset": float(c * scale),
+            "amplitude": float(abs(a) * scale)}
+
+
 def decay_rate(t: np.ndarray, signal: np.ndarray) -> float:
     """Exponential decay rate (1/s) of a signal oscillating about zero (a mode moment about
     a round drop): least-squares slope of the log of its extreme |values| between successive
@@ -164,7 +200,9 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
     name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx{_variant(cfg)}"
     if angle:
         name += f", crest at {angle:g} deg"
-    return [Check(name + ": period", T, ref, 0.10, "s", series={"t": t, key: d})]
+    fit = damped_sine_fit(t, d)
+    return [Check(name + ": period", T, ref, 0.10, "s", series={"t": t, key: d},
+                  details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"]})]
 
 
 def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.01, radius: float = 3e-4,
@@ -320,6 +358,11 @@ def validate(out: Path, quick: bool = False) -> Path:
         for c in checks:
             if "message" in c.details:
                 lines.append(f"- {c.name.split(':')[0]} stopped: {c.details['message']}")
+            if "fit_period" in c.details:
+                fp = c.details["fit_period"]
+                lines.append(f"- {c.name.split(':')[0]}: damped-sine fit (`damped_sine_fit`) period {fp:.5g} s, "
+                             f"{100 * (fp / c.reference - 1):+.2f} % against {100 * (c.measured / c.reference - 1):+.2f} % "
+                             f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (negative: growing)")
         lines.append("")
         png = _plot_group(out, title, checks)
         if png:
