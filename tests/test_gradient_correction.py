@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from evapsph import validation as V
-from evapsph.gradient_correction import correction_pass, corrected_offset
+from evapsph.gradient_correction import corrected_offset
 from evapsph.kernels import KERNEL_IDS, normalisation, support_radius
 from evapsph.neighbours import NeighbourList
 
@@ -21,9 +21,8 @@ def _cloud(F=np.eye(2), jitter=0.0, n=16, seed=3):
     nl = NeighbourList(x.min(axis=0) - 1, x.max(axis=0) + 1, support_radius(kid, H), kid, H,
                        normalisation(kid, H), 1.0)
     V = np.full(len(x), abs(np.linalg.det(F)))
-    nl.update(x, V, np.ones(len(x)), False, np.empty(len(x)))
     L = np.empty((len(x), 3))
-    correction_pass(nl.start, nl.end, nl.nbr, nl.g, x, V, L)
+    nl.update(x, V, np.ones(len(x)), False, np.empty(len(x)), grad_corr=L)
     return x, nl, V, L
 
 
@@ -92,6 +91,9 @@ def test_corrected_pair_pressure_restores_the_mode2_period():
     """The default square lattice at h = 1.3 dx, R/dx = 10, 3 ms: the period within 5 % of
     the 2D Rayleigh value with the correction (measured -1.9 %; -2.0 % at R/dx = 15 over
     5 ms, the report), where eq. 4 as printed is short by the lattice's elasticity
-    (-10.9 %; tests/test_lattice.py)."""
+    (-10.9 %; tests/test_lattice.py). The corrected pair force is not the gradient of a
+    pair potential, and the oscillation grows instead of decaying (README): the damped-sine
+    fit's rate is negative (measured -106 1/s; eq. 4 as printed decays at +102 1/s)."""
     (corrected,) = V.oscillating_drop(10, 3e-3, **{"numerics.gradient_correction": "true"})
     assert abs(corrected.measured / corrected.reference - 1) < 0.05, corrected.measured / corrected.reference - 1
+    assert corrected.details["fit_decay_rate"] < 0, corrected.details["fit_decay_rate"]

@@ -27,7 +27,7 @@ potential. Measured on a mode-2 drop, the oscillation grows at about 60-100 1/s,
 """
 from __future__ import annotations
 
-from numba import njit, prange
+from numba import njit
 
 
 @njit(cache=True, inline="always")
@@ -43,30 +43,12 @@ def corrected_offset(lxx, lxy, lyy, L, j, wall_i, wall_j, rx, ry):
     return lxx * rx + lxy * ry, lxy * rx + lyy * ry
 
 
-@njit(cache=True, parallel=True)
-def correction_pass(start, end, nbr, g, x, V, L):
-    """L_i = -M_i^{-1}, stored as (xx, xy, yy) (M_i is symmetric); the identity where
-    M_i is singular (an isolated particle)."""
-    for i in prange(V.size):
-        mxx = 0.0
-        mxy = 0.0
-        myy = 0.0
-        xi = x[i, 0]
-        yi = x[i, 1]
-        for k in range(start[i], end[i]):
-            j = nbr[k]
-            rx = xi - x[j, 0]
-            ry = yi - x[j, 1]
-            c = V[j] * g[k]
-            mxx += c * rx * rx
-            mxy += c * rx * ry
-            myy += c * ry * ry
-        det = mxx * myy - mxy * mxy
-        if det > 1e-12 * (mxx * mxx + myy * myy) and det > 0.0:
-            L[i, 0] = -myy / det
-            L[i, 1] = mxy / det
-            L[i, 2] = -mxx / det
-        else:
-            L[i, 0] = 1.0
-            L[i, 1] = 0.0
-            L[i, 2] = 1.0
+@njit(cache=True, inline="always")
+def correction_matrix(mxx, mxy, myy):
+    """L = -M^{-1} of the moment matrix M = sum_j V_j r_ij (x) grad_i W_ij (symmetric, so
+    (xx, xy, yy)), summed with the kernel refresh (:func:`evapsph.neighbours.refresh_kernel`);
+    the identity where M is singular (an isolated particle)."""
+    det = mxx * myy - mxy * mxy
+    if det > 0.0 and det > 1e-12 * (mxx * mxx + myy * myy):
+        return -myy / det, mxy / det, -mxx / det
+    return 1.0, 0.0, 1.0

@@ -28,6 +28,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from .gradient_correction import correction_matrix
 from .kernels import w_and_dwdr
 
 
@@ -96,7 +97,7 @@ def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, en
 
 @njit(cache=True, parallel=True)
 def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
-                   V, field, w0, normalise, smoothed, eta2, lap_corr):
+                   V, field, w0, normalise, smoothed, eta2, lap_corr, grad_corr):
     """W_ij and g_ij = W'/r for every listed pair at the current positions (zero beyond
     the support), and, while W_ij is at hand, the kernel sum of a particle field (the
     smoothed colour of eq. 13): smoothed_i = sum_j V_j f_j W_ij (self included),
@@ -104,15 +105,21 @@ def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
     particle, it also gets the Laplacian normalisation of the transport pass,
     c_i = -2 / sum_j V_j r_ij^2 F_ij, F_ij = g r^2 / (r^2 + eta2): 1 in the continuum,
     1.037 on the h/dx = 1.3 lattice, where the Cleary Laplacian with F_ij reads 3.6 % low
-    (2.6 % without eta, validation.md; both measured in the tests)."""
+    (2.6 % without eta, validation.md; both measured in the tests). If ``grad_corr`` has a
+    row per particle, it gets the gradient correction L_i = -M_i^{-1} of
+    :mod:`evapsph.gradient_correction`, M_i = sum_j V_j r_ij (x) grad_i W_ij."""
     r2max = support * support
     want = lap_corr.size == x.shape[0]
+    want_L = grad_corr.shape[0] == x.shape[0]
     for i in prange(x.shape[0]):
         xi = x[i, 0]
         yi = x[i, 1]
         sf = V[i] * field[i] * w0
         sv = V[i] * w0
         mom = 0.0
+        mxx = 0.0
+        mxy = 0.0
+        myy = 0.0
         for k in range(start[i], end[i]):
             j = nbr[k]
             dx = xi - x[j, 0]
@@ -128,12 +135,19 @@ def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
                 if want:
                     gk = g[k]
                     mom += V[j] * r2 * (gk * r2 / (r2 + eta2))
+                if want_L:
+                    c = V[j] * g[k]
+                    mxx += c * dx * dx
+                    mxy += c * dx * dy
+                    myy += c * dy * dy
             else:
                 w[k] = 0.0
                 g[k] = 0.0
         smoothed[i] = sf / sv if normalise else sf
         if want:
             lap_corr[i] = -2.0 / mom if mom < 0.0 else 1.0
+        if want_L:
+            grad_corr[i, 0], grad_corr[i, 1], grad_corr[i, 2] = correction_matrix(mxx, mxy, myy)
 
 
 @njit(cache=True)
@@ -147,6 +161,7 @@ def max_displacement2(x, x_ref):
 
 
 _NONE = np.zeros(0)
+_NONE_ROWS = np.zeros((0, 3))
 
 
 class NeighbourList:
@@ -210,14 +225,15 @@ class NeighbourList:
     def needs_rebuild(self, x) -> bool:
         return self.n != x.shape[0] or 4.0 * max_displacement2(x, self.x_ref) >= self.skin * self.skin
 
-    def update(self, x, V, field, normalise, smoothed, eta2=0.0, lap_corr=None):
+    def update(self, x, V, field, normalise, smoothed, eta2=0.0, lap_corr=None, grad_corr=None):
         """Kernel values at positions x (rebuilding the rows if needed); fills ``smoothed``
-        and, if given, ``lap_corr`` (see :func:`refresh_kernel`)."""
+        and, if given, ``lap_corr`` and ``grad_corr`` (see :func:`refresh_kernel`)."""
         if self.needs_rebuild(x):
             self.rebuild(x)
         refresh_kernel(x, self.start, self.end, self.nbr, self.kernel_id, self.h, self.norm, self.radius,
                        self.w, self.g, V, field, self.w0, normalise, smoothed, eta2,
-                       lap_corr if lap_corr is not None else _NONE)
+                       lap_corr if lap_corr is not None else _NONE,
+                       grad_corr if grad_corr is not None else _NONE_ROWS)
         return self
 
     def invalidate(self):

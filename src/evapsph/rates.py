@@ -7,7 +7,7 @@ functions of several models for every particle i (physics.md section 10).
 3. :func:`force_pass`    -- before the velocity kick:
    CSF (eq. 16, with the band-smoothed curvature, :mod:`evapsph.surface_tension`),
    pressure and viscosity (eq. 4, :mod:`evapsph.momentum`; optionally with the corrected
-   gradient of :mod:`evapsph.gradient_correction`, its L_i summed by a pass before the normals),
+   gradient of :mod:`evapsph.gradient_correction`, its L_i summed with the kernel refresh),
    artificial stress (eqs. 17-19, same phase, :mod:`evapsph.artificial_stress`);
 4. :func:`kinematic_pass` -- after the kick, with the new velocities:
    continuity (eq. 3, :mod:`evapsph.continuity`) and XSPH (eq. 21, :mod:`evapsph.xsph`);

@@ -46,7 +46,6 @@ from .momentum import pair_table
 from .energy import conductivity_table
 from .mass_transfer import STEFAN_Y
 from .merge_split import merge_and_split, split_candidates
-from .gradient_correction import correction_pass
 from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass, transport_pass
 from .saturation import Saturation
 from .shepard import shepard_filter
@@ -250,8 +249,6 @@ class Simulation:
         """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
         s, nl, num = self.state, self.neighbours, self.cfg.numerics
         self.refresh_neighbours()
-        if self.kgc:
-            correction_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.L)
         csf = self.csf_on
         if csf:
             normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar, self.colour,
@@ -287,7 +284,7 @@ class Simulation:
         s = self.state
         np.divide(s.m, s.rho, out=self.V)
         self.neighbours.update(s.x, self.V, self.colour, self.cfg.numerics.colour_normalised, self.cbar,
-                               *self._lap_args)
+                               *self._lap_args, grad_corr=self.L if self.kgc else None)
 
     def compute_transfer(self):
         """Y_s(T_l), then the transport pass (eqs. 5, 6, 10, 12)."""
