@@ -116,3 +116,25 @@ def test_mode_moment_picks_its_mode():
     assert abs(dg.mode_moment(x, ph, m, 4)) < 1e-3 * r4
     assert 0.08 * r4 < dg.mode_moment(x4, ph, m, 4) < 0.12 * r4
     assert abs(dg.mode_moment(x4, ph, m, 2)) < 1e-3 * abs(dg.mode_moment(x4, ph, m, 4))
+
+
+def test_nonaffine_displacement_is_zero_for_an_affine_map_and_reads_a_lone_displacement():
+    """D^2_min (Falk & Langer) vanishes under any affine map of a lattice (a strain and a
+    rotation here) and is |delta|^2 / dx^2 for a particle moved by delta off that map: its
+    neighbourhood is symmetric, so no affine map absorbs a uniform offset of its neighbours."""
+    dx = 1e-5
+    g = np.arange(12) * dx
+    x0 = np.array(np.meshgrid(g, g)).reshape(2, -1).T
+    c, s = math.cos(0.3), math.sin(0.3)
+    F = np.array([[c, -s], [s, c]]) @ np.diag([1.08, 1 / 1.08])
+    x = x0 @ F.T + 3e-5
+    inner = np.all((x0 > 1.5 * dx) & (x0 < 9.5 * dx), axis=1)
+    d2 = dg.nonaffine_displacement(x0, x, inner, dx)
+    assert d2.size == inner.sum() and np.max(d2) < 1e-20
+    i = 6 * 12 + 5
+    delta = np.array([0.2, -0.1]) * dx
+    x[i] += delta
+    sel = np.zeros(len(x0), bool)
+    sel[i] = True
+    (d2i,) = dg.nonaffine_displacement(x0, x, sel, dx)
+    assert d2i == pytest.approx(0.05, rel=1e-9)

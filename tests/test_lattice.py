@@ -100,3 +100,23 @@ def test_hexagonal_layout_fills_the_box_with_dx2_per_particle():
     liquid_area = (parts.phase == 1).sum() * layout.cell_area
     assert liquid_area == pytest.approx(np.pi * R * R, rel=0.02)
     assert np.all(layout.lo < parts.x.min(axis=0)) and np.all(layout.hi > parts.x.max(axis=0))
+
+
+def test_the_lattice_yields_at_large_amplitude_and_the_period_returns_to_rayleighs():
+    """The deficit is the elasticity of an arrangement that keeps its neighbours: started at
+    0.025 m/s (surface strain 0.02) the liquid's non-affine displacement D^2_min stays far
+    below dx^2 (measured 5.7e-4) and the period sits within 2 points of the prediction
+    (-11.9 % against -10.6 %, R/dx = 10, 3 ms). Started at 0.2 m/s without liquid viscosity
+    the arrangement rearranges (D^2_min 1.5 dx^2) and the period comes within 3 % of
+    Rayleigh's (-0.2 %): the yielding releases the lattice's stress. Viscosity damps the
+    rearrangement, which is how mu_l = 0 shortens the deficit at 0.1 m/s (README)."""
+    (small,) = V.amplitude_study(10, 3e-3, (0.025,))
+    (large,) = V.amplitude_study(10, 3e-3, (0.2,), {"inviscid": {"liquid.mu": 0.0}})
+    cfg = load_config("oscillating-droplet")
+    R, sigma = 3e-4, cfg.liquid.sigma
+    G = shear_modulus("square", "hyperbolic", cfg.domain.h_factor) * (cfg.numerics.p_ref + sigma / R)
+    predicted = mode2_period_ratio(G, R, sigma) - 1
+    assert small["d2"] < 0.01, small
+    assert small["crossings"] == pytest.approx(predicted, abs=0.02), (small, predicted)
+    assert large["d2"] > 0.3, large
+    assert abs(large["crossings"]) < 0.03, large

@@ -203,3 +203,31 @@ def mode_moment(x, phase, m, n: int, angle: float = 0.0):
     c = liquid_centroid(x, phase, m)
     z = ((x[liq, 0] - c[0]) + 1j * (x[liq, 1] - c[1])) * np.exp(-1j * np.radians(angle))
     return float((m[liq] * (z ** n).real).sum() / m[liq].sum())
+
+
+def nonaffine_displacement(x0, x, select, dx, reach: float = 1.5):
+    """Falk & Langer's D^2_min of each selected particle, in units of dx^2: the mean squared
+    residual of its neighbours' offsets after the best local affine map from the reference
+    positions ``x0`` to ``x``, D^2 = min_F (1/N) sum_j |d_j - F d0_j|^2 / dx^2, over the
+    N particles within ``reach`` dx of it in ``x0`` (8 on a square lattice at 1.5 dx).
+    Zero while the arrangement only deforms (a strained lattice keeps its neighbours and
+    its shear stress); it grows where particles rearrange, which is how a particle lattice
+    yields and forgets its stress. Particles keep their index between states (no sort)."""
+    from scipy.spatial import cKDTree
+
+    x0 = np.asarray(x0, dtype=float)
+    x = np.asarray(x, dtype=float)
+    idx = np.flatnonzero(select)
+    if idx.size == 0:
+        return np.zeros(0)
+    pairs = cKDTree(x0).query_ball_point(x0[idx], reach * dx)
+    out = np.empty(idx.size)
+    for k, (i, js) in enumerate(zip(idx, pairs)):
+        js = np.asarray([j for j in js if j != i], dtype=np.int64)
+        if js.size < 3:
+            out[k] = np.nan
+            continue
+        d0, d = x0[js] - x0[i], x[js] - x[i]
+        F = np.linalg.lstsq(d0, d, rcond=None)[0]  # d ~ d0 @ F, F the transposed map
+        out[k] = float(np.mean(np.sum((d - d0 @ F) ** 2, axis=1))) / (dx * dx)
+    return out

@@ -172,7 +172,8 @@ def decay_rate(t: np.ndarray, signal: np.ndarray) -> float:
 def _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle=0.0):
     """Run a drop started with the potential flow of surface mode ``mode`` with a crest at
     ``angle`` degrees; returns the resolved config and the sampled (t, m r^n cos(n (theta -
-    angle)) moment)."""
+    angle)) moment, and the mean non-affine displacement D^2_min (dx^2) at the end of the
+    liquid that starts 3 dx or more inside the surface (diagnostics.nonaffine_displacement)."""
     dx = radius / r_over_dx
     box = 2 * round(0.8e-3 / dx) * dx
     sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
@@ -182,9 +183,12 @@ def _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle=0.0):
     sets += [f"{k}={v}" for k, v in over.items()]
     cfg = load_config("oscillating-droplet", sets)
     sim = Simulation(cfg)
+    x0 = sim.state.x.copy()
+    inner = (sim.state.phase == LIQUID) & (np.hypot(x0[:, 0] - box / 2, x0[:, 1] - box / 2) < radius - 3 * dx)
     rows = np.array(_advance_sampling(sim, end_time, end_time / 200, lambda s: (
         s.t, dg.mode_moment(s.state.x, s.state.phase, s.state.m, mode, angle))))
-    return cfg, rows[:, 0], rows[:, 1]
+    d2 = float(np.nanmean(dg.nonaffine_displacement(x0, sim.state.x, inner, dx)))
+    return cfg, rows[:, 0], rows[:, 1], d2
 
 
 def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4,
@@ -193,7 +197,7 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
     at the surface, a crest at ``angle`` degrees from the lattice's x axis): its period from
     the zero crossings of the moment sum m r^n cos(n (theta - angle)) against the 2D
     Rayleigh value."""
-    cfg, t, d = _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle)
+    cfg, t, d, d2 = _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle)
     T = oscillation_period(t, d)
     ref = rayleigh_period(mode, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
     key = "Ixx-Iyy" if mode == 2 else f"mode-{mode} moment"
@@ -202,7 +206,34 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
         name += f", crest at {angle:g} deg"
     fit = damped_sine_fit(t, d)
     return [Check(name + ": period", T, ref, 0.10, "s", series={"t": t, key: d},
-                  details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"]})]
+                  details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"], "nonaffine_d2": d2})]
+
+
+def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0.025, 0.05, 0.1, 0.2),
+                    variants: dict | None = None, radius: float = 3e-4) -> list[dict]:
+    """Mode-2 period error against the starting amplitude (m/s at the surface) for each
+    variant (name -> overrides): the crossings' and the fit's error, the fitted decay rate
+    and the inner liquid's final mean D^2_min. Shows where the period deficit is the
+    lattice's elasticity (D^2_min << 1: the arrangement keeps its neighbours) and where the
+    arrangement yields and the period comes back towards Rayleigh's (README, lattice.py).
+    A run that goes unstable gives nan."""
+    variants = variants or {"default": {}}
+    rows = []
+    for name, over in variants.items():
+        for a in amplitudes:
+            try:
+                cfg, t, d, d2 = _mode_signal(r_over_dx, end_time, radius, a, 2, dict(over))
+            except SimulationUnstable:
+                rows.append({"variant": name, "amplitude": a, "crossings": math.nan, "fit": math.nan,
+                             "decay_rate": math.nan, "d2": math.nan, "strain": math.nan})
+                continue
+            ref = rayleigh_period(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
+            fit = damped_sine_fit(t, d)
+            rows.append({"variant": name, "amplitude": a, "crossings": oscillation_period(t, d) / ref - 1,
+                         "fit": fit["period"] / ref - 1, "decay_rate": fit["decay_rate"], "d2": d2,
+                         # surface displacement over R of the potential flow started at speed a
+                         "strain": a * ref / (2 * math.pi * radius)})
+    return rows
 
 
 def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.01, radius: float = 3e-4,
@@ -215,7 +246,7 @@ def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.0
     numerical damping, so their difference in rate is predicted to be half the Lamb rate."""
     rates, series = {}, {}
     for form in ("laplacian", "full"):
-        cfg, t, d = _mode_signal(r_over_dx, end_time, radius, amplitude, mode,
+        cfg, t, d, _ = _mode_signal(r_over_dx, end_time, radius, amplitude, mode,
                                {"liquid.mu": mu, "numerics.viscosity": f'"{form}"', **over})
         rates[form] = decay_rate(t, d)
         series["t"] = t
@@ -362,12 +393,14 @@ def validate(out: Path, quick: bool = False) -> Path:
                 fp = c.details["fit_period"]
                 lines.append(f"- {c.name.split(':')[0]}: damped-sine fit (`damped_sine_fit`) period {fp:.5g} s, "
                              f"{100 * (fp / c.reference - 1):+.2f} % against {100 * (c.measured / c.reference - 1):+.2f} % "
-                             f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (negative: growing)")
+                             f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (negative: growing); "
+                             f"inner liquid's mean D^2_min at the end {c.details['nonaffine_d2']:.2g} dx^2")
         lines.append("")
         png = _plot_group(out, title, checks)
         if png:
             lines += [f"![{title}]({png.name})", ""]
     lines += _lattice_table()
+    lines += _amplitude_table(quick)
     path = out / "report.md"
     atomic_write_text(path, "\n".join(lines))
     return path
@@ -395,6 +428,34 @@ def _lattice_table() -> list[str]:
             where = f"{kind}, {angle:g} deg" if kind == "square" else f"{kind}, any"
             pred = f"{100 * (mode2_period_ratio(g * p, R, sigma) - 1):+.1f} %" if g > 0 else "-"
             lines.append(f"| {kernel}, {hf:g} | {where} | {g:+.3f} | {pred} |")
+    return lines + [""]
+
+
+def _amplitude_table(quick: bool) -> list[str]:
+    """The mode-2 period against the starting amplitude (amplitude_study) as a table."""
+    from .lattice import mode2_period_ratio, shear_modulus
+
+    cfg = load_config("oscillating-droplet")
+    R, sigma = 3e-4, cfg.liquid.sigma
+    G = shear_modulus("square", "hyperbolic", cfg.domain.h_factor) * (cfg.numerics.p_ref + sigma / R)
+    amps = (0.025, 0.2) if quick else (0.025, 0.05, 0.1, 0.2)
+    variants = {"default": {}, "liquid.mu = 0": {"liquid.mu": 0.0}}
+    if not quick:
+        variants["gradient-corrected"] = {"numerics.gradient_correction": "true"}
+    t0 = time.perf_counter()
+    rows = amplitude_study(10, 3e-3, amps, variants)
+    lines = ["## Mode-2 period against amplitude", "",
+             f"R/dx = 10, 3 ms, started with the potential flow of mode 2 at the given surface speed "
+             f"(`validation.amplitude_study`, {time.perf_counter() - t0:.0f} s). The square lattice's elasticity "
+             f"predicts {100 * (mode2_period_ratio(G, R, sigma) - 1):+.1f} % while the arrangement keeps its "
+             "neighbours; D^2_min is Falk & Langer's non-affine displacement of the liquid 3 dx or more inside "
+             "the surface at the end (`diagnostics.nonaffine_displacement`), about 0.1 dx^2 and more where it "
+             "has rearranged.", "",
+             "| variant | amplitude [m/s] | surface strain | period error (crossings) | period error (fit) "
+             "| fitted decay rate [1/s] | D^2_min [dx^2] |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['variant']} | {r['amplitude']:g} | {r['strain']:.3f} | {100 * r['crossings']:+.2f} % "
+                     f"| {100 * r['fit']:+.2f} % | {r['decay_rate']:.0f} | {r['d2']:.2g} |")
     return lines + [""]
 
 
