@@ -62,7 +62,7 @@ def test_mode2_period_change_follows_the_lattice_modulus(variant):
     (R/dx = 7.5, 2.5 ms; the change within 2 points of the predicted one). Measured changes
     +6.7, +8.5 and -4.8 points against +7.1, +9.1 and -3.3 predicted. At R/dx = 10 (3 ms)
     the periods themselves sit within 1.5 points of the prediction: -10.9 % (predicted
-    -10.6 %), -5.0 % (-3.5 %), -2.2 % (-1.6 %), -15.5 % (-14.0 %); at R/dx = 7.5 all are
+    -10.7 %), -5.0 % (-3.5 %), -2.2 % (-1.6 %), -15.5 % (-14.0 %); at R/dx = 7.5 all are
     about 3.5 points shorter still. This is the background-pressure dependence of the
     default's deficit, and why it does not converge with R/dx."""
     base_measured, base_predicted = _square_axes()
@@ -106,7 +106,7 @@ def test_the_lattice_yields_at_large_amplitude_and_the_period_returns_to_rayleig
     """The deficit is the elasticity of an arrangement that keeps its neighbours: started at
     0.025 m/s (surface strain 0.02) the liquid's non-affine displacement D^2_min stays far
     below dx^2 (measured 5.7e-4) and the period sits within 2 points of the prediction
-    (-11.9 % against -10.6 %, R/dx = 10, 3 ms). Started at 0.2 m/s without liquid viscosity
+    (-11.9 % against -10.7 %, R/dx = 10, 3 ms). Started at 0.2 m/s without liquid viscosity
     the arrangement rearranges (D^2_min 1.5 dx^2) and the period comes within 3 % of
     Rayleigh's (-0.2 %): the yielding releases the lattice's stress. Viscosity damps the
     rearrangement, which is how mu_l = 0 shortens the deficit at 0.1 m/s (README)."""
