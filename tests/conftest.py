@@ -1,6 +1,14 @@
 import os
 
-os.environ.setdefault("NUMBA_THREADING_LAYER", "workqueue")
+# Threads for the tests (and the processes they start): passive OpenMP where Numba has it,
+# else workqueue; never spinning OpenMP (.ci/run). Set before Numba loads a thread pool.
+os.environ.setdefault("OMP_WAIT_POLICY", "passive")
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    try:
+        from numba.np.ufunc import omppool  # noqa: F401
+        os.environ["NUMBA_THREADING_LAYER"] = "omp"
+    except ImportError:
+        os.environ["NUMBA_THREADING_LAYER"] = "workqueue"
 
 import numpy as np
 import pytest
