@@ -1,3 +1,4 @@
+import importlib
 import os
 
 # Threads for the tests (and the processes they start): passive OpenMP where Numba has it,
@@ -5,7 +6,7 @@ import os
 os.environ.setdefault("OMP_WAIT_POLICY", "passive")
 if "NUMBA_THREADING_LAYER" not in os.environ:
     try:
-        from numba.np.ufunc import omppool  # noqa: F401
+        importlib.import_module("numba.np.ufunc.omppool")  # fails where libgomp is missing
         os.environ["NUMBA_THREADING_LAYER"] = "omp"
     except ImportError:
         os.environ["NUMBA_THREADING_LAYER"] = "workqueue"
