@@ -6,7 +6,7 @@ import pytest
 
 from evapsph import validation as V
 from evapsph.config import load_config
-from evapsph.lattice import lattice_offsets, mode2_period_ratio, pair_pressure_stress, shear_modulus
+from evapsph.lattice import lattice_offsets, pair_pressure_stress, predicted_mode2_error, shear_modulus
 
 
 @pytest.mark.parametrize("kind", ["square", "hexagonal"])
@@ -43,10 +43,8 @@ def _period_error(lattice="square", angle=0.0, p_ref=150.0):
     if p_ref > 150:
         over["numerics.sound_speed_gas"] = 30.0  # the gas's stability at this p_r (momentum.py)
     (c,) = V.oscillating_drop(7.5, 2.5e-3, angle=angle, **over)
-    cfg = load_config("oscillating-droplet")
-    R, sigma = 3e-4, cfg.liquid.sigma
-    G = shear_modulus(lattice, "hyperbolic", cfg.domain.h_factor, angle) * (p_ref + sigma / R)
-    return c.measured / c.reference - 1, mode2_period_ratio(G, R, sigma) - 1
+    return c.measured / c.reference - 1, predicted_mode2_error(load_config("oscillating-droplet"), 3e-4, angle,
+                                                               lattice, p_ref)
 
 
 @lru_cache(maxsize=None)
@@ -107,15 +105,13 @@ def test_the_lattice_yields_at_large_amplitude_and_the_period_returns_to_rayleig
     0.025 m/s (surface strain 0.02) the liquid's non-affine displacement D^2_min stays far
     below dx^2 (measured 5.7e-4) and the period sits within 2 points of the prediction
     (-11.9 % against -10.7 %, R/dx = 10, 3 ms). Started at 0.2 m/s without liquid viscosity
-    the arrangement rearranges (D^2_min 1.5 dx^2) and the period comes within 3 % of
-    Rayleigh's (-0.2 %): the yielding releases the lattice's stress. Viscosity damps the
-    rearrangement, which is how mu_l = 0 shortens the deficit at 0.1 m/s (README)."""
+    the arrangement rearranges (D^2_min 1.3 dx^2) and the period comes within 3 % of
+    Rayleigh's (-0.2 %): the yielding releases the lattice's stress. That viscosity holds
+    the rearrangement back (0.1 m/s: D^2_min 0.0018 with water's viscosity, 0.17 without)
+    is the report's amplitude table, not asserted here."""
     (small,) = V.amplitude_study(10, 3e-3, (0.025,))
     (large,) = V.amplitude_study(10, 3e-3, (0.2,), {"inviscid": {"liquid.mu": 0.0}})
-    cfg = load_config("oscillating-droplet")
-    R, sigma = 3e-4, cfg.liquid.sigma
-    G = shear_modulus("square", "hyperbolic", cfg.domain.h_factor) * (cfg.numerics.p_ref + sigma / R)
-    predicted = mode2_period_ratio(G, R, sigma) - 1
+    predicted = predicted_mode2_error(load_config("oscillating-droplet"), 3e-4)
     assert small["d2"] < 0.01, small
     assert small["crossings"] == pytest.approx(predicted, abs=0.02), (small, predicted)
     assert large["d2"] > 0.3, large

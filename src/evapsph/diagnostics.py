@@ -218,16 +218,24 @@ def nonaffine_displacement(x0, x, select, dx, reach: float = 1.5):
     x0 = np.asarray(x0, dtype=float)
     x = np.asarray(x, dtype=float)
     idx = np.flatnonzero(select)
-    if idx.size == 0:
-        return np.zeros(0)
-    pairs = cKDTree(x0).query_ball_point(x0[idx], reach * dx)
-    out = np.empty(idx.size)
-    for k, (i, js) in enumerate(zip(idx, pairs)):
-        js = np.asarray([j for j in js if j != i], dtype=np.int64)
-        if js.size < 3:
-            out[k] = np.nan
-            continue
-        d0, d = x0[js] - x0[i], x[js] - x[i]
-        F = np.linalg.lstsq(d0, d, rcond=None)[0]  # d ~ d0 @ F, F the transposed map
-        out[k] = float(np.mean(np.sum((d - d0 @ F) ** 2, axis=1))) / (dx * dx)
+    # every (selected i, neighbour j) pair within reach in x0, self excluded
+    near = cKDTree(x0[idx]).sparse_distance_matrix(cKDTree(x0), reach * dx, output_type="ndarray")
+    i, j = near["i"], near["j"]
+    keep = idx[i] != j
+    i, j = i[keep], j[keep]
+    d0 = x0[j] - x0[idx[i]]
+    d = x[j] - x[idx[i]]
+    count = np.bincount(i, minlength=idx.size)
+
+    def per_particle(a, b):  # sum over i's pairs of the outer products a (x) b, (n, 2, 2)
+        return np.stack([np.bincount(i, a[:, p] * b[:, q], idx.size) for p in (0, 1) for q in (0, 1)],
+                        axis=1).reshape(-1, 2, 2)
+
+    X, Y = per_particle(d0, d0), per_particle(d, d0)
+    ok = count >= 3
+    F = np.zeros_like(X)
+    F[ok] = Y[ok] @ np.linalg.inv(X[ok])  # the best affine map: d ~ F d0
+    r = d - np.einsum("kab,kb->ka", F[i], d0)
+    out = np.bincount(i, np.sum(r * r, axis=1), idx.size) / np.maximum(count, 1) / (dx * dx)
+    out[~ok] = np.nan
     return out

@@ -84,3 +84,15 @@ def mode2_period_ratio(modulus: float, radius: float, sigma: float) -> float:
     stores G e^2 pi R^2 against the capillary (3/2) pi sigma R e^2, so
     omega^2 / omega_Rayleigh^2 = 1 + 2 G R / (3 sigma). The gas's share is left out."""
     return (1.0 + 2.0 * modulus * radius / (3.0 * sigma)) ** -0.5
+
+
+def predicted_mode2_error(cfg, radius: float, angle: float = 0.0, lattice: str | None = None,
+                          p_ref: float | None = None) -> float:
+    """T / T_Rayleigh - 1 that the liquid lattice's modulus predicts for a mode-2 drop of
+    ``radius`` under the config ``cfg`` (its lattice, kernel, h/dx, p_r and sigma; ``lattice``
+    and ``p_ref`` override the config's): G = (G/p)(p_r + sigma/R) into
+    :func:`mode2_period_ratio`."""
+    sigma = cfg.liquid.sigma
+    p = (cfg.numerics.p_ref if p_ref is None else p_ref) + sigma / radius
+    G = shear_modulus(lattice or cfg.domain.lattice, cfg.numerics.kernel, cfg.domain.h_factor, angle) * p
+    return mode2_period_ratio(G, radius, sigma) - 1

@@ -221,18 +221,18 @@ def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0
     rows = []
     for name, over in variants.items():
         for a in amplitudes:
+            row = {"variant": name, "amplitude": a}
             try:
                 cfg, t, d, d2 = _mode_signal(r_over_dx, end_time, radius, a, 2, dict(over))
             except SimulationUnstable:
-                rows.append({"variant": name, "amplitude": a, "crossings": math.nan, "fit": math.nan,
-                             "decay_rate": math.nan, "d2": math.nan, "strain": math.nan})
+                rows.append(row | dict.fromkeys(("crossings", "fit", "decay_rate", "d2", "strain"), math.nan))
                 continue
             ref = rayleigh_period(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
             fit = damped_sine_fit(t, d)
-            rows.append({"variant": name, "amplitude": a, "crossings": oscillation_period(t, d) / ref - 1,
-                         "fit": fit["period"] / ref - 1, "decay_rate": fit["decay_rate"], "d2": d2,
-                         # surface displacement over R of the potential flow started at speed a
-                         "strain": a * ref / (2 * math.pi * radius)})
+            rows.append(row | {"crossings": oscillation_period(t, d) / ref - 1, "fit": fit["period"] / ref - 1,
+                               "decay_rate": fit["decay_rate"], "d2": d2,
+                               # surface displacement over R of the potential flow started at speed a
+                               "strain": a * ref / (2 * math.pi * radius)})
     return rows
 
 
@@ -433,11 +433,9 @@ def _lattice_table() -> list[str]:
 
 def _amplitude_table(quick: bool) -> list[str]:
     """The mode-2 period against the starting amplitude (amplitude_study) as a table."""
-    from .lattice import mode2_period_ratio, shear_modulus
+    from .lattice import predicted_mode2_error
 
-    cfg = load_config("oscillating-droplet")
-    R, sigma = 3e-4, cfg.liquid.sigma
-    G = shear_modulus("square", "hyperbolic", cfg.domain.h_factor) * (cfg.numerics.p_ref + sigma / R)
+    predicted = predicted_mode2_error(load_config("oscillating-droplet"), 3e-4)
     amps = (0.025, 0.2) if quick else (0.025, 0.05, 0.1, 0.2)
     variants = {"default": {}, "liquid.mu = 0": {"liquid.mu": 0.0}}
     if not quick:
@@ -447,7 +445,7 @@ def _amplitude_table(quick: bool) -> list[str]:
     lines = ["## Mode-2 period against amplitude", "",
              f"R/dx = 10, 3 ms, started with the potential flow of mode 2 at the given surface speed "
              f"(`validation.amplitude_study`, {time.perf_counter() - t0:.0f} s). The square lattice's elasticity "
-             f"predicts {100 * (mode2_period_ratio(G, R, sigma) - 1):+.1f} % while the arrangement keeps its "
+             f"predicts {100 * predicted:+.1f} % while the arrangement keeps its "
              "neighbours; D^2_min is Falk & Langer's non-affine displacement of the liquid 3 dx or more inside "
              "the surface at the end (`diagnostics.nonaffine_displacement`), about 0.1 dx^2 and more where it "
              "has rearranged.", "",
