@@ -4,8 +4,17 @@ import os
 # Threads for the tests (and the processes they start): passive OpenMP where Numba has it,
 # else workqueue; never spinning OpenMP, which another process on the cores slows 20x.
 # Measured on this 2-core machine: the suite in 663 s with passive OpenMP, 830 s with
-# workqueue. Set before Numba loads a thread pool.
+# workqueue (one process, two threads); .ci/run's two xdist workers of one thread each: 438 s
+# from a clean clone, against 701 s. Set before Numba loads a thread pool.
 os.environ.setdefault("OMP_WAIT_POLICY", "passive")
+# Under pytest-xdist (`pytest -n N`) the cores are shared out between the workers: a
+# worker's runs take cores // N threads, so that N workers do not oversubscribe them.
+def _threads_per_worker(workers):
+    return str(max(1, (os.cpu_count() or 1) // max(1, workers)))
+
+
+if os.environ.get("PYTEST_XDIST_WORKER_COUNT") and "NUMBA_NUM_THREADS" not in os.environ:
+    os.environ["NUMBA_NUM_THREADS"] = _threads_per_worker(int(os.environ["PYTEST_XDIST_WORKER_COUNT"]))
 if "NUMBA_THREADING_LAYER" not in os.environ:
     try:
         importlib.import_module("numba.np.ufunc.omppool")  # fails where libgomp is missing
@@ -20,8 +29,12 @@ from evapsph.config import load_config
 
 
 def pytest_terminal_summary(terminalreporter):
+    workers = getattr(terminalreporter.config.option, "numprocesses", None)
+    threads = os.environ.get("NUMBA_NUM_THREADS") or (
+        _threads_per_worker(workers) if isinstance(workers, int) and workers > 0 else "all cores")
     terminalreporter.write_line(f"threading layer: {os.environ['NUMBA_THREADING_LAYER']} "
-                                f"(OMP_WAIT_POLICY={os.environ['OMP_WAIT_POLICY']})")
+                                f"(OMP_WAIT_POLICY={os.environ['OMP_WAIT_POLICY']}), "
+                                f"workers: {workers or 1}, threads each: {threads}")
 
 
 @pytest.fixture
