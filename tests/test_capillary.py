@@ -9,7 +9,7 @@ import pytest
 
 from evapsph import validation as V
 
-NOT_MET = pytest.mark.xfail(strict=True, reason="capillary targets not met yet (see README, Status of verification)")
+NOT_MET = pytest.mark.xfail(strict=True, reason="capillary targets not met yet (see docs/verification.md)")
 
 
 @lru_cache(maxsize=None)

@@ -16,8 +16,8 @@ axes and 0.070 p along its diagonals, against 0.030 p in any direction on the he
 lattice. A drop's mode-2 oscillation strains the liquid homogeneously, so that modulus adds
 to the capillary stiffness: on the square lattice the period comes out 11 % short, on the
 hexagonal 2.2 % (R/dx = 10) to 4.3 % (R/dx = 15). The hexagonal lattice is softer everywhere, and its static drop has about
-4x the spurious speed, so the square lattice (the paper's) stays the default (README,
-Status of verification).
+4x the spurious speed, so the square lattice (the paper's) stays the default
+(docs/verification.md).
 """
 from __future__ import annotations
 

@@ -23,7 +23,7 @@ uses the fluid member's L for both (still antisymmetric).
 
 It is not energy-conserving: the corrected pair force is not the gradient of a pair
 potential. Measured on a mode-2 drop, the oscillation grows at about 60-100 1/s, where eq.
-(4) as printed decays at about 100 1/s (README, Status of verification).
+(4) as printed decays at about 100 1/s (docs/verification.md).
 """
 from __future__ import annotations
 
