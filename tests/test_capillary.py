@@ -89,7 +89,8 @@ def test_square_drop_rounds():
 
 def test_square_drop_quintic_rounds():
     """Fig. 4, the quintic spline at its case's h = 1.0 dx: measured 1.028 at 5 ms, area
-    0.05 %, deepest gas 0.17 h (at h = 1.3 dx a liquid particle stood 4 h out of the surface)."""
+    0.05 %, deepest gas 0.14 h (0.17 h by the radial measure; at h = 1.3 dx a liquid particle
+    stood 4 h out of the surface)."""
     for c in _square_drop("quintic")[:3]:
         _assert(c)
 
@@ -101,7 +102,7 @@ def _coalescence(mu=None):
 
 def test_coalescence_keeps_area_and_phases():
     """Fig. 5 to 5 ms: area within 2 %, no gas deeper than h inside the liquid at any
-    output time (measured 0.26 %, 0.085 h)."""
+    output time (measured 0.26 %, 0.15 h; 0.085 h by the radial measure)."""
     for c in _coalescence()[1:3]:
         _assert(c)
 

@@ -91,6 +91,31 @@ def test_gas_penetration_detects_a_gas_particle_inside():
     assert dg.gas_penetration(x, ph, m, 1.0) > 14
 
 
+def test_gas_depths_count_enclosed_gas_and_not_an_open_dimple():
+    """The region measure on a lattice disc, R/dx = 15: a lone gas particle 6 dx inside
+    reads its distance to the contour (within 0.3 dx); a slot 3 dx wide
+    cut 5 dx into the surface (gas, open to the outside) reads 0 where the radial
+    measure counts its bottom as inside; a bubble of 3 x 3 gas particles whose centre
+    is 6 dx inside is enclosed, and reads about its distance to the surface."""
+    x, ph, m = disc(15.0, 1.0)
+    assert dg.gas_depths(x, ph, m, 1.0).max() == 0.0
+    lone = ph.copy()
+    k = np.flatnonzero((np.abs(x[:, 1]) < 0.1) & (np.abs(x[:, 0] - 9.0) < 0.1))[0]
+    lone[k] = GAS
+    depth = dg.gas_depths(x, lone, m, 1.0)[np.flatnonzero(lone == GAS) == k][0]
+    # the nearest surface is along the axis, where the contour lies midway between the
+    # last liquid site (x = 14) and the first gas site: 5.5 from the particle
+    assert abs(depth - 5.5) < 0.3, depth
+    slot = ph.copy()
+    slot[(np.abs(x[:, 1]) <= 1.0) & (x[:, 0] >= 10.0)] = GAS
+    assert dg.gas_penetration(x, slot, m, 1.0) > 3.5  # rays along the slot see its bottom as inside
+    assert dg.gas_depths(x, slot, m, 1.0).max() == 0.0
+    bubble = ph.copy()
+    bubble[(np.abs(x[:, 1]) <= 1.0) & (np.abs(x[:, 0] - 9.0) <= 1.0)] = GAS
+    d = dg.gas_depths(x, bubble, m, 1.0)
+    assert 3.0 < d.max() < 7.0 and np.count_nonzero(d > 0) == 9, (d.max(), np.count_nonzero(d > 0))
+
+
 def test_pressure_jump_and_second_moment():
     """The mode-2 moment is I_xx - I_yy about the liquid's centroid."""
     x, ph, m = disc(15.0, 1.0)

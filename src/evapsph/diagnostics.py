@@ -185,6 +185,47 @@ def gas_penetration(x, phase, m, dx, n_bins: int = 72, centre=None, rho=None) ->
     return float(max(depth.max(), 0.0)) if depth.size else 0.0
 
 
+def gas_depths(x, phase, m, dx, rho=None, h_factor: float = 1.3, level: float = 0.5,
+               spacing: float | None = None) -> np.ndarray:
+    """Depth of each gas particle inside the liquid, for any shape: its distance to the
+    gas connected to the outside. The colour (:func:`colour_field`) is sampled on a grid
+    of ``spacing`` (dx/10) that covers the liquid with 3 h to spare; the samples below
+    ``level`` that connect to the grid's edge are the outside gas; a gas particle in it
+    (a dimple or fold of the surface open to the gas) has depth 0, one enclosed by the
+    liquid (alone, or in a bubble) the distance from its grid node to the nearest outside
+    sample. Unlike :func:`gas_penetration`, which measures along rays from the centroid,
+    it does not count the gas beside a tip or in an open dimple as inside. Returns an
+    array over the gas particles (in the order of ``phase == GAS``), in metres."""
+    from scipy import ndimage
+
+    liq = phase == LIQUID
+    gas = phase == GAS
+    if not liq.any() or not gas.any():
+        return np.zeros(int(gas.sum()))
+    h = h_factor * dx
+    step = dx / 10 if spacing is None else spacing
+    lo = x[liq].min(axis=0) - 3 * h
+    hi = x[liq].max(axis=0) + 3 * h
+    nx, ny = (np.ceil((hi - lo) / step).astype(int) + 1)
+    gx = lo[0] + step * np.arange(nx)
+    gy = lo[1] + step * np.arange(ny)
+    G = np.stack(np.meshgrid(gx, gy, indexing="ij"), axis=-1).reshape(-1, 2)
+    V = m / rho if rho is not None else np.full(len(m), dx * dx)
+    near = np.all((x > lo - 2.5 * h) & (x < hi + 2.5 * h), axis=1)
+    low = (colour_field(G, x[near], phase[near], V[near], h) < level).reshape(nx, ny)
+    labels, _ = ndimage.label(low)
+    edge = np.unique(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]))
+    outside = np.isin(labels, edge[edge > 0])
+    dist = ndimage.distance_transform_edt(~outside) * step
+    xg = x[gas]
+    i = np.rint((xg[:, 0] - lo[0]) / step).astype(int)
+    j = np.rint((xg[:, 1] - lo[1]) / step).astype(int)
+    ok = (i >= 0) & (i < nx) & (j >= 0) & (j < ny)
+    out = np.zeros(xg.shape[0])
+    out[ok] = dist[i[ok], j[ok]]
+    return out
+
+
 def pressure_jump(x, phase, p, centre, radius, margin):
     """Mean liquid minus mean gas pressure, each over particles at least ``margin`` from
     the interface r = radius (the gas also ``margin`` from the box walls is not

@@ -45,9 +45,12 @@ class Check:
         return bool(self.error <= self.tolerance)
 
 
-def _variant(cfg, kernel: bool = True) -> str:
-    """Name suffix for a run off the default kernel (if ``kernel``), lattice or pair gradient."""
+def _variant(cfg, kernel: bool = True, h: bool = False) -> str:
+    """Name suffix for a run off the default kernel (if ``kernel``), the default h = 1.3 dx
+    of the hyperbolic kernel (if ``h``), lattice or pair gradient."""
     tag = f", {cfg.numerics.kernel} kernel" if kernel and cfg.numerics.kernel != "hyperbolic" else ""
+    if h and cfg.numerics.kernel == "hyperbolic" and cfg.domain.h_factor != 1.3:
+        tag += f", h={cfg.domain.h_factor:g} dx"
     tag += f", {cfg.domain.lattice} lattice" if cfg.domain.lattice != "square" else ""
     return tag + (", gradient-corrected" if cfg.numerics.gradient_correction else "")
 
@@ -91,9 +94,9 @@ def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3
     u_cap = math.sqrt(sigma / (rho_l * radius))
     series = {"t": t, "jump": jump, "vmax": vmax}
     return [
-        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: Laplace jump", dp, sigma / radius,
+        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg, h=True)}: Laplace jump", dp, sigma / radius,
               0.10 if r_over_dx < 15 else 0.05, "Pa", details={"R/dx": r_over_dx}, series=series),
-        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
+        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg, h=True)}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
               0.0, 0.05, "", kind="max", details={"u_cap": u_cap}, series=series),
     ]
 
@@ -274,8 +277,9 @@ def _shape_case(case: str, end_time: float, overrides: list[str]):
         lq = st.phase == LIQUID
         area = float((st.m[lq] / st.rho[lq]).sum())
         return (sm.t, dg.roundness(st.x, st.phase, st.m, dx, rho=st.rho), area / area0 - 1,
-                dg.gas_penetration(st.x, st.phase, st.m, dx, rho=st.rho) / sm.h,
-                dg.roundness(st.x, st.phase, st.m, dx, method="particles"))
+                dg.gas_depths(st.x, st.phase, st.m, dx, rho=st.rho).max(initial=0.0) / sm.h,
+                dg.roundness(st.x, st.phase, st.m, dx, method="particles"),
+                dg.gas_penetration(st.x, st.phase, st.m, dx, rho=st.rho) / sm.h)
 
     rows = np.array(_advance_sampling(sim, end_time, end_time / 25, sample))
     return sim, rows, area0
@@ -310,17 +314,21 @@ def coalescence(end_time: float = 5e-3, dx: float | None = None, mu: float | Non
 
 
 def _shape_checks(name, sim, rows, area0, r_expected):
-    t, rnd, darea, pen, rnd_particles = rows.T
+    t, rnd, darea, pen, rnd_particles, pen_radial = rows.T
     s = sim.state
     r_final = dg.interface_radii(s.x, s.phase, s.m, sim.cfg.domain.dx, rho=s.rho)
+    # the gas criterion on the enclosed-region depth (diagnostics.gas_depths): a gas
+    # particle counts as inside where the liquid's colour contour encloses it; the radial
+    # measure along rays from the centroid (gas_penetration) beside it, for comparison:
+    # it also counts the gas beside a tip or in an open dimple of a non-round body
     series = {"t": t, "roundness": rnd, "roundness (outermost particle)": rnd_particles,
-              "area_change": darea, "penetration_h": pen}
-    name += _variant(sim.cfg, kernel=False)
+              "area_change": darea, "penetration_h": pen, "penetration_h (radial)": pen_radial}
+    name += _variant(sim.cfg, kernel=False, h=True)
     return [
         Check(f"{name}: max/min interface radius at end", float(rnd[-1]), 1.0, 0.10, "", series=series),
         Check(f"{name}: liquid area change", float(abs(darea[-1])), 0.0, 0.02, "", kind="max", series=series),
         Check(f"{name}: deepest gas particle inside liquid / h (any output)", float(pen.max()), 0.0, 1.0, "",
-              kind="max", series=series),
+              kind="max", series=series, details={"radial_measure_h": float(pen_radial.max())}),
         Check(f"{name}: mean interface radius vs expected", float(np.nanmean(r_final)), r_expected, 0.05, "m"),
     ]
 
@@ -347,15 +355,21 @@ def validate(out: Path, quick: bool = False) -> Path:
     t0 = time.perf_counter()
     hexagonal = {"domain.lattice": '"hexagonal"'}
     corrected = {"numerics.gradient_correction": "true"}
+    # the middle of the window where both of the square lattice's moduli are positive
+    # (lattice.py: the diagonal one turns negative near h = 1.37 dx): an option, not the default
+    h135 = {"domain.h_factor": 1.35}
     groups.append(("Static drop", _guard("static drop R/dx=7.5", static_drop, 7.5, end)
                    + _guard("static drop R/dx=15", static_drop, 15, end)
                    + _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal))
-                   + _guard("static drop R/dx=15 (gradient-corrected)", lambda: static_drop(15, end, **corrected))))
+                   + _guard("static drop R/dx=15 (gradient-corrected)", lambda: static_drop(15, end, **corrected))
+                   + _guard("static drop R/dx=7.5, h=1.35 dx", lambda: static_drop(7.5, end, **h135))
+                   + _guard("static drop R/dx=15, h=1.35 dx", lambda: static_drop(15, end, **h135))))
     t_osc = 3.2e-3 if quick else 5e-3
     groups.append(("Drop oscillations", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
                    # a larger h makes the square lattice's modulus small (README): also at h = 1.5 dx
                    + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
+                   + _guard("mode-2 oscillation R/dx=15, h=1.35 dx", lambda: oscillating_drop(15, t_osc, **h135))
                    # the deficit is the square lattice's elasticity (lattice.py, README)
                    + _guard("mode-2 oscillation R/dx=15 (hexagonal)", lambda: oscillating_drop(15, t_osc, **hexagonal))
                    # the corrected pair gradient has no lattice modulus (gradient_correction.py)
@@ -369,17 +383,22 @@ def validate(out: Path, quick: bool = False) -> Path:
     groups.append(("Viscous decay of drop oscillations", _guard("mode-2 viscous decay", viscous_decay, 10, t_osc)))
     groups.append(("Square drop (Figs. 3, 4)", _guard("square drop (hyperbolic)", square_drop, "hyperbolic", end)
                    + _guard("square drop (quintic)", square_drop, "quintic", end)
-                   + _guard("square drop (gradient-corrected)", lambda: square_drop("hyperbolic", end, **corrected))))
+                   + _guard("square drop (gradient-corrected)", lambda: square_drop("hyperbolic", end, **corrected))
+                   + _guard("square drop, h=1.35 dx", lambda: square_drop("hyperbolic", end, **h135))))
     groups.append(("Coalescence (Fig. 5)", _guard("coalescence", coalescence, end)
                    + _guard("coalescence, viscous", lambda: coalescence(end, mu=VISCOUS_MU))
-                   + _guard("coalescence (gradient-corrected)", lambda: coalescence(end, **corrected))))
+                   + _guard("coalescence (gradient-corrected)", lambda: coalescence(end, **corrected))
+                   + _guard("coalescence, h=1.35 dx", lambda: coalescence(end, **h135))))
     groups += _evaporation_groups(quick)
     elapsed = time.perf_counter() - t0
     lines = ["# evapsph validation report", "",
              f"Generated by `evapsph validate{' --quick' if quick else ''}` in {elapsed:.0f} s. "
              "Reference values from validation.md; every number below was measured by this run. "
              "Interface radii are the colour-contour radii of `diagnostics.interface_radii` "
-             "(the outermost-particle measure is plotted beside them).", ""]
+             "(the outermost-particle measure is plotted beside them); the deepest gas particle is "
+             "the depth of the gas that the liquid's colour contour encloses (`diagnostics.gas_depths`), "
+             "with the radial measure along rays from the centroid (`diagnostics.gas_penetration`) "
+             "beside it.", ""]
     for title, checks in groups:
         lines += [f"## {title}", "", "| check | measured | reference | error | tolerance | result |",
                   "|---|---|---|---|---|---|"]
@@ -395,6 +414,9 @@ def validate(out: Path, quick: bool = False) -> Path:
                              f"{100 * (fp / c.reference - 1):+.2f} % against {100 * (c.measured / c.reference - 1):+.2f} % "
                              f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (negative: growing); "
                              f"inner liquid's mean D^2_min at the end {c.details['nonaffine_d2']:.2g} dx^2")
+            if "radial_measure_h" in c.details:
+                lines.append(f"- {c.name.split(':')[0]}: deepest gas by the radial measure "
+                             f"{c.details['radial_measure_h']:.3g} h")
         lines.append("")
         png = _plot_group(out, title, checks)
         if png:
