@@ -207,3 +207,13 @@ def test_laplacian_normalisation_on_a_lattice():
     assert unregularised / 4 - 1 == pytest.approx(-0.026, abs=0.002)  # validation.md's figure
     assert plain / 4 - 1 == pytest.approx(-0.036, abs=0.002)          # with eta^2 = 0.01 h^2 in F
     assert corr[i] * plain == pytest.approx(4.0, rel=1e-12)
+
+
+def test_evaporation_checks_take_config_overrides():
+    """validation_evaporation's runs take overrides (as the capillary ones take **over):
+    a far-field vapour fraction of 0.1 lowers the frozen drop's 2D-law reference, on the
+    same geometry (two steps of the run; no steady state needed)."""
+    base = ve.frozen_drop(6e-5, t_end=1e-6)
+    wet = ve.frozen_drop(6e-5, t_end=1e-6, overrides=["gas.Y0=0.1"])
+    assert wet.details["R_eq"] == base.details["R_eq"]
+    assert wet.reference < 0.9 * base.reference, (wet.reference, base.reference)

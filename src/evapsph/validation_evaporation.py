@@ -115,10 +115,11 @@ def stefan_tube(dx: float = 4e-5, n_gas: int = 40, t_end: float = 0.1) -> list[C
     return [Check(f"Stefan tube L = {n_gas} dx: steady vapour flux", flux, ref, 0.05, "kg/(m^2 s)")]
 
 
-def frozen_drop(dx: float = 4e-5, t_end: float = 0.05) -> Check:
-    """A frozen drop at fixed T in the Dirichlet box: steady rate against the 2D law."""
+def frozen_drop(dx: float = 4e-5, t_end: float = 0.05, overrides=()) -> Check:
+    """A frozen drop at fixed T in the Dirichlet box: steady rate against the 2D law;
+    ``overrides``: further config overrides ("section.key=value")."""
     cfg = load_config("single-evaporation", ["evaporation.frozen=true", "evaporation.heat_transfer=false",
-                                             f"domain.dx={dx!r}"])
+                                             f"domain.dx={dx!r}", *overrides])
     sim = Simulation(cfg)
     s = sim.state
     liq = s.phase == LIQUID
@@ -134,11 +135,13 @@ def frozen_drop(dx: float = 4e-5, t_end: float = 0.05) -> Check:
                  details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count})
 
 
-def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25) -> tuple[list[Check], dict]:
+def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,
+                overrides=()) -> tuple[list[Check], dict]:
     """The single-evaporation case with heat transfer, moving: d^2 falls, T_l falls
     toward (and stays above) the wet bulb, and the lifetime extrapolated from the rate
-    lies between the 2D-law lifetimes at the extreme surface temperatures."""
-    cfg = load_config("single-evaporation", [f"domain.dx={dx!r}"])
+    lies between the 2D-law lifetimes at the extreme surface temperatures; ``overrides``:
+    further config overrides ("section.key=value")."""
+    cfg = load_config("single-evaporation", [f"domain.dx={dx!r}", *overrides])
     sim = Simulation(cfg)
     from .diagnostics import history_row
 
