@@ -7,8 +7,11 @@ sites, the paper's n = 3721 for the drop case) and at 4x the particles (dx = 0.0
 n = 14641), and prints particle-steps per second for the whole step, counting every
 particle the step touches (fluid and wall).
 
-    python benchmarks/bench_step.py [--steps 400] [--layers all|omp-spin|omp-passive|workqueue]
-                                    [--models capillary,evaporation]
+    python benchmarks/bench_step.py [--steps 400] [--repeat 3] [--layers all|omp-spin|omp-passive|workqueue]
+                                    [--models capillary,evaporation] [--set SECTION.KEY=VALUE ...]
+
+Each run times ``--repeat`` blocks of ``--steps`` steps and reports the median block's rate,
+with the slowest and fastest blocks beside it (this machine's noise reaches 20-40 %).
 
 Each threading setting runs in a fresh process (Numba fixes the layer at its first
 parallel call). The settings:
@@ -36,7 +39,11 @@ TARGETS = {"capillary": 2.5e6, "evaporation": 1.5e6}
 CASES = {"capillary": "square-droplet", "evaporation": "single-evaporation"}
 
 
-def measure(model: str, dx: float, steps: int, sets=()) -> dict:
+def measure(model: str, dx: float, steps: int, sets=(), repeat: int = 1) -> dict:
+    """Time ``repeat`` blocks of ``steps`` steps after a warm-up; the rates are the
+    median block's, with the slowest and fastest blocks beside them (the host's noise)."""
+    import statistics
+
     from evapsph.config import load_config
     from evapsph.solver import Simulation
 
@@ -44,16 +51,20 @@ def measure(model: str, dx: float, steps: int, sets=()) -> dict:
     for _ in range(20):  # JIT and first neighbour build
         sim.step()
     r0 = sim.neighbours.rebuilds
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        sim.step()
-    el = time.perf_counter() - t0
+    blocks = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            sim.step()
+        blocks.append(time.perf_counter() - t0)
+    el = statistics.median(blocks)
     n = sim.state.n
     n_fluid = int((sim.state.phase != 2).sum())
     return {"model": model, "dx": dx, "particles": n, "fluid_particles": n_fluid, "steps": steps,
-            "seconds_per_step": el / steps, "particle_steps_per_s": n * steps / el,
+            "repeat": repeat, "seconds_per_step": el / steps, "particle_steps_per_s": n * steps / el,
+            "particle_steps_per_s_min": n * steps / max(blocks), "particle_steps_per_s_max": n * steps / min(blocks),
             "fluid_particle_steps_per_s": n_fluid * steps / el,
-            "neighbour_rebuilds_per_step": (sim.neighbours.rebuilds - r0) / steps}
+            "neighbour_rebuilds_per_step": (sim.neighbours.rebuilds - r0) / (steps * repeat)}
 
 
 def main() -> int:
@@ -61,6 +72,8 @@ def main() -> int:
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--layers", default="all")
     ap.add_argument("--models", default="capillary,evaporation")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="timed blocks per run: the median is reported, with the spread (default 3)")
     ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                     help="config override for every run, as in `evapsph run --set`")
     ap.add_argument("--child", help=argparse.SUPPRESS)
@@ -69,8 +82,8 @@ def main() -> int:
     if args.child:
         rows = []
         for model in models:
-            rows += [measure(model, 4e-5, args.steps, args.set),
-                     measure(model, 2e-5, max(args.steps // 4, 50), args.set)]
+            rows += [measure(model, 4e-5, args.steps, args.set, args.repeat),
+                     measure(model, 2e-5, max(args.steps // 4, 50), args.set, args.repeat)]
         print(json.dumps(rows))
         return 0
     layers = list(LAYERS) if args.layers == "all" else args.layers.split(",")
@@ -78,18 +91,21 @@ def main() -> int:
           + ", ".join(f"{m} {TARGETS[m] / 1e6:.1f} M particle-steps/s" for m in models)
           + (f"; overrides: {' '.join(args.set)}" if args.set else ""))
     print(f"{'threading':12s} {'model':12s} {'dx [mm]':>8s} {'particles':>9s} {'us/step':>9s} {'M p-steps/s':>12s} "
-          f"{'(fluid only)':>12s} {'rebuilds/step':>13s} {'vs paper res':>12s}")
+          f"{'(min-max)':>11s} {'(fluid only)':>12s} {'rebuilds/step':>13s} {'vs paper res':>12s}")
     for name in layers:
         env = {k: v for k, v in os.environ.items()
                if k not in ("NUMBA_THREADING_LAYER", "GOMP_SPINCOUNT", "OMP_WAIT_POLICY")}
         env.update(LAYERS[name])
         out = subprocess.run([sys.executable, __file__, "--child", "1", "--steps", str(args.steps),
-                              "--models", args.models, *(f"--set={o}" for o in args.set)], env=env, capture_output=True, text=True, check=True)
+                              "--models", args.models, "--repeat", str(args.repeat), *(f"--set={o}" for o in args.set)],
+                             env=env, capture_output=True, text=True, check=True)
         rows = json.loads(out.stdout.strip().splitlines()[-1])
         for r in rows:
             base = next(q for q in rows if q["model"] == r["model"])["particle_steps_per_s"]
             print(f"{name:12s} {r['model']:12s} {r['dx'] * 1e3:8.3f} {r['particles']:9d} {r['seconds_per_step'] * 1e6:9.0f} "
-                  f"{r['particle_steps_per_s'] / 1e6:12.2f} {r['fluid_particle_steps_per_s'] / 1e6:12.2f} "
+                  f"{r['particle_steps_per_s'] / 1e6:12.2f} "
+                  f"{r['particle_steps_per_s_min'] / 1e6:5.2f}-{r['particle_steps_per_s_max'] / 1e6:5.2f} "
+                  f"{r['fluid_particle_steps_per_s'] / 1e6:12.2f} "
                   f"{r['neighbour_rebuilds_per_step']:13.3f} {r['particle_steps_per_s'] / base:12.2f}")
         for model in models:
             base = next(q for q in rows if q["model"] == model)["particle_steps_per_s"]
