@@ -10,7 +10,7 @@ depends on how the lattice is strained: the arrangement responds to a pure shear
 along a direction n with a deviatoric stress (n.sigma.n - t.sigma.t)/2 = G e, an elastic
 shear modulus G in proportion to p that the continuum does not have. A drop oscillating in
 mode 2 strains its liquid homogeneously, so G adds to the capillary stiffness; that is the
-period deficit of the square lattice at h = 1.3 dx (geometry.py, README).
+period deficit of the square lattice at h = 1.3 dx (geometry.py, docs/verification.md).
 
 Pure geometry and kernel: no solver state. ``shear_modulus("square", "hyperbolic", 1.3)``
 returns G / p.

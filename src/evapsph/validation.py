@@ -218,7 +218,7 @@ def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0
     variant (name -> overrides): the crossings' and the fit's error, the fitted decay rate
     and the inner liquid's final mean D^2_min. Shows where the period deficit is the
     lattice's elasticity (D^2_min << 1: the arrangement keeps its neighbours) and where the
-    arrangement yields and the period comes back towards Rayleigh's (README, lattice.py).
+    arrangement yields and the period comes back towards Rayleigh's (docs/verification.md, lattice.py).
     A run that goes unstable gives nan."""
     variants = variants or {"default": {}}
     rows = []
@@ -366,11 +366,11 @@ def validate(out: Path, quick: bool = False) -> Path:
                    + _guard("static drop R/dx=15, h=1.35 dx", lambda: static_drop(15, end, **h135))))
     t_osc = 3.2e-3 if quick else 5e-3
     groups.append(("Drop oscillations", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
-                   # a larger h makes the square lattice's modulus small (README): also at h = 1.5 dx
+                   # a larger h makes the square lattice's modulus small (docs/verification.md): also at h = 1.5 dx
                    + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
                    + _guard("mode-2 oscillation R/dx=15, h=1.35 dx", lambda: oscillating_drop(15, t_osc, **h135))
-                   # the deficit is the square lattice's elasticity (lattice.py, README)
+                   # the deficit is the square lattice's elasticity (lattice.py, docs/verification.md)
                    + _guard("mode-2 oscillation R/dx=15 (hexagonal)", lambda: oscillating_drop(15, t_osc, **hexagonal))
                    # the corrected pair gradient has no lattice modulus (gradient_correction.py)
                    + _guard("mode-2 oscillation R/dx=15 (gradient-corrected)",
