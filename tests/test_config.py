@@ -24,6 +24,8 @@ BAD = [
     (["domain.gravity=[0.0, -inf]"], "[domain] gravity.1: input should be a finite number"),
     # a dx mistyped by a factor 100 would ask for 5.8e8 particles (about 1.4 TB)
     (["domain.dx=1e-7"], "above [domain] max_particles"),
+    # a sound speed past 1e154 m/s overflows c^2 into NaN pressures (found by the fuzz test)
+    (["numerics.sound_speed_gas=1e200"], "[numerics] sound_speed_gas: input should be less than or equal to 10000"),
 ]
 
 

@@ -112,8 +112,11 @@ class DropRow(_Section):
 class Numerics(_Section):
     kernel: Literal["hyperbolic", "cubic", "quintic"] = _f("hyperbolic", "-", "smoothing kernel (paper eq. 2 = hyperbolic)")
     cfl: float = _f(0.2, "-", "acoustic CFL number", gt=0, le=1)
-    sound_speed_liquid: float = _f(5.0, "m/s", "numerical sound speed of the liquid", gt=0)
-    sound_speed_gas: float = _f(20.0, "m/s", "numerical sound speed of the gas; stable only if rho_g c_g^2 > 2 p_r", gt=0)
+    # at most 1e4 m/s, above any real fluid's: a larger one only shrinks the time step
+    # (and past 1e154 m/s its square overflows)
+    sound_speed_liquid: float = _f(5.0, "m/s", "numerical sound speed of the liquid", gt=0, le=1e4)
+    sound_speed_gas: float = _f(20.0, "m/s", "numerical sound speed of the gas; stable only if rho_g c_g^2 > 2 p_r",
+                                gt=0, le=1e4)
     p_ref: float = _f(150.0, "Pa", "background pressure p_r of eq. 8", ge=0)
     shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
