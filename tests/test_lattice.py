@@ -30,21 +30,33 @@ def test_hexagonal_lattice_is_isotropic_and_the_square_one_is_not():
     assert square_axes > 3 * square_diag > 6 * hexa[0] > 0
 
 
+def test_the_square_lattice_is_stable_up_to_about_h_1_37_dx():
+    """Hyperbolic kernel: both of the square lattice's moduli (along its axes and its
+    diagonals) are positive at h = 1.3 and 1.35 dx, the axes' one smaller at 1.35 (0.15 p
+    against 0.235 p); the diagonal one turns negative, an unstable arrangement, between
+    1.37 and 1.38 dx (docs/verification.md: why 1.35 dx is the option offered)."""
+    for h in (1.3, 1.35, 1.37):
+        assert shear_modulus("square", "hyperbolic", h, 0) > 0 and shear_modulus("square", "hyperbolic", h, 45) > 0
+    assert shear_modulus("square", "hyperbolic", 1.35, 0) < 0.7 * shear_modulus("square", "hyperbolic", 1.3, 0)
+    assert shear_modulus("square", "hyperbolic", 1.38, 45) < 0
+
+
 def test_quintic_lattice_is_nearly_continuum():
     """The quintic spline (support 3h) at h = 1.0 dx: |G/p| < 0.01 on both lattices."""
     for kind in ("square", "hexagonal"):
         assert abs(shear_modulus(kind, "quintic", 1.0)) < 0.01
 
 
-def _period_error(lattice="square", angle=0.0, p_ref=150.0):
-    """Mode-2 period error at R/dx = 7.5, h = 1.3 dx, 2.5 ms; and the liquid-lattice
-    prediction T/T_R - 1 = (1 + 2 G R / (3 sigma))^(-1/2) - 1, G = (G/p)(p_r + sigma/R)."""
-    over = {"domain.lattice": f'"{lattice}"', "numerics.p_ref": p_ref}
+def _period_error(lattice="square", angle=0.0, p_ref=150.0, h_factor=1.3):
+    """Mode-2 period error at R/dx = 7.5, 2.5 ms (h = 1.3 dx unless given); and the
+    liquid-lattice prediction T/T_R - 1 = (1 + 2 G R / (3 sigma))^(-1/2) - 1,
+    G = (G/p)(p_r + sigma/R)."""
+    over = {"domain.lattice": f'"{lattice}"', "numerics.p_ref": p_ref, "domain.h_factor": h_factor}
     if p_ref > 150:
         over["numerics.sound_speed_gas"] = 30.0  # the gas's stability at this p_r (momentum.py)
     (c,) = V.oscillating_drop(7.5, 2.5e-3, angle=angle, **over)
-    return c.measured / c.reference - 1, predicted_mode2_error(load_config("oscillating-droplet"), 3e-4, angle,
-                                                               lattice, p_ref)
+    cfg = load_config("oscillating-droplet", [f"domain.h_factor={h_factor!r}"])
+    return c.measured / c.reference - 1, predicted_mode2_error(cfg, 3e-4, angle, lattice, p_ref)
 
 
 @lru_cache(maxsize=None)
@@ -52,13 +64,15 @@ def _square_axes():
     return _period_error()
 
 
-@pytest.mark.parametrize("variant", [{"angle": 45.0}, {"lattice": "hexagonal"}, {"p_ref": 300.0}])
+@pytest.mark.parametrize("variant", [{"angle": 45.0}, {"lattice": "hexagonal"}, {"p_ref": 300.0},
+                                     {"h_factor": 1.35}])
 def test_mode2_period_change_follows_the_lattice_modulus(variant):
     """Changing the lattice's stiffness changes the mode-2 period as the liquid lattice's
     shear modulus predicts: against the square lattice strained along its axes at
-    p_r = 150 Pa, the mode along its diagonal, the hexagonal lattice and p_r = 300 Pa
-    (R/dx = 7.5, 2.5 ms; the change within 2 points of the predicted one). Measured changes
-    +6.7, +8.5 and -4.8 points against +7.1, +9.1 and -3.3 predicted. At R/dx = 10 (3 ms)
+    p_r = 150 Pa and h = 1.3 dx, the mode along its diagonal, the hexagonal lattice,
+    p_r = 300 Pa and h = 1.35 dx (R/dx = 7.5, 2.5 ms; the change within 2 points of the
+    predicted one). Measured changes +6.7, +8.5, -4.8 and +2.9 points against +7.1, +9.1,
+    -3.3 and +3.4 predicted. At R/dx = 10 (3 ms)
     the periods themselves sit within 1.5 points of the prediction: -10.9 % (predicted
     -10.7 %), -5.0 % (-3.5 %), -2.2 % (-1.6 %), -15.5 % (-14.0 %); at R/dx = 7.5 all are
     about 3.5 points shorter still. This is the background-pressure dependence of the

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from . import diagnostics as dg
-from .config import load_config
+from .config import Domain, load_config
 from .output import atomic_write_text, save_figure
 from .solver import Simulation, SimulationUnstable
 from .state import LIQUID
@@ -45,11 +45,11 @@ class Check:
         return bool(self.error <= self.tolerance)
 
 
-def _variant(cfg, kernel: bool = True, h: bool = False) -> str:
-    """Name suffix for a run off the default kernel (if ``kernel``), the default h = 1.3 dx
-    of the hyperbolic kernel (if ``h``), lattice or pair gradient."""
+def _variant(cfg, kernel: bool = True, h: bool = True) -> str:
+    """Name suffix for a run off the default kernel (if ``kernel``), the default h of the
+    hyperbolic kernel (if ``h``; a name that states h passes False), lattice or pair gradient."""
     tag = f", {cfg.numerics.kernel} kernel" if kernel and cfg.numerics.kernel != "hyperbolic" else ""
-    if h and cfg.numerics.kernel == "hyperbolic" and cfg.domain.h_factor != 1.3:
+    if h and cfg.numerics.kernel == "hyperbolic" and cfg.domain.h_factor != Domain.model_fields["h_factor"].default:
         tag += f", h={cfg.domain.h_factor:g} dx"
     tag += f", {cfg.domain.lattice} lattice" if cfg.domain.lattice != "square" else ""
     return tag + (", gradient-corrected" if cfg.numerics.gradient_correction else "")
@@ -94,9 +94,9 @@ def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3
     u_cap = math.sqrt(sigma / (rho_l * radius))
     series = {"t": t, "jump": jump, "vmax": vmax}
     return [
-        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg, h=True)}: Laplace jump", dp, sigma / radius,
+        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: Laplace jump", dp, sigma / radius,
               0.10 if r_over_dx < 15 else 0.05, "Pa", details={"R/dx": r_over_dx}, series=series),
-        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg, h=True)}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
+        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
               0.0, 0.05, "", kind="max", details={"u_cap": u_cap}, series=series),
     ]
 
@@ -204,7 +204,7 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
     T = oscillation_period(t, d)
     ref = rayleigh_period(mode, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
     key = "Ixx-Iyy" if mode == 2 else f"mode-{mode} moment"
-    name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx{_variant(cfg)}"
+    name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx{_variant(cfg, h=False)}"
     if angle:
         name += f", crest at {angle:g} deg"
     fit = damped_sine_fit(t, d)
@@ -323,7 +323,7 @@ def _shape_checks(name, sim, rows, area0, r_expected):
     # it also counts the gas beside a tip or in an open dimple of a non-round body
     series = {"t": t, "roundness": rnd, "roundness (outermost particle)": rnd_particles,
               "area_change": darea, "penetration_h": pen, "penetration_h (radial)": pen_radial}
-    name += _variant(sim.cfg, kernel=False, h=True)
+    name += _variant(sim.cfg, kernel=False)
     return [
         Check(f"{name}: max/min interface radius at end", float(rnd[-1]), 1.0, 0.10, "", series=series),
         Check(f"{name}: liquid area change", float(abs(darea[-1])), 0.0, 0.02, "", kind="max", series=series),
