@@ -1,4 +1,4 @@
-"""Command line: ``evapsph run | cases | show-config | validate | plot | paper``.
+"""Command line: ``evapsph run | cases | show-config | validate | plot | sweep | clock-study | paper``.
 
 Errors in the input (unknown keys, wrong types, unphysical values, missing files) print
 one line naming the key and the fix and exit with status 2, before anything is written.
@@ -60,6 +60,14 @@ def _parser() -> argparse.ArgumentParser:
     sw.add_argument("--workers", type=int, default=1, help="local parallel runs (default 1)")
     sw.add_argument("--scheduler", metavar="ADDRESS", help="submit the runs to this Dask distributed scheduler")
     sw.add_argument("--end-time", type=float, help="simulated end time of every run [s]")
+
+    cs = sub.add_parser("clock-study", help="the evaporation clock K against K = 1 over a window of physical time")
+    cs.add_argument("case", nargs="?", default="single-evaporation", help="case (default single-evaporation)")
+    cs.add_argument("--k", default="2,5,10,20,50", metavar="K1,K2,...", help="clock factors to compare with K = 1")
+    cs.add_argument("--end-time", type=float, default=0.3, help="physical window [s] (default 0.3)")
+    cs.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="fixed overrides")
+    cs.add_argument("--out", default="clock-study", help="study directory (default clock-study/)")
+    cs.add_argument("--workers", type=int, default=1, help="local parallel runs (default 1)")
 
     pp = sub.add_parser("paper", help="run every experiment of the paper and write its figures and a report")
     pp.add_argument("--out", default="paper", help="output directory (default paper/)")
@@ -149,6 +157,19 @@ def _dispatch(args) -> int:
 
         out = args.out or str(Path("sweeps") / Path(args.case).stem)
         print(f"table: {sweep(args.case, args.vary, out, workers=args.workers, scheduler=args.scheduler, base=args.set, end_time=args.end_time)}")
+        return 0
+    if args.command == "clock-study":
+        from .clock_study import study
+
+        try:
+            ks = [float(k) for k in args.k.split(",") if k.strip()]
+        except ValueError:
+            raise ConfigError(f"--k {args.k!r}: expected comma-separated numbers, e.g. --k 2,5,10") from None
+        for k in ks:
+            load_config(args.case, args.set + [f"evaporation.acceleration={k!r}"])  # one-line error if K is bad
+        if not (args.end_time > 0):
+            raise ConfigError(f"--end-time {args.end_time!r}: must be a positive time in seconds")
+        print(f"table: {study(args.out, ks, args.end_time, args.case, args.set, workers=args.workers)}")
         return 0
     if args.command == "paper":
         from .paper import paper

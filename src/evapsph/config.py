@@ -148,9 +148,17 @@ class Numerics(_Section):
         "laplace", "-", "initial liquid pressure: p_r + sigma/R_eq (at rest) or p_r")
 
 
+#: the largest evaporation clock factor accepted (docs/user-guide.md, "The evaporation clock")
+ACCELERATION_MAX = 1000.0
+
+
 class Evaporation(_Section):
     """Heat and mass transfer, physics.md sections 5-8 (off: the capillary engine only)."""
     enabled: bool = _f(False, "-", "heat and mass transfer (eqs. 5-7, 9-12) and merging/splitting")
+    acceleration: float = _f(
+        1.0, "-", "evaporation clock K: every transport rate (conduction, latent heat, vapour transfer, the walls' "
+        "uptake, the mass source) runs K times faster than the flow; times shown are transport time (1 = the "
+        "paper's physics; docs/user-guide.md)", gt=0, le=ACCELERATION_MAX)
     heat_transfer: bool = _f(True, "-", "conduction with the latent-heat sink (eq. 5); false: T stays fixed")
     mass_transfer: bool = _f(True, "-", "gas-liquid (eq. 10) and gas-gas (eq. 12) transfer")
     frozen: bool = _f(False, "-", "verification mode: particles do not move, only T, Y and mass evolve")

@@ -9,7 +9,7 @@ import numpy as np
 from .state import BOUNDARY, GAS, LIQUID
 
 HISTORY_COLUMNS = (
-    "t", "step", "dt", "n_liquid", "n_gas", "liquid_mass", "total_mass", "equivalent_radius",
+    "t", "flow_time", "step", "dt", "n_liquid", "n_gas", "liquid_mass", "total_mass", "equivalent_radius",
     "kinetic_energy", "max_speed", "liquid_pressure_mean", "gas_pressure_mean",
     "liquid_density_dev", "gas_density_dev", "momentum_x", "momentum_y", "momentum_error",
     "liquid_T_mean", "liquid_T_min", "liquid_T_max", "interface_T_mean", "interface_T_min", "interface_T_max",
@@ -30,6 +30,7 @@ def history_row(sim) -> dict[str, float]:
     rho_ref = sim.props.rho_ref
     return {
         "t": sim.t,
+        "flow_time": sim.flow_time,
         "step": sim.step_count,
         "dt": sim.dt,
         "n_liquid": int(liq.sum()),

@@ -64,7 +64,7 @@ def _atomic_h5(path: Path, fill) -> None:
     os.replace(tmp, path)
 
 
-RUN_FILES = ("history.csv", "particles.h5", "particles.pvd", "checkpoint.h5", "status.txt")
+RUN_FILES = ("history.csv", "particles.h5", "particles.pvd", "checkpoint.h5", "status.txt", "timing.json", "run.log")
 
 
 def prepare_directory(out: Path, force: bool = False) -> None:
@@ -242,6 +242,14 @@ class RunData:
     @property
     def n_frames(self) -> int:
         return self.times.size
+
+    @property
+    def timing(self) -> dict:
+        """``timing.json``: wall time and step rates (empty if the run wrote none)."""
+        import json
+
+        p = self.path / "timing.json"
+        return json.loads(p.read_text()) if p.exists() else {}
 
     def frame(self, i: int = -1) -> dict[str, np.ndarray]:
         """Frame ``i`` (negative counts from the end) as a dict of arrays plus ``t``, ``step``."""

@@ -41,8 +41,28 @@ class Progress:
         self.t_last = t0
         self.wall0 = time.perf_counter()
         self.steps0 = steps0
+        self.samples: list[tuple[float, int]] = [(0.0, steps0)]  # (wall since start, steps)
+
+    def sample(self, steps: int) -> None:
+        """Record the step count against the wall clock (for :meth:`rates`)."""
+        self.samples.append((time.perf_counter() - self.wall0, steps))
+
+    def rates(self) -> dict:
+        """Mean and steady rates of this segment: the steady one over the segment's last
+        90 % of wall time (without the JIT warm-up and the first frames)."""
+        wall, steps = self.samples[-1]
+        done = steps - self.steps0
+        out = {"wall_s": wall, "steps": done, "particles": self.n,
+               "steps_per_s": done / wall if wall > 0 else 0.0}
+        out["particle_steps_per_s"] = out["steps_per_s"] * self.n
+        w0, s0 = next(((w, k) for w, k in self.samples if w >= 0.1 * wall), self.samples[0])
+        rate = (steps - s0) / (wall - w0) if wall > w0 else out["steps_per_s"]
+        out["steady_steps_per_s"] = rate
+        out["steady_particle_steps_per_s"] = rate * self.n
+        return out
 
     def update(self, t: float, steps: int) -> None:
+        self.sample(steps)
         if self.bar is None:
             return
         self.bar.update(min(t, self.end) - self.t_last)
@@ -130,6 +150,7 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
         writer = RunWriter(out, cfg)
         counters = None
     write_status(out, "running")
+    _announce(sim, out, progress)
     bar = Progress(cfg.run.end_time, sim.state.n, progress, cfg.run.name, t0=sim.t, steps0=sim.step_count)
     loop = _Loop(sim, writer, bar, cfg, out, counters)
     status, message = "complete", ""
@@ -149,9 +170,11 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
         status, message = "interrupted", (f"{name} at step {sim.step_count}, t = {sim.t:.6g} s; checkpoint written: "
                                           f"continue with `evapsph run --resume {out}`")
     finally:
+        bar.sample(sim.step_count)
         bar.close()
         writer.close()
         write_status(out, status, message)
+        _write_timing(out, bar.rates(), resume)
     if cfg.output.figures and writer.n_frames and status != "interrupted":
         from .plotting import run_figures
 
@@ -163,6 +186,51 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
     if status == "interrupted":
         raise KeyboardInterrupt(message)
     return data
+
+
+def _write_timing(out: Path, rates: dict, resume: bool) -> None:
+    """``timing.json``: the wall time and step rates of each segment of the run (one per
+    start or resume) and their total."""
+    import json
+
+    path = out / "timing.json"
+    segments = []
+    if resume and path.exists():
+        try:
+            segments = json.loads(path.read_text()).get("segments", [])
+        except (ValueError, OSError):
+            segments = []
+    segments.append({k: round(v, 6) if isinstance(v, float) else v for k, v in rates.items()})
+    wall = sum(seg["wall_s"] for seg in segments)
+    steps = sum(seg["steps"] for seg in segments)
+    total = {"wall_s": round(wall, 3), "steps": steps,
+             "particle_steps_per_s": round(steps * rates["particles"] / wall, 1) if wall > 0 else 0.0,
+             "steady_particle_steps_per_s": segments[-1]["steady_particle_steps_per_s"], "segments": segments}
+    atomic_write_text(path, json.dumps(total, indent=1) + "\n")
+
+
+def _announce(sim: Simulation, out: Path, progress: bool) -> None:
+    """One line on the time step (which fixed limit binds; the body-force limit, set by
+    the accelerations, comes on during the run; the evaporation clock) into
+    ``run.log`` and, with the progress bar, on stderr; a clock past its bounds warns."""
+    import sys
+
+    from .clock import assess
+
+    line = f"flow step {sim.choose_dt():.3g} s, bound by the {sim.binding_limit()} limit"
+    note = assess(sim.cfg)
+    if note is not None:
+        line += (f"; evaporation clock K = {note.K:g} (transport time = K x flow time), "
+                 f"transport limit {sim.dt_transport:.3g} s per pass"
+                 f"; Stefan Mach {note.stefan_mach:.3g}, lifetime/K = {note.lifetime_ratio:.3g} capillary times")
+    with open(out / "run.log", "a") as fh:
+        fh.write(line + "\n")
+        if note is not None and note.warning:
+            fh.write("warning: " + note.warning + "\n")
+    if progress:
+        print(f"evapsph: {line}", file=sys.stderr)
+    if note is not None and note.warning:
+        print(f"evapsph: warning: {note.warning}", file=sys.stderr)
 
 
 class _Loop:

@@ -26,6 +26,15 @@ and only their vapour mass M changes (the vapour displaces air, as the Stefan fl
 would carry it away; trapping the air instead raises rho_g to rho_g/(1 - Y) and the
 rate by B/ln(1+B), +25 % at Y_s = 0.354).
 
+The evaporation clock (``[evaporation] acceleration = K``, :mod:`evapsph.clock`): every
+transport rate (conduction and the latent-heat sink, the gas-liquid and gas-gas vapour
+transfer, the walls' uptake and the mass source of continuity) is multiplied by K, so
+one flow step dt carries K dt of transport. ``Simulation.t`` is the transport (physical)
+time; the flow has advanced ``flow_time = t / K``. The conduction and diffusion limits
+bound K dt; past them (K > 1 only) the transport is sub-cycled within the flow step:
+n sub-steps of K dt / n, each a full transport pass on the flow step's pair list.
+K = 1 is the paper's model bit for bit.
+
 The pair forces are antisymmetric and the walls' share is tallied in
 ``wall_impulse``, so fluid momentum + wall impulse is conserved to round-off (the CSF
 force, which is not pairwise, is tallied separately in ``csf_impulse``).
@@ -50,7 +59,7 @@ from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smo
 from .saturation import Saturation
 from .shepard import shepard_filter
 from .state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
-from .timestep import fixed_limits, force_limit, max_acceleration
+from .timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
 
 
 class SimulationUnstable(RuntimeError):
@@ -223,6 +232,8 @@ class Simulation:
         self.ptr = np.zeros((n, 2))
         self.reservoir = 1.0
         self.mirror = None            # optional symmetry walls (see geometry.mirror_map)
+        self.K = float(ev.acceleration) if self.evaporation else 1.0
+        self.substeps = 1             # transport sub-steps of the last step
         if not self.evaporation:
             return
         self.saturation = Saturation.from_config(cfg)
@@ -236,8 +247,18 @@ class Simulation:
             self.k_pair[LIQUID, BOUNDARY] = self.k_pair[BOUNDARY, LIQUID] = 4.0 * self.props.k[LIQUID]
         self.limits = fixed_limits(cfg, self.h, heat=ev.heat_transfer, mass=ev.mass_transfer)
         if self.frozen:
-            self.limits = {k: v for k, v in self.limits.items() if k in ("conduction", "diffusion")}
-        self.dt_fixed = min(self.limits.values())
+            self.limits = {k: v for k, v in self.limits.items() if k in TRANSPORT_LIMITS}
+        K = self.K
+        transport = [v for k, v in self.limits.items() if k in TRANSPORT_LIMITS]
+        self.dt_transport = min(transport) if transport else math.inf  # bound on K dt of one transport pass
+        if K == 1.0 or self.frozen:
+            # the transport limits bound the flow step itself (K = 1: the paper's step, unchanged)
+            self.dt_fixed = min(v / K if k in TRANSPORT_LIMITS else v for k, v in self.limits.items())
+        else:
+            # K > 1 sub-cycles the transport instead (see step())
+            flow = [v for k, v in self.limits.items() if k not in TRANSPORT_LIMITS]
+            self.dt_fixed = min(flow) if flow else self.dt_transport / K
+        self._rates_k = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2)))
         area = self.layout.cell_area  # the paper's V = (spacing)^2 on the square lattice
         self.m_ref = (cfg.liquid.rho * area, cfg.gas.rho * area)
         self.energy0 = self.energy_total()
@@ -306,10 +327,48 @@ class Simulation:
                        self.qdot, self.mdot, self.dT, self.interface, self.ptr)
 
     def choose_dt(self, dt_max: float = math.inf) -> float:
+        """The flow step: the smallest limit, and at most ``dt_max`` of transport time
+        (dt_max / K of flow time)."""
+        K = self.K
         if self.frozen:
-            return min(self.dt_fixed, dt_max)
+            return min(self.dt_fixed, dt_max / K)
         a_max = max_acceleration(self.acc, self.acc_st, self.state.phase, *self.gravity)
-        return min(self.dt_fixed, force_limit(a_max, self.h), dt_max)
+        return min(self.dt_fixed, force_limit(a_max, self.h), dt_max / K)
+
+    @property
+    def flow_time(self) -> float:
+        """Time the flow has advanced: t / K."""
+        return self.t / self.K
+
+    def binding_limit(self) -> str:
+        """Name of the limit that sets the flow step now (``transport x n`` when sub-cycled)."""
+        lim = dict(self.limits)
+        K = self.K
+        if K == 1.0 or self.frozen:
+            lim = {k: (v / K if k in TRANSPORT_LIMITS else v) for k, v in lim.items()}
+        else:
+            lim = {k: v for k, v in lim.items() if k not in TRANSPORT_LIMITS} or {
+                k: v / K for k, v in lim.items()}
+        if not self.frozen:
+            a_max = max_acceleration(self.acc, self.acc_st, self.state.phase, *self.gravity)
+            lim["body force"] = force_limit(a_max, self.h)
+        return min(lim, key=lim.get)
+
+    def _scaled_rates(self, factor: float):
+        """(mdot, qdot, dT, ptr) times ``factor`` (the arrays themselves when it is 1)."""
+        if factor == 1.0:
+            return self.mdot, self.qdot, self.dT, self.ptr
+        out = self._rates_k
+        for src, dst in zip((self.mdot, self.qdot, self.dT, self.ptr), out):
+            np.multiply(src, factor, out=dst)
+        return out
+
+    def _tally(self, budget) -> None:
+        absorbed, wall_heat, evaporated, enthalpy = budget
+        self.absorbed_mass += absorbed
+        self.wall_heat += wall_heat
+        self.evaporated_mass += evaporated
+        self.transfer_enthalpy += enthalpy
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one step (at most ``dt_max``); returns the step taken."""
@@ -321,31 +380,36 @@ class Simulation:
         if self.evaporation:
             self.compute_transfer()
         dt = self.choose_dt(dt_max)
+        K = self.K
+        nsub = 1
+        if self.evaporation and not self.frozen and K != 1.0 and K * dt > self.dt_transport:
+            nsub = math.ceil(K * dt / self.dt_transport * (1 - 1e-12))
+        self.substeps = nsub
         nl = self.neighbours
-        if not self.frozen:
-            wall, csf = force_sums(s.m, self.acc, self.acc_st, s.phase)
-            self.wall_impulse += dt * wall
-            self.csf_impulse += dt * csf
+        if nsub > 1:
+            self._step_subcycled(dt, nsub)
+        else:
+            if not self.frozen:
+                wall, csf = force_sums(s.m, self.acc, self.acc_st, s.phase)
+                self.wall_impulse += dt * wall
+                self.csf_impulse += dt * csf
+                if self.evaporation:
+                    mdot, qdot, dT, ptr = self._scaled_rates(K)
+                    self.wall_impulse += dt * wall_sum(ptr, s.phase)
+                    kick_transfer(dt, s.v, s.m, mdot, ptr, s.phase, self.acc, self.acc_st, *self.gravity)
+                else:
+                    kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
+                kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
+                               num.xsph_eps, self.drho, self.xsph)
             if self.evaporation:
-                self.wall_impulse += dt * wall_sum(self.ptr, s.phase)
-                kick_transfer(dt, s.v, s.m, self.mdot, self.ptr, s.phase, self.acc, self.acc_st, *self.gravity)
-            else:
-                kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
-            kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
-                           num.xsph_eps, self.drho, self.xsph)
-        if self.evaporation:
-            absorbed, wall_heat, evaporated, enthalpy = integrate_transfer(
-                dt, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.qdot, self.dT, self.props.cp, self.frozen,
-                self.drho)
-            self.absorbed_mass += absorbed
-            self.wall_heat += wall_heat
-            self.evaporated_mass += evaporated
-            self.transfer_enthalpy += enthalpy
-        if not self.frozen:
-            drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
+                mdot, qdot, dT, ptr = self._scaled_rates(K)
+                self._tally(integrate_transfer(dt, s.m, s.rho, s.T, s.Y, s.M, s.phase, mdot, qdot, dT,
+                                               self.props.cp, self.frozen, self.drho))
+            if not self.frozen:
+                drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
         self.step_count += 1
-        self.t += dt
-        self.dt = dt
+        self.t += dt_max if dt == dt_max / K else K * dt  # land on dt_max exactly
+        self.dt = K * dt
         if num.shepard_every and self.step_count % num.shepard_every == 0:
             nl = self.neighbours
             shepard_filter(nl.start, nl.end, nl.nbr, nl.w, s.m, s.rho, s.phase, self.w0, self._rho_tmp)
@@ -354,6 +418,39 @@ class Simulation:
             self.merge_split()
         update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
         return dt
+
+    def _step_subcycled(self, dt: float, nsub: int) -> None:
+        """One flow step dt with ``nsub`` transport sub-steps of K dt / nsub each.
+
+        The sub-steps run first, on the positions and velocities at the start of the
+        step (the first uses the rates already computed): each updates T, m, M and Y
+        and adds its share of the mass source to the density rate. The kick then uses
+        the whole step's transferred mass and the momentum it carried,
+        (m v)_new = m_0 v + dt m_0 a + sum of the sub-steps' carried momentum,
+        so mass, vapour, energy and momentum budgets hold as in the single-pass step."""
+        s, num, nl = self.state, self.cfg.numerics, self.neighbours
+        f = self.K / nsub
+        n = s.n
+        m0 = s.m.copy()
+        mdot_sum = np.zeros(n)
+        ptr_sum = np.zeros((n, 2))
+        src = np.zeros(n)
+        for k in range(nsub):
+            if k:
+                self.compute_transfer()
+            mdot, qdot, dT, ptr = self._scaled_rates(f)
+            mdot_sum += mdot
+            ptr_sum += ptr
+            self._tally(integrate_transfer(dt, s.m, s.rho, s.T, s.Y, s.M, s.phase, mdot, qdot, dT,
+                                           self.props.cp, False, src))
+        wall, csf = force_sums(m0, self.acc, self.acc_st, s.phase)
+        self.wall_impulse += dt * wall + dt * wall_sum(ptr_sum, s.phase)
+        self.csf_impulse += dt * csf
+        kick_transfer(dt, s.v, m0, mdot_sum, ptr_sum, s.phase, self.acc, self.acc_st, *self.gravity)
+        kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
+                       num.xsph_eps, self.drho, self.xsph)
+        self.drho += src
+        drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
 
     def merge_split(self) -> int:
         """Section 3.2: merge light liquid particles, split as many heavy gas particles."""

@@ -16,6 +16,10 @@ from numba import njit
 from .state import BOUNDARY
 
 
+#: the limits of the transport (they bound K dt under the evaporation clock)
+TRANSPORT_LIMITS = ("conduction", "diffusion")
+
+
 def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[str, float]:
     """The limits that do not change during a run, by name."""
     liq, gas, num = cfg.liquid, cfg.gas, cfg.numerics

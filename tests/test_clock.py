@@ -1,0 +1,171 @@
+"""The evaporation clock ``[evaporation] acceleration = K`` (issue 14)."""
+import signal
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import evapsph
+from evapsph import clock
+from evapsph.clock_study import D2_BOUND, T_BOUND, deviations
+from evapsph.config import ACCELERATION_MAX, ConfigError, load_config
+from evapsph.solver import Simulation
+from evapsph.state import LIQUID
+
+from test_long_runs import _evapsph, _same_run, _wait_for
+
+COARSE = ["domain.dx=8e-5"]
+
+
+def _sim(K, *sets):
+    return Simulation(load_config("single-evaporation", COARSE + [f"evaporation.acceleration={K!r}", *sets]))
+
+
+def test_frozen_transport_at_K_is_the_K1_state_at_the_same_physical_time():
+    """No flow: transport time K t is exactly the K = 1 state (to round-off of K (dt/K))."""
+    frozen = ["evaporation.frozen=true"]
+    a, b = _sim(1.0, *frozen), _sim(4.0, *frozen)
+    a.advance(2e-3)
+    b.advance(2e-3)
+    assert a.t == b.t == 2e-3
+    assert b.step_count == a.step_count  # the same physical steps, each a quarter of the flow time
+    assert b.flow_time == pytest.approx(a.t / 4, rel=1e-15)
+    for k in ("T", "Y", "m", "M", "rho"):
+        x, y = getattr(a.state, k), getattr(b.state, k)
+        np.testing.assert_allclose(y, x, rtol=1e-11, atol=0, err_msg=k)
+    assert np.abs(a.state.T - 353.0).max() > 0.1  # it did evolve
+
+
+def test_K_multiplies_the_transport_per_flow_step():
+    """Moving drop: after one step, the liquid's mass loss at K is K times that at K = 1
+    over the same flow step (the rates themselves are the same physical rates)."""
+    a, b = _sim(1.0), _sim(10.0)
+    m0 = a.state.m[a.state.phase == LIQUID].sum()
+    a.step()
+    b.step()
+    assert b.dt == pytest.approx(10 * a.dt, rel=1e-14)  # the same flow step, ten times the transport time
+    la = m0 - a.state.m[a.state.phase == LIQUID].sum()
+    lb = m0 - b.state.m[b.state.phase == LIQUID].sum()
+    assert la > 0
+    assert lb == pytest.approx(10 * la, rel=1e-9)
+    np.testing.assert_array_equal(a.mdot, b.mdot)  # history shows physical rates
+
+
+def test_subcycling_past_the_conduction_limit_keeps_every_budget():
+    """K = 60 at dx = 0.08 mm: K dt is past the conduction limit, the transport runs in
+    sub-steps; mass, vapour and energy to 1e-12 with merging and splitting (made early
+    by merging below 0.98 m_ref)."""
+    sim = _sim(60.0, "evaporation.merge_ratio=0.98")
+    while sim.merges < 3 and sim.step_count < 3000:
+        sim.step()
+    assert sim.substeps >= 2
+    assert sim.merges >= 3, sim.merges
+    assert abs(sim.mass_error()) < 1e-12
+    assert abs(sim.vapour_error()) < 1e-12
+    assert abs(sim.energy_total() / sim.energy0 - 1) < 1e-12
+    assert np.hypot(*sim.momentum_error()) < 1e-12 * max(1e-30, (sim.state.m * np.abs(sim.state.v).sum(1)).sum())
+
+
+def test_history_times_are_physical_and_flow_time_is_t_over_K(tmp_path):
+    K = 20.0
+    data = evapsph.run("single-evaporation", tmp_path / "r", overrides=COARSE + [
+        f"evaporation.acceleration={K!r}", "output.figures=false", "output.vtk=false",
+        "run.output_interval=2e-3", "output.history_interval=5e-4"], end_time=1e-2)
+    h = data.history
+    np.testing.assert_allclose(h["t"], np.arange(21) * 5e-4, rtol=1e-12, atol=1e-15)
+    assert np.array_equal(h["flow_time"], h["t"] / K)
+    np.testing.assert_allclose(data.times, np.arange(6) * 2e-3, rtol=1e-12, atol=1e-15)
+    assert data.status == "complete"
+    assert "clock K = 20" in (tmp_path / "r" / "run.log").read_text()
+    timing = data.timing
+    assert timing["steps"] == int(h["step"][-1]) and timing["wall_s"] > 0
+
+
+def test_equivalence_bound_at_coarse_resolution():
+    """K = 5 and K = 25 against K = 1 over 20 ms of the coarse drop's cooling transient:
+    d^2 within 0.2 % of d0^2, mean liquid and interface T within 0.2 K (the interface mean
+    as a 5 ms running mean: row by row it scatters by 0.3 K at K = 1 itself). Measured:
+    d^2 3e-5 / 1.2e-4, liquid T 0.017 / 0.064 K, interface T 0.13 / 0.16 K."""
+    end, every = 2e-2, 1e-3
+    hist = {}
+    for K in (1.0, 5.0, 25.0):
+        sim = _sim(K)
+        rows = {"t": [], "d2": [], "liquid_T_mean": [], "interface_T_mean": [], "interface_Y_mean": []}
+        from evapsph.diagnostics import transfer_row
+
+        for k in range(int(round(end / every)) + 1):
+            sim.advance(k * every)
+            r = transfer_row(sim, sim.state.phase == LIQUID)
+            rows["t"].append(sim.t)
+            for c in ("d2", "liquid_T_mean", "interface_T_mean", "interface_Y_mean"):
+                rows[c].append(r[c])
+        hist[K] = {c: np.array(v) for c, v in rows.items()}
+    assert hist[1.0]["d2"][-1] / hist[1.0]["d2"][0] < 0.998  # the drop did evaporate (0.4 %)
+    assert hist[1.0]["liquid_T_mean"][0] - hist[1.0]["liquid_T_mean"][-1] > 1.0  # and cool
+    for K in (5.0, 25.0):
+        dev = deviations(hist[1.0], hist[K])
+        assert dev["rows"] == 21
+        assert dev["d2"] <= D2_BOUND, (K, dev)
+        assert dev["liquid_T_mean"] <= T_BOUND, (K, dev)
+        assert dev["interface_T_mean"] <= T_BOUND, (K, dev)
+    # the measure can fail: d^2 losing 0.3 % more over the window shows up
+    drift = 1 - 3e-3 * hist[25.0]["t"] / end
+    assert deviations(hist[1.0], {**hist[25.0], "d2": hist[25.0]["d2"] * drift})["d2"] > D2_BOUND
+
+
+K_CASE = ["run", "single-evaporation", "--set", "domain.dx=6e-5", "--set", "run.output_interval=5e-3",
+          "--set", "output.figures=false", "--set", "evaporation.acceleration=20", "--end-time", "4e-2", "--quiet"]
+
+
+def test_resume_with_K_is_bit_identical(tmp_path):
+    ref = tmp_path / "ref"
+    p = _evapsph(*K_CASE, "--out", str(ref))
+    assert p.wait(300) == 0, p.stderr.read()
+    out = tmp_path / "killed"
+    p = _evapsph(*K_CASE, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
+    _wait_for(out / "checkpoint.h5")
+    p.send_signal(signal.SIGKILL)
+    p.wait(30)
+    assert evapsph.load(out).status == "running"
+    r = _evapsph("run", "--resume", str(out), "--quiet")
+    assert r.wait(300) == 0, r.stderr.read()
+    _same_run(ref, out)
+
+
+@pytest.mark.parametrize("value, word", [("0", "greater than 0"), ("-2", "greater than 0"), ("nan", "finite"),
+                                         ("inf", "finite"), (repr(2 * ACCELERATION_MAX), "less than or equal"),
+                                         ('"fast"', "valid number")])
+def test_bad_acceleration_is_a_one_line_error_and_writes_nothing(tmp_path, value, word):
+    out = tmp_path / "r"
+    p = subprocess.run([sys.executable, "-m", "evapsph", "run", "single-evaporation", "--out", str(out),
+                        "--set", f"evaporation.acceleration={value}"], capture_output=True, text=True)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "[evaporation] acceleration" in lines[0] and word in lines[0], lines
+    assert "Traceback" not in p.stderr
+    assert not out.exists()
+
+
+def test_the_clock_warns_past_its_bounds():
+    ok = clock.assess(load_config("single-evaporation", ["evaporation.acceleration=20"]))
+    bad = clock.assess(load_config("single-evaporation", ["evaporation.acceleration=300"]))
+    assert ok.warning is None
+    assert bad.stefan_mach > clock.MACH_BOUND and "lower the acceleration" in bad.warning
+    assert bad.stefan_mach == pytest.approx(15 * ok.stefan_mach, rel=1e-12)
+    assert clock.assess(load_config("static-droplet")) is None
+
+
+def test_acceleration_leaves_a_capillary_case_unchanged():
+    """K only scales transport: a capillary case is unchanged by it, bit for bit."""
+    a = Simulation(load_config("static-droplet", ["domain.dx=8e-5"]))
+    b = Simulation(load_config("static-droplet", ["domain.dx=8e-5", "evaporation.acceleration=50"]))
+    for _ in range(20):
+        a.step()
+        b.step()
+    assert np.array_equal(a.state.x, b.state.x) and a.t == b.t
+
+
+def test_bad_K_raises_config_error_from_python():
+    with pytest.raises(ConfigError, match=r"\[evaporation\] acceleration"):
+        load_config("single-evaporation", ["evaporation.acceleration=-1"])
