@@ -17,6 +17,10 @@ def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
         assert (tmp_path / f).stat().st_size > 1000, f
     text = report.read_text()
     assert "| ratio |" in text and "C > 8" in text and "Resolution study" in text
+    # the paper's statements beside ours, and each experiment's wall time
+    assert "| surface temperature over the run | 353 K falling to 321 K over 2.4 s |" in text
+    assert "(lifetime 4.2835 s)" in text and "24.0503 s" in text and "2D lifetimes in this box" in text
+    assert "| two drops, C = 6 |" in text and "| single drop, n = 3721 |" in text and "| all runs |" in text
     # the studies ran as sweeps, with their tables
     assert (tmp_path / "study_resolution" / "sweep.csv").exists()
     assert (tmp_path / "study_spacing" / "sweep.csv").exists()

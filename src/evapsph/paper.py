@@ -12,8 +12,9 @@ figure     experiment                                      full / ``--quick``
            single drop in the C = 10 box                   transport at dx = 0.05 mm
 =========  ==============================================  ===========================
 
-The full version is the paper's: hours of computing (the 3 s runs take ~6 million
-steps). ``--quick`` keeps every figure but shortens the runs; its interacting-drop
+The full version is the paper's, with the evaporation cases' clock K
+(:mod:`evapsph.clock`): at K = 1 the 3 s runs take ~6 million steps (hours); the clock
+divides that by K. ``--quick`` keeps every figure but shortens the runs; its interacting-drop
 study uses the frozen mode (heat and mass transfer without motion), which is what
 sets the drops' interaction through the vapour field. Each run lands in
 ``OUT/runs/<name>``, the two studies are sweeps (:mod:`evapsph.sweep`) in
@@ -22,6 +23,7 @@ re-plotted like any run, and running the command again skips what is complete.
 """
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import time
@@ -52,6 +54,58 @@ def _run(case, out, sets, end, quiet):
     return run(case, path, overrides=sets, end_time=end, progress=not quiet, force=True)
 
 
+def _wall(data) -> float:
+    """The run's wall time from its ``timing.json`` (NaN if it wrote none)."""
+    return float(data.timing.get("wall_s", float("nan")))
+
+
+#: the paper's quantitative statements on the single drop (section 4.2)
+PAPER_SURFACE_T = (353.0, 321.0, 2.4)      # from [K], to [K], over [s]
+PAPER_LIFETIMES_3D = (4.2835, 24.0503)     # the 3D D^2-law lifetimes of its Fig. 13 [s]
+
+
+def statements(single, spread: float, lost_spread: float) -> list[str]:
+    """The paper's statements on the single drop beside ours (a markdown table)."""
+    from . import theory as th
+    from .saturation import Saturation
+
+    cfg, h = single.config, single.history
+    liq, gas = cfg.liquid, cfg.gas
+    t, Ts = h["t"], h["interface_T_mean"]
+    ok = np.isfinite(Ts)
+    i_lo = int(np.argmin(np.where(ok, Ts, np.inf)))
+    T_hi, T_lo = float(np.nanmax(Ts[1:])) if Ts.size > 1 else float("nan"), float(Ts[i_lo])
+    k24 = int(np.argmin(np.abs(t - PAPER_SURFACE_T[2])))
+    d2 = h["d2"] / h["d2"][0]
+    t_end = float(t[-1])
+    sat = Saturation.from_config(cfg)
+    R0 = math.sqrt(h["d2"][0]) / 2
+    R_inf = th.conformal_radius_square(min(cfg.domain.width, cfg.domain.height))
+    life_2d = [th.lifetime_2d(R0, R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0) for T in (T_hi, T_lo)]
+    rows = ["| statement | paper | evapsph |", "|---|---|---|",
+            f"| surface temperature over the run | {PAPER_SURFACE_T[0]:g} K falling to {PAPER_SURFACE_T[1]:g} K over "
+            f"{PAPER_SURFACE_T[2]:g} s | mean surface T {T_hi:.1f} K (after the first row) falling to {T_lo:.1f} K "
+            f"(at {t[i_lo]:.3g} s); {Ts[k24]:.1f} K at {t[k24]:.3g} s |",
+            f"| d^2/d0^2 at {t_end:g} s | between the 3D D^2 laws: {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[0]):.3f} "
+            f"(lifetime {PAPER_LIFETIMES_3D[0]:g} s) and {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[1]):.3f} "
+            f"({PAPER_LIFETIMES_3D[1]:g} s) | {d2[-1]:.4f} |",
+            f"| 2D lifetimes in this box at the extreme surface temperatures | - | {life_2d[0]:.2f} s at {T_hi:.1f} K, "
+            f"{life_2d[1]:.1f} s at {T_lo:.1f} K; our d^2 extrapolated linearly from the last half: "
+            f"{_extrapolated_lifetime(t, d2):.2f} s |",
+            f"| spread of the resolution curves | 'almost coincide' | {spread * 100:.3g} % of the liquid mass, "
+            f"{lost_spread * 100:.3g} % of the evaporated mass |", ""]
+    return rows
+
+
+def _extrapolated_lifetime(t: np.ndarray, d2: np.ndarray) -> float:
+    """Where a straight line through d^2/d0^2 over the run's second half reaches zero."""
+    sel = t >= 0.5 * t[-1]
+    if sel.sum() < 2:
+        return float("nan")
+    slope, icpt = np.polyfit(t[sel], d2[sel], 1)
+    return float(-icpt / slope) if slope < 0 else float("inf")
+
+
 def _copy(src: Path, dst: Path) -> Path:
     tmp = dst.with_name(dst.stem + ".tmp" + dst.suffix)
     shutil.copyfile(src, tmp)
@@ -66,9 +120,15 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    from .config import load_config
+
+    K = load_config("single-evaporation").evaporation.acceleration
     lines = ["# The paper's experiments, reproduced by evapsph", "",
              f"`evapsph paper{' --quick' if quick else ''}`. Our numbers beside the paper's "
-             "(Xiao et al. 2023); every number of ours was measured by this run.", ""]
+             "(Xiao et al. 2023); every number of ours was measured by this run. The evaporation runs use "
+             f"the cases' evaporation clock K = {K:g} (docs/user-guide.md, \"The evaporation clock\"); every time "
+             "below is physical time. Wall times are this machine's, summed over a run's segments.", ""]
+    walls: list[tuple[str, float]] = []
     ends = QUICK if quick else FULL
     cap_end = ends["capillary"]
     # --- section 4.1: capillary cases
@@ -79,6 +139,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     for fig, case in (("fig03", "square-droplet"), ("fig04", "square-droplet-quintic"),
                       ("fig05", "droplet-coalescence")):
         data = _run(case, out, [], cap_end, quiet)
+        walls.append((case, _wall(data)))
         f = data.frame(-1)
         rnd = dg.roundness(f["x"], f["phase"], f["m"], data.config.domain.dx, rho=f["rho"])
         _copy(data.path / "figures" / "phase.png", out / f"{fig}_{case}.png")
@@ -91,6 +152,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     sweep("single-evaporation", ["domain.dx=" + ",".join(dxs)], out / "study_resolution", end_time=ev_end,
           log=lambda msg: None)
     study = [(n, load(out / "study_resolution" / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
+    walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study]
     initial_distributions([d for _, d in study], [f"n = {n}" for n, _ in study], out / "fig07_resolutions.png")
     paths = compare_figures([d for _, d in study], out / "study_resolution" / "comparison",
                             [f"n = {n}" for n, _ in study])
@@ -114,18 +176,19 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     lines += [f"Single drop (Figs. 9-13) at t = {h['t'][-1]:g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, "
               f"liquid T {h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K, surface T "
               f"{np.nanmin(h['interface_T_min']):.2f}-{np.nanmax(h['interface_T_max']):.2f} K. "
-              "The paper: surface T from 353 K to 321 K over 2.4 s, evaporation time between the 3D D^2-law "
-              "lifetimes 4.2835 s and 24.0503 s. Our lines on Fig. 13 add the 2D law, the right reference "
-              "for a 2D run (see docs/theory.md).", ""]
+              "Our lines on Fig. 13 add the 2D law, the right reference for a 2D run (see docs/theory.md).", ""]
+    lines += statements(single, spread, lost_spread)
     # --- interacting drops
     inter_end = ends["interacting"]
     frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
     sweep("interacting-evaporation", ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)],
           out / "study_spacing", base=frozen, end_time=inter_end, log=lambda msg: None)
     runs = [load(out / "study_spacing" / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
+    walls += [(f"two drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
     labels = [f"C = {C}" for C in SPACINGS]
     ref = _run("interacting-evaporation", out, frozen + ["drop_row.count=1", "drop_row.spacing_ratio=10",
                                                          "drop_row.box_spacing_ratio=10"], inter_end, quiet)
+    walls.append(("single drop in the C = 10 box", _wall(ref)))
     paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
     _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
     from .plotting import snapshot_grid
@@ -136,8 +199,12 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "Y", out / "fig15_vapour_vs_C.png", "Y")
     m_ref = (ref.history["liquid_mass"][0] - ref.history["liquid_mass"][-1])
     ratios = [float((r.history["liquid_mass"][0] - r.history["liquid_mass"][-1]) / 2 / m_ref) for r in runs]
-    within = [C for C, q in zip(SPACINGS, ratios) if abs(q - 1) <= 0.02]
-    smallest = min(within) if within else None
+    # the smallest C from which every larger spacing is within 2 % of the single drop
+    smallest = None
+    for C, q in reversed(list(zip(SPACINGS, ratios))):
+        if abs(q - 1) > 0.02:
+            break
+        smallest = C
     lines += ["## Section 4.2: interacting drops", "",
               f"Evaporated mass per drop at t = {inter_end:g} s over the single drop's"
               f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
@@ -146,7 +213,11 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
               f"Smallest C within 2 % of the single drop: {smallest if smallest else 'none of those run'}; "
               f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
               "to the walls, so the box grows with C.", ""]
-    lines += [f"Total time {time.perf_counter() - t0:.0f} s.", ""]
+    lines += ["## Wall time of each experiment", "", "| experiment | wall [s] |", "|---|---|"]
+    lines += [f"| {name} | {w:.0f} |" for name, w in walls]
+    total = sum(w for _, w in walls if np.isfinite(w))
+    lines += [f"| all runs | {total:.0f} ({total / 3600:.2f} h) |", "",
+              f"This invocation took {time.perf_counter() - t0:.0f} s (runs that were complete are skipped).", ""]
     report = out / "report.md"
     atomic_write_text(report, "\n".join(lines))
     return report
