@@ -9,6 +9,13 @@ particle the step touches (fluid and wall).
 
     python benchmarks/bench_step.py [--steps 400] [--repeat 3] [--layers all|omp-spin|omp-passive|workqueue]
                                     [--models capillary,evaporation] [--set SECTION.KEY=VALUE ...]
+                                    [--passes] [--real SECONDS]
+
+``--passes`` adds the cost of each pass of the step (microseconds per step and share),
+timed by wrapping the solver's calls. ``--real SECONDS`` also runs ``evapsph run`` on the
+model's case (the CLI, with its history, frames, ParaView files and progress bar) for
+that much physical time and prints its steady rate (``timing.json``: the last 90 % of
+its wall time, without the JIT warm-up) beside the step's, as a ratio.
 
 Each run times ``--repeat`` blocks of ``--steps`` steps and reports the median block's rate,
 with the slowest and fastest blocks beside it (this machine's noise reaches 20-40 %).
@@ -35,7 +42,7 @@ LAYERS = {
     "omp-passive": {"NUMBA_THREADING_LAYER": "omp", "OMP_WAIT_POLICY": "passive"},
     "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"},
 }
-TARGETS = {"capillary": 2.5e6, "evaporation": 1.5e6}
+TARGETS = {"capillary": 2.5e6, "evaporation": 3.0e6}
 CASES = {"capillary": "square-droplet", "evaporation": "single-evaporation"}
 
 
@@ -67,6 +74,65 @@ def measure(model: str, dx: float, steps: int, sets=(), repeat: int = 1) -> dict
             "neighbour_rebuilds_per_step": (sim.neighbours.rebuilds - r0) / (steps * repeat)}
 
 
+PASSES = ("refresh_neighbours", "normals_pass", "curvature_pass", "smooth_curvature_pass", "force_pass",
+          "kinematic_pass", "compute_transfer", "integrate_transfer", "kick_transfer", "kick", "drift",
+          "shepard_filter", "merge_split", "update_pressure", "force_sums", "max_acceleration")
+
+
+def passes(model: str, dx: float, steps: int, sets=()) -> dict:
+    """Microseconds per step spent in each pass (and the rest: Python glue)."""
+    import evapsph.solver as solver
+    from evapsph.config import load_config
+
+    spent = dict.fromkeys(PASSES, 0.0)
+
+    def timed(name, fn):
+        def wrapper(*a, **kw):
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **kw)
+            finally:
+                spent[name] += time.perf_counter() - t0
+        return wrapper
+
+    sim = solver.Simulation(load_config(CASES[model], [f"domain.dx={dx!r}", *sets]))
+    for _ in range(20):
+        sim.step()
+    saved = {}
+    for name in PASSES:
+        if hasattr(solver, name):
+            saved[name] = getattr(solver, name)
+            setattr(solver, name, timed(name, saved[name]))
+        elif hasattr(sim, name):
+            setattr(sim, name, timed(name, getattr(sim, name)))
+    try:
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            sim.step()
+        total = time.perf_counter() - t0
+    finally:
+        for name, fn in saved.items():
+            setattr(solver, name, fn)
+    # compute_transfer and refresh_neighbours are methods that call module functions: their
+    # times include the passes inside them only (none of PASSES is nested in another)
+    rows = {k: v / steps * 1e6 for k, v in spent.items() if v > 0}
+    rows["(rest)"] = total / steps * 1e6 - sum(rows.values())
+    return {"model": model, "dx": dx, "us_per_step": total / steps * 1e6, "passes": rows}
+
+
+def real_run(model: str, seconds: float, sets=()) -> dict:
+    """``evapsph run`` of the model's case for ``seconds`` of physical time; its timing.json."""
+    import tempfile
+
+    out = tempfile.mkdtemp(prefix="bench-real-")
+    cmd = [sys.executable, "-m", "evapsph", "run", CASES[model], "--out", out, "--force", "--end-time", repr(seconds)]
+    for o in sets:
+        cmd += ["--set", o]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    with open(os.path.join(out, "timing.json")) as fh:
+        return json.load(fh)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=400)
@@ -76,15 +142,23 @@ def main() -> int:
                     help="timed blocks per run: the median is reported, with the spread (default 3)")
     ap.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                     help="config override for every run, as in `evapsph run --set`")
+    ap.add_argument("--passes", action="store_true", help="also time each pass of the step")
+    ap.add_argument("--real", type=float, default=0.0, metavar="SECONDS",
+                    help="also run `evapsph run` for this much physical time and compare its steady rate")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args()
     models = args.models.split(",")
     if args.child:
         rows = []
+        extra = {}
         for model in models:
             rows += [measure(model, 4e-5, args.steps, args.set, args.repeat),
                      measure(model, 2e-5, max(args.steps // 4, 50), args.set, args.repeat)]
-        print(json.dumps(rows))
+            if args.passes:
+                extra[f"passes-{model}"] = passes(model, 4e-5, args.steps, args.set)
+            if args.real > 0:
+                extra[f"real-{model}"] = real_run(model, args.real, args.set)
+        print(json.dumps({"rows": rows, "extra": extra}))
         return 0
     layers = list(LAYERS) if args.layers == "all" else args.layers.split(",")
     print(f"evapsph step benchmark, {os.cpu_count()} cores; targets at the paper's resolution: "
@@ -97,9 +171,11 @@ def main() -> int:
                if k not in ("NUMBA_THREADING_LAYER", "GOMP_SPINCOUNT", "OMP_WAIT_POLICY")}
         env.update(LAYERS[name])
         out = subprocess.run([sys.executable, __file__, "--child", "1", "--steps", str(args.steps),
-                              "--models", args.models, "--repeat", str(args.repeat), *(f"--set={o}" for o in args.set)],
+                              "--models", args.models, "--repeat", str(args.repeat), *(f"--set={o}" for o in args.set),
+                              *(["--passes"] if args.passes else []), "--real", repr(args.real)],
                              env=env, capture_output=True, text=True, check=True)
-        rows = json.loads(out.stdout.strip().splitlines()[-1])
+        result = json.loads(out.stdout.strip().splitlines()[-1])
+        rows, extra = result["rows"], result["extra"]
         for r in rows:
             base = next(q for q in rows if q["model"] == r["model"])["particle_steps_per_s"]
             print(f"{name:12s} {r['model']:12s} {r['dx'] * 1e3:8.3f} {r['particles']:9d} {r['seconds_per_step'] * 1e6:9.0f} "
@@ -113,6 +189,17 @@ def main() -> int:
             verdict = "meets" if base >= target else "misses"
             print(f"{'':12s} -> {model}: {verdict} the {target / 1e6:.1f} M target at the paper's resolution "
                   f"({base / target:.2f} x target)")
+            if f"passes-{model}" in extra:
+                p = extra[f"passes-{model}"]
+                print(f"{'':12s}    passes of the {model} step at dx = 0.04 mm ({p['us_per_step']:.0f} us/step):")
+                for k, v in sorted(p["passes"].items(), key=lambda kv: -kv[1]):
+                    print(f"{'':12s}      {k:24s} {v:8.0f} us {v / p['us_per_step'] * 100:5.1f} %")
+            if f"real-{model}" in extra:
+                r = extra[f"real-{model}"]
+                steady = r["steady_particle_steps_per_s"]
+                print(f"{'':12s}    real run (`evapsph run {CASES[model]}`, {r['steps']} steps, {r['wall_s']:.1f} s wall): "
+                      f"steady {steady / 1e6:.2f} M particle-steps/s = {steady / base:.2f} x the step benchmark; "
+                      f"mean with JIT {r['particle_steps_per_s'] / 1e6:.2f} M")
     return 0
 
 
