@@ -52,7 +52,7 @@ def measure(model: str, dx: float, steps: int, sets=(), repeat: int = 1) -> dict
     import statistics
 
     from evapsph.config import load_config
-    from evapsph.solver import Simulation
+    from evapsph.engine.solver import Simulation
 
     sim = Simulation(load_config(CASES[model], [f"domain.dx={dx!r}", *sets]))
     for _ in range(20):  # JIT and first neighbour build
@@ -81,7 +81,7 @@ PASSES = ("refresh_neighbours", "normals_pass", "curvature_pass", "smooth_curvat
 
 def passes(model: str, dx: float, steps: int, sets=()) -> dict:
     """Microseconds per step spent in each pass (and the rest: Python glue)."""
-    import evapsph.solver as solver
+    import evapsph.engine.solver as solver
     from evapsph.config import load_config
 
     spent = dict.fromkeys(PASSES, 0.0)

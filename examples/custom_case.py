@@ -5,7 +5,7 @@
 The same keys as the TOML files (see `evapsph show-config single-evaporation`).
 """
 import evapsph
-from evapsph import theory
+from evapsph.analysis import theory
 
 case = {
     "domain": {"width": 2.4e-3, "height": 2.4e-3, "dx": 6e-5},

@@ -7,7 +7,7 @@ from functools import lru_cache
 
 import pytest
 
-from evapsph import validation as V
+from evapsph.verification import capillary as V
 
 NOT_MET = pytest.mark.xfail(strict=True, reason="capillary targets not met yet (see docs/verification.md)")
 
@@ -166,8 +166,8 @@ def _drop_at_rest_with_uniform_curvature(**over):
     import numpy as np
 
     from evapsph.config import load_config
-    from evapsph.geometry import build_particles
-    from evapsph.solver import Simulation
+    from evapsph.engine.geometry import build_particles
+    from evapsph.engine.solver import Simulation
 
     R, dx = 3e-4, 2e-5
     sets = [f"{k}={v}" for k, v in over.items()]

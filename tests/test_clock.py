@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 
 import evapsph
-from evapsph import clock
-from evapsph.clock_study import D2_BOUND, T_BOUND, deviations
+from evapsph.engine import clock
+from evapsph.studies.clock_study import D2_BOUND, T_BOUND, deviations
 from evapsph.config import ACCELERATION_MAX, ConfigError, load_config
-from evapsph.solver import Simulation
-from evapsph.state import LIQUID
+from evapsph.engine.solver import Simulation
+from evapsph.engine.state import LIQUID
 
 from test_long_runs import _evapsph, _same_run, _wait_for
 
@@ -92,7 +92,7 @@ def test_equivalence_bound_at_coarse_resolution():
     for K in (1.0, 5.0, 25.0):
         sim = _sim(K)
         rows = {"t": [], "d2": [], "liquid_T_mean": [], "interface_T_mean": [], "interface_Y_mean": []}
-        from evapsph.diagnostics import transfer_row
+        from evapsph.analysis.diagnostics import transfer_row
 
         for k in range(int(round(end / every)) + 1):
             sim.advance(k * every)

@@ -3,8 +3,8 @@ walls' share is tallied as the wall impulse, the CSF's as the CSF impulse)."""
 import numpy as np
 import pytest
 
-from evapsph.solver import Simulation
-from evapsph.state import BOUNDARY
+from evapsph.engine.solver import Simulation
+from evapsph.engine.state import BOUNDARY
 
 
 def moving_drop(make, *extra):
@@ -67,7 +67,7 @@ def test_advance_in_chunks_ends(small_drop_config):
     """A loop ``while sim.t < end: sim.advance(min(sim.t + end / 13, end))`` ends: where
     the chunks' sum falls a round-off short of ``end`` (here by 4e-20 s after 13 calls),
     the next call lands on it (before the fix that call did nothing, for ever)."""
-    from evapsph.solver import Simulation
+    from evapsph.engine.solver import Simulation
 
     sim = Simulation(small_drop_config())
     end, calls = 1e-4, 0

@@ -3,8 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from evapsph import diagnostics as dg
-from evapsph.state import GAS, LIQUID
+from evapsph.analysis import diagnostics as dg
+from evapsph.engine.state import GAS, LIQUID
 
 
 def disc(radius, dx, centre=(0.0, 0.0), square=False):

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 import evapsph
-from evapsph import theory as th
-from evapsph import validation_evaporation as ve
-from evapsph.saturation import Saturation
-from evapsph.state import BOUNDARY, GAS, LIQUID
+from evapsph.analysis import theory as th
+from evapsph.verification import evaporation as ve
+from evapsph.physics.saturation import Saturation
+from evapsph.engine.state import BOUNDARY, GAS, LIQUID
 
 WATER = Saturation(2.3e6, 0.018, 0.029, 373.0)
 
@@ -183,8 +183,8 @@ def test_laplacian_normalisation_on_a_lattice():
     2.6 % low at h/dx = 1.3 without the eta regularisation (validation.md) and 3.6 % low
     with it; with the moment normalisation c_i of the kernel refresh it is exact to
     round-off on the lattice."""
-    from evapsph.kernels import KERNEL_IDS, normalisation, support_radius
-    from evapsph.neighbours import NeighbourList
+    from evapsph.physics.kernels import KERNEL_IDS, normalisation, support_radius
+    from evapsph.engine.neighbours import NeighbourList
 
     dx, h = 1.0, 1.3
     kid = KERNEL_IDS["hyperbolic"]
@@ -210,7 +210,7 @@ def test_laplacian_normalisation_on_a_lattice():
 
 
 def test_evaporation_checks_take_config_overrides():
-    """validation_evaporation's runs take overrides (as the capillary ones take **over):
+    """verification.evaporation's runs take overrides (as the capillary ones take **over):
     a far-field vapour fraction of 0.1 lowers the frozen drop's 2D-law reference, on the
     same geometry (two steps of the run; no steady state needed)."""
     base = ve.frozen_drop(6e-5, t_end=1e-6)

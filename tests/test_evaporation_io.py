@@ -55,7 +55,7 @@ def test_plot_makes_the_papers_figures(evap_runs, tmp_path):
 
 
 def test_theory_lines_of_the_d2_plot(evap_runs):
-    from evapsph.plotting import theory_lines
+    from evapsph.io.plotting import theory_lines
 
     t = np.linspace(0, 10.0, 50)
     lines = theory_lines(evap_runs[0], t)

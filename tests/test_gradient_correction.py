@@ -1,12 +1,12 @@
-"""Kernel gradient correction of the pair pressure (evapsph.gradient_correction): exact
+"""Kernel gradient correction of the pair pressure (evapsph.physics.gradient_correction): exact
 gradients of linear fields, no lattice shear modulus, and the mode-2 period it restores."""
 import numpy as np
 import pytest
 
-from evapsph import validation as V
-from evapsph.gradient_correction import corrected_offset
-from evapsph.kernels import KERNEL_IDS, normalisation, support_radius
-from evapsph.neighbours import NeighbourList
+from evapsph.verification import capillary as V
+from evapsph.physics.gradient_correction import corrected_offset
+from evapsph.physics.kernels import KERNEL_IDS, normalisation, support_radius
+from evapsph.engine.neighbours import NeighbourList
 
 H = 1.3
 
@@ -65,9 +65,9 @@ def _virial(x, nl, V, L, i, corrected):
 @pytest.mark.parametrize("angle", [0.0, 45.0])
 def test_corrected_pair_pressure_has_no_lattice_shear_modulus(angle):
     """Under a homogeneous pure shear (strain 0.5 %) the square lattice's pair-pressure virial
-    changes as G = 0.235 p (axes) / 0.070 p (diagonals) (evapsph.lattice); with the corrected
+    changes as G = 0.235 p (axes) / 0.070 p (diagonals) (evapsph.analysis.lattice); with the corrected
     pair gradient it stays -p I to round-off: G = 0 on the lattice the solver builds."""
-    from evapsph.lattice import shear_modulus
+    from evapsph.analysis.lattice import shear_modulus
 
     c, s = np.cos(np.radians(angle)), np.sin(np.radians(angle))
     R = np.array([[c, -s], [s, c]])

@@ -6,7 +6,7 @@ import pytest
 
 import evapsph
 from evapsph.config import ConfigError
-from evapsph.diagnostics import HISTORY_COLUMNS
+from evapsph.analysis.diagnostics import HISTORY_COLUMNS
 
 
 @pytest.fixture(scope="module")

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from evapsph import kernels
-from evapsph.kernels import KERNEL_IDS, SUPPORT, kernel_values, normalisation
+from evapsph.physics import kernels
+from evapsph.physics.kernels import KERNEL_IDS, SUPPORT, kernel_values, normalisation
 
 
 @pytest.mark.parametrize("name", ["hyperbolic", "cubic", "quintic"])

@@ -1,12 +1,12 @@
-"""The elasticity of a particle lattice under the pair pressure (evapsph.lattice), and
+"""The elasticity of a particle lattice under the pair pressure (evapsph.analysis.lattice), and
 the mode-2 period it predicts against the simulated one."""
 from functools import lru_cache
 
 import pytest
 
-from evapsph import validation as V
+from evapsph.verification import capillary as V
 from evapsph.config import load_config
-from evapsph.lattice import lattice_offsets, pair_pressure_stress, predicted_mode2_error, shear_modulus
+from evapsph.analysis.lattice import lattice_offsets, pair_pressure_stress, predicted_mode2_error, shear_modulus
 
 
 @pytest.mark.parametrize("kind", ["square", "hexagonal"])
@@ -91,7 +91,7 @@ def test_hexagonal_layout_fills_the_box_with_dx2_per_particle():
     import numpy as np
     from scipy.spatial import cKDTree
 
-    from evapsph.geometry import build_particles
+    from evapsph.engine.geometry import build_particles
 
     cfg = load_config("static-droplet", ['domain.lattice="hexagonal"'])
     dx, W, H = cfg.domain.dx, cfg.domain.width, cfg.domain.height

@@ -3,10 +3,10 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from evapsph.merge_split import merge_and_split, split_candidates
-from evapsph.neighbours import NeighbourList
-from evapsph.kernels import KERNEL_IDS, normalisation, support_radius
-from evapsph.state import GAS, LIQUID
+from evapsph.physics.merge_split import merge_and_split, split_candidates
+from evapsph.engine.neighbours import NeighbourList
+from evapsph.physics.kernels import KERNEL_IDS, normalisation, support_radius
+from evapsph.engine.state import GAS, LIQUID
 
 DX = 1.0
 H = 1.3

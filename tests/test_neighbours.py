@@ -3,10 +3,10 @@ import pytest
 from scipy.spatial import cKDTree
 
 from evapsph.config import load_config
-from evapsph.geometry import build_particles
-from evapsph.kernels import KERNEL_IDS, normalisation, support_radius
-from evapsph.neighbours import NeighbourList
-from evapsph.solver import Simulation
+from evapsph.engine.geometry import build_particles
+from evapsph.physics.kernels import KERNEL_IDS, normalisation, support_radius
+from evapsph.engine.neighbours import NeighbourList
+from evapsph.engine.solver import Simulation
 
 
 def brute_pairs(x, radius):
@@ -66,7 +66,7 @@ def test_kernel_values_in_list_are_the_kernel():
     i = 100
     j = nl.nbr[nl.start[i]:nl.end[i]]
     w = nl.w[nl.start[i]:nl.end[i]]
-    from evapsph.kernels import kernel_values
+    from evapsph.physics.kernels import kernel_values
     r = np.hypot(*(x[i] - x[j]).T)
     keep = w > 0
     ref, _ = kernel_values(0, r[keep], sim.h, sim.norm)

@@ -1,5 +1,5 @@
 """`evapsph paper --quick`, shrunk further: every figure file and the report are written."""
-import evapsph.paper as paper_mod
+import evapsph.studies.paper as paper_mod
 
 FIGS = ["fig03_square-droplet.png", "fig04_square-droplet-quintic.png", "fig05_droplet-coalescence.png",
         "fig07_resolutions.png", "fig08_resolution_liquid_mass.png", "fig09_single_drop.png",

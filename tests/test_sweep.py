@@ -7,7 +7,7 @@ import time
 import pytest
 
 from evapsph import ConfigError
-from evapsph.sweep import parse_vary, plan, sweep
+from evapsph.studies.sweep import parse_vary, plan, sweep
 
 BASE = ["output.figures=false", "output.vtk=false", "run.output_interval=2.5e-4", "domain.dx=4e-5"]
 

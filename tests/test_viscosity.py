@@ -3,10 +3,10 @@ the viscous decay of a drop oscillation against Lamb's rate 2 n (n - 1) nu / R^2
 import numpy as np
 import pytest
 
-from evapsph import validation as V
-from evapsph.kernels import HYPERBOLIC, kernel_values, normalisation, support_radius
-from evapsph.lattice import lattice_offsets
-from evapsph.momentum import pressure_viscous_pair
+from evapsph.verification import capillary as V
+from evapsph.physics.kernels import HYPERBOLIC, kernel_values, normalisation, support_radius
+from evapsph.analysis.lattice import lattice_offsets
+from evapsph.physics.momentum import pressure_viscous_pair
 
 FLOWS = {  # velocity gradient G (u = G r) and 2 e:e, the dissipation of an incompressible flow / mu
     "strain": (np.array([[1.0, 0.0], [0.0, -1.0]]), 4.0),

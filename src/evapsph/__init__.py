@@ -9,15 +9,33 @@ Python API::
     frame = data.frame(-1)                   # last frame: x, v, rho, p, m, phase, T, Y, M
 
 Lower level: :class:`evapsph.Simulation` steps a configured particle system directly;
-:mod:`evapsph.theory` holds the reference solutions; :func:`evapsph.sweep` runs studies.
+:mod:`evapsph.analysis.diagnostics` measures a frame; :mod:`evapsph.analysis.theory` holds the
+reference solutions; :func:`evapsph.studies.sweep` runs studies.
+
+The packages, each importing only those above it in this list:
+
+* :mod:`evapsph.config`       the case schema (TOML <-> validated models);
+* :mod:`evapsph.physics`      one module per equation of the paper;
+* :mod:`evapsph.analysis`     diagnostics, analytic references, lattice elasticity;
+* :mod:`evapsph.engine`       state, neighbours, fused passes, time step, solver;
+* :mod:`evapsph.io`           run directories and figures;
+* :mod:`evapsph.studies`      runs, sweeps, the clock study, the paper;
+* :mod:`evapsph.verification` the checks against analytic solutions and their report;
+* :mod:`evapsph.cli`          the ``evapsph`` command.
 """
-from .config import Config, ConfigError, builtin_cases, load_config, to_toml
-from .output import RunData, load
-from .runner import run
-from .saturation import Saturation
-from .solver import Simulation, SimulationUnstable
-from .sweep import sweep
+import sys as _sys
+
+from evapsph.config import Config, ConfigError, builtin_cases, load_config, to_toml
+from evapsph.io.output import RunData, load
+from evapsph.studies.runner import run
+from evapsph.physics.saturation import Saturation
+from evapsph.engine.solver import Simulation, SimulationUnstable
+from evapsph.studies.sweep import sweep
+from evapsph.analysis import diagnostics
+
+# ``import evapsph.analysis.diagnostics`` keeps working (the module lives in evapsph.analysis)
+_sys.modules.setdefault("evapsph.analysis.diagnostics", diagnostics)
 
 __version__ = "0.1.0"
 __all__ = ["Config", "ConfigError", "RunData", "Saturation", "Simulation", "SimulationUnstable", "builtin_cases",
-           "load", "load_config", "run", "sweep", "to_toml", "__version__"]
+           "diagnostics", "load", "load_config", "run", "sweep", "to_toml", "__version__"]

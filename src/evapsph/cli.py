@@ -79,7 +79,7 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     _threading_defaults()
     args = _parser().parse_args(argv)
-    from .config import ConfigError
+    from evapsph.config import ConfigError
 
     try:
         return _dispatch(args)
@@ -92,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _dispatch(args) -> int:
-    from .config import ConfigError, builtin_cases, load_config, to_toml
+    from evapsph.config import ConfigError, builtin_cases, load_config, to_toml
 
     if args.command == "cases":
         for name, path in sorted(builtin_cases().items()):
@@ -103,8 +103,8 @@ def _dispatch(args) -> int:
         print(to_toml(load_config(args.case, args.set)))
         return 0
     if args.command == "run":
-        from .runner import run
-        from .solver import SimulationUnstable
+        from evapsph.studies.runner import run
+        from evapsph.engine.solver import SimulationUnstable
 
         if args.resume:
             if args.case or args.set or args.out:
@@ -134,14 +134,14 @@ def _dispatch(args) -> int:
                 print(f"d^2 against time with the 3D D^2 law and the 2D law: {figs / 'd2.png'}")
         return 0
     if args.command == "validate":
-        from .validation import validate
+        from evapsph.verification.report import validate
 
         report = validate(Path(args.out), quick=args.quick)
         print(f"report: {report}")
         return 0
     if args.command == "plot":
-        from .output import load
-        from .plotting import compare_figures, run_figures
+        from evapsph.io.output import load
+        from evapsph.io.plotting import compare_figures, run_figures
 
         runs = [load(d) for d in args.dir]
         if len(runs) == 1:
@@ -153,13 +153,13 @@ def _dispatch(args) -> int:
             print(p)
         return 0
     if args.command == "sweep":
-        from .sweep import sweep
+        from evapsph.studies.sweep import sweep
 
         out = args.out or str(Path("sweeps") / Path(args.case).stem)
         print(f"table: {sweep(args.case, args.vary, out, workers=args.workers, scheduler=args.scheduler, base=args.set, end_time=args.end_time)}")
         return 0
     if args.command == "clock-study":
-        from .clock_study import study
+        from evapsph.studies.clock_study import study
 
         try:
             ks = [float(k) for k in args.k.split(",") if k.strip()]
@@ -172,7 +172,7 @@ def _dispatch(args) -> int:
         print(f"table: {study(args.out, ks, args.end_time, args.case, args.set, workers=args.workers)}")
         return 0
     if args.command == "paper":
-        from .paper import paper
+        from evapsph.studies.paper import paper
 
         print(f"report: {paper(args.out, quick=args.quick, quiet=args.quiet)}")
         return 0

@@ -17,7 +17,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .state import LIQUID
+from evapsph.physics.phases import LIQUID
 
 R_U = 8.314  # J/(mol K), the value the paper's numbers imply
 P_ATM = 101325.0

@@ -28,8 +28,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from . import theory
-from .saturation import Saturation
+from evapsph.analysis import theory
+from evapsph.physics.saturation import Saturation
 
 #: bounds of :func:`assess`
 MACH_BOUND = 0.1

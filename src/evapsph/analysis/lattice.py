@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .kernels import KERNEL_IDS, kernel_values, normalisation, support_radius
+from evapsph.physics.kernels import KERNEL_IDS, kernel_values, normalisation, support_radius
 
 
 def hexagonal_spacing(dx: float) -> float:

@@ -5,16 +5,16 @@ functions of several models for every particle i (physics.md section 10).
    (the smoothed colour of eq. 13 is summed during the neighbour build);
 2. :func:`curvature_pass` -- eq. (15), then :func:`smooth_curvature_pass` (band average);
 3. :func:`force_pass`    -- before the velocity kick:
-   CSF (eq. 16, with the band-smoothed curvature, :mod:`evapsph.surface_tension`),
-   pressure and viscosity (eq. 4, :mod:`evapsph.momentum`; optionally with the corrected
-   gradient of :mod:`evapsph.gradient_correction`, its L_i summed with the kernel refresh),
-   artificial stress (eqs. 17-19, same phase, :mod:`evapsph.artificial_stress`);
+   CSF (eq. 16, with the band-smoothed curvature, :mod:`evapsph.physics.surface_tension`),
+   pressure and viscosity (eq. 4, :mod:`evapsph.physics.momentum`; optionally with the corrected
+   gradient of :mod:`evapsph.physics.gradient_correction`, its L_i summed with the kernel refresh),
+   artificial stress (eqs. 17-19, same phase, :mod:`evapsph.physics.artificial_stress`);
 4. :func:`kinematic_pass` -- after the kick, with the new velocities:
-   continuity (eq. 3, :mod:`evapsph.continuity`) and XSPH (eq. 21, :mod:`evapsph.xsph`);
+   continuity (eq. 3, :mod:`evapsph.physics.continuity`) and XSPH (eq. 21, :mod:`evapsph.physics.xsph`);
 5. :func:`transport_pass` -- heat and mass transfer (evaporation only; its Laplacian
-   normalisation c_i is summed with the kernel refresh, :mod:`evapsph.neighbours`): conduction and
-   the latent-heat sink (eq. 5, :mod:`evapsph.energy`), gas-liquid and gas-gas transfer
-   (eqs. 6, 10, 12, :mod:`evapsph.mass_transfer`).
+   normalisation c_i is summed with the kernel refresh, :mod:`evapsph.engine.neighbours`): conduction and
+   the latent-heat sink (eq. 5, :mod:`evapsph.physics.energy`), gas-liquid and gas-gas transfer
+   (eqs. 6, 10, 12, :mod:`evapsph.physics.mass_transfer`).
 
 Evaluating the continuity equation with the kicked velocity makes the pressure-density
 (acoustic) coupling a symplectic Euler step, stable up to the CFL limit; evaluating it
@@ -29,22 +29,22 @@ import math
 
 from numba import njit, prange
 
-from .artificial_stress import artificial_stress_pair, stress_coefficient
-from .continuity import density_rate_pair
-from .energy import conduction_pair, latent_rate
-from .gradient_correction import corrected_offset
-from .mass_transfer import stefan_Y, transfer_pair
-from .momentum import cross_phase_liquid_pressure, pressure_viscous_pair
-from .state import BOUNDARY, GAS, LIQUID
-from .surface_tension import csf_acceleration, curvature_pair, normal_pair
-from .xsph import xsph_pair
+from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
+from evapsph.physics.continuity import density_rate_pair
+from evapsph.physics.energy import conduction_pair, latent_rate
+from evapsph.physics.gradient_correction import corrected_offset
+from evapsph.physics.mass_transfer import stefan_Y, transfer_pair
+from evapsph.physics.momentum import cross_phase_liquid_pressure, pressure_viscous_pair
+from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
+from evapsph.physics.surface_tension import csf_acceleration, curvature_pair, normal_pair
+from evapsph.physics.xsph import xsph_pair
 
 
 @njit(cache=True, parallel=True)
 def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, L, normal, unit_normal, cgrad):
     """Eq. (14): colour gradient n_i and the thresholded unit normal; ``cgrad``: eq. (14)
     on the raw colour instead of c_bar (the force distribution of ``csf_gradient = "colour"``),
-    with the corrected gradient if ``kgc`` (:mod:`evapsph.gradient_correction`)."""
+    with the corrected gradient if ``kgc`` (:mod:`evapsph.physics.gradient_correction`)."""
     for i in prange(V.size):
         nx = 0.0
         ny = 0.0

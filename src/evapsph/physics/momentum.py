@@ -35,7 +35,7 @@ than the gas member's pressure, so that the pair never attracts: the interface c
 tension and a liquid particle whose curvature is overestimated (a corner of the square
 drop) cannot suck gas into the liquid. The pair force stays antisymmetric (momentum is
 exact). The liquid band is then balanced by the CSF with the raw-colour gradient
-(:mod:`evapsph.surface_tension`). ``"capillary"`` is the same shift without the limit:
+(:mod:`evapsph.physics.surface_tension`). ``"capillary"`` is the same shift without the limit:
 the static drop is as good, but the square drop ends at max/min radius 1.35 with a liquid
 particle 3.8 h out of its surface (5 ms, measured).
 
@@ -57,7 +57,7 @@ def pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p_j, mu_t, g, rx, ry, qx,
                           uijx, uijy, eta2, density_weighted, full_stress):
     """Force (times m_i) on i from j: returns (fx, fy); mu_t from :func:`harmonic_mean`.
     The pressure acts along g (qx, qy): (qx, qy) = r_ij for eq. 4's grad_i W_ij, or the
-    corrected offset of :mod:`evapsph.gradient_correction`.
+    corrected offset of :mod:`evapsph.physics.gradient_correction`.
 
     ``density_weighted``: (V_i^2 + V_j^2) p~_ij (physics.md); otherwise Hu & Adams'
     2006 form V_i^2 p_i + V_j^2 p_j. For a gas-liquid pair the caller passes the liquid's

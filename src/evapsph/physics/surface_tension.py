@@ -23,7 +23,7 @@ Corrections, each an option with the paper's reading available:
 * ``csf_gradient = "colour"`` (default): the n in the force of eq. (16) is eq. (14) taken
   on the raw colour c instead of c_bar, n_i = sum_j V_j (c_j - c_i) grad_i W_ij; the unit
   normals and the curvature still come from c_bar. This is the discrete balance with the
-  pair pressure (``numerics.cross_phase_pressure = "balanced"``, :mod:`evapsph.momentum`):
+  pair pressure (``numerics.cross_phase_pressure = "balanced"``, :mod:`evapsph.physics.momentum`):
   there a liquid particle of the band at the uniform Laplace pressure p_g + sigma kappa
   feels the net pressure force 2 V^2 sigma kappa sum_{j gas} grad_i W_ij, and eq. (16)
   with the raw-colour n is exactly its opposite, particle by particle. With c_bar
@@ -34,7 +34,7 @@ Corrections, each an option with the paper's reading available:
 The CSF force is not pairwise, so it does not conserve momentum exactly; the solver
 tallies its net impulse, which vanishes by symmetry on a symmetric drop.
 
-The loops live in :mod:`evapsph.rates` (fused with the other pair sums); the pair
+The loops live in :mod:`evapsph.engine.rates` (fused with the other pair sums); the pair
 functions are here.
 """
 from __future__ import annotations

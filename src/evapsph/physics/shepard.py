@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from numba import njit, prange
 
-from .state import BOUNDARY
+from evapsph.physics.phases import BOUNDARY
 
 
 @njit(cache=True, parallel=True)

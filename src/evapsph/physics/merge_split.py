@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .state import GAS, LIQUID
+from evapsph.physics.phases import GAS, LIQUID
 
 
 @njit(cache=True)

@@ -28,8 +28,8 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from .gradient_correction import correction_matrix
-from .kernels import w_and_dwdr
+from evapsph.physics.gradient_correction import correction_matrix
+from evapsph.physics.kernels import w_and_dwdr
 
 
 @njit(cache=True)
@@ -107,7 +107,7 @@ def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
     1.037 on the h/dx = 1.3 lattice, where the Cleary Laplacian with F_ij reads 3.6 % low
     (2.6 % without eta, validation.md; both measured in the tests). If ``grad_corr`` has a
     row per particle, it gets the gradient correction L_i = -M_i^{-1} of
-    :mod:`evapsph.gradient_correction`, M_i = sum_j V_j r_ij (x) grad_i W_ij."""
+    :mod:`evapsph.physics.gradient_correction`, M_i = sum_j V_j r_ij (x) grad_i W_ij."""
     r2max = support * support
     want = lap_corr.size == x.shape[0]
     want_L = grad_corr.shape[0] == x.shape[0]

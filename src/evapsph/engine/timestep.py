@@ -13,7 +13,7 @@ import math
 
 from numba import njit
 
-from .state import BOUNDARY
+from evapsph.physics.phases import BOUNDARY
 
 
 #: the limits of the transport (they bound K dt under the evaporation clock)

@@ -13,7 +13,7 @@ One step:
 6. every ``shepard_every`` steps the same-phase Shepard filter (eq. 20).
 
 With ``[evaporation] enabled`` the step also sets Y_s(T_l) on the liquid
-(:mod:`evapsph.saturation`), evaluates the transport pass (conduction and latent heat,
+(:mod:`evapsph.physics.saturation`), evaluates the transport pass (conduction and latent heat,
 eq. 5; gas-liquid and gas-gas transfer, eqs. 6, 10, 12) before the kick, adds the mass
 source to the continuity rate, integrates T, m and the vapour mass M, and after the
 Shepard filter merges light liquid particles and splits as many heavy gas particles
@@ -26,7 +26,7 @@ and only their vapour mass M changes (the vapour displaces air, as the Stefan fl
 would carry it away; trapping the air instead raises rho_g to rho_g/(1 - Y) and the
 rate by B/ln(1+B), +25 % at Y_s = 0.354).
 
-The evaporation clock (``[evaporation] acceleration = K``, :mod:`evapsph.clock`): every
+The evaporation clock (``[evaporation] acceleration = K``, :mod:`evapsph.engine.clock`): every
 transport rate (conduction and the latent-heat sink, the gas-liquid and gas-gas vapour
 transfer, the walls' uptake and the mass source of continuity) is multiplied by K, so
 one flow step dt carries K dt of transport. ``Simulation.t`` is the transport (physical)
@@ -46,20 +46,20 @@ import math
 import numpy as np
 from numba import njit
 
-from . import kernels
-from .config import Config
-from .equation_of_state import update_pressure
-from .geometry import Layout, build_particles
-from .neighbours import NeighbourList
-from .momentum import pair_table
-from .energy import conductivity_table
-from .mass_transfer import STEFAN_Y
-from .merge_split import merge_and_split, split_candidates
-from .rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass, transport_pass
-from .saturation import Saturation
-from .shepard import shepard_filter
-from .state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
-from .timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
+from evapsph.physics import kernels
+from evapsph.config import Config
+from evapsph.physics.equation_of_state import update_pressure
+from evapsph.engine.geometry import Layout, build_particles
+from evapsph.engine.neighbours import NeighbourList
+from evapsph.physics.momentum import pair_table
+from evapsph.physics.energy import conductivity_table
+from evapsph.physics.mass_transfer import STEFAN_Y
+from evapsph.physics.merge_split import merge_and_split, split_candidates
+from evapsph.engine.rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass, transport_pass
+from evapsph.physics.saturation import Saturation
+from evapsph.physics.shepard import shepard_filter
+from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
+from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
 
 
 class SimulationUnstable(RuntimeError):

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .state import BOUNDARY, GAS, LIQUID
+from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 
 HISTORY_COLUMNS = (
     "t", "flow_time", "step", "dt", "n_liquid", "n_gas", "liquid_mass", "total_mass", "equivalent_radius",
@@ -112,7 +112,7 @@ def colour_field(points, x, phase, V, h):
     length h: the instrument's own kernel, the same whichever kernel the run used."""
     from scipy.spatial import cKDTree
 
-    from .kernels import CUBIC, kernel_values, normalisation, support_radius
+    from evapsph.physics.kernels import CUBIC, kernel_values, normalisation, support_radius
 
     pairs = cKDTree(points).sparse_distance_matrix(cKDTree(x), support_radius(CUBIC, h), output_type="coo_matrix")
     w = kernel_values(CUBIC, np.ascontiguousarray(pairs.data, dtype=np.float64), h, normalisation(CUBIC, h))[0]

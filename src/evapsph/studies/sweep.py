@@ -27,8 +27,8 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .config import ConfigError, load_config
-from .output import atomic_write_text
+from evapsph.config import ConfigError, load_config
+from evapsph.io.output import atomic_write_text
 
 SUMMARY = ("t", "step", "n_liquid", "liquid_mass", "equivalent_radius", "max_speed", "d2", "evaporation_rate",
            "absorbed_vapour_mass", "liquid_T_mean", "mass_error")
@@ -115,7 +115,7 @@ def _status(out: Path) -> str | None:
 
 
 def summary(out: Path) -> dict:
-    from .output import load
+    from evapsph.io.output import load
 
     data = load(out)
     row = {"run": out.name, "status": data.status}
@@ -160,8 +160,8 @@ def sweep(case: str, vary: list[str], out: "str | Path", *, workers: int = 1, sc
     atomic_write_text(table, buf.getvalue())
     done = [out / r["name"] for r, row in zip(runs, rows) if row["status"] == "complete"]
     if len(done) > 1:
-        from .output import load
-        from .plotting import compare_figures
+        from evapsph.io.output import load
+        from evapsph.io.plotting import compare_figures
 
         compare_figures([load(d) for d in done], out / "comparison", [d.name for d in done])
     return table

@@ -18,11 +18,11 @@ import signal
 import time
 from pathlib import Path
 
-from .config import Config, ConfigError, from_dict, load_config, read_toml, to_toml
-from .diagnostics import history_row
-from .output import (RunData, RunWriter, atomic_write_text, load, prepare_directory, read_checkpoint,
+from evapsph.config import Config, ConfigError, from_dict, load_config, read_toml, to_toml
+from evapsph.analysis.diagnostics import history_row
+from evapsph.io.output import (RunData, RunWriter, atomic_write_text, load, prepare_directory, read_checkpoint,
                      write_checkpoint, write_status)
-from .solver import Simulation, SimulationUnstable
+from evapsph.engine.solver import Simulation, SimulationUnstable
 
 
 class Progress:
@@ -108,7 +108,7 @@ class _Signals:
 def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | None" = None, *,
         overrides: list[str] | None = None, end_time: float | None = None, max_steps: int | None = None,
         progress: bool = False, force: bool = False, resume: bool = False) -> RunData:
-    """Run a case and return its output read back (:class:`evapsph.output.RunData`).
+    """Run a case and return its output read back (:class:`evapsph.io.output.RunData`).
 
     ``config`` is a :class:`Config`, a dict of sections, a TOML path or a built-in case
     name; ``overrides`` are ``section.key=value`` strings. Without ``out`` the run is
@@ -176,7 +176,7 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
         write_status(out, status, message)
         _write_timing(out, bar.rates(), resume)
     if cfg.output.figures and writer.n_frames and status != "interrupted":
-        from .plotting import run_figures
+        from evapsph.io.plotting import run_figures
 
         run_figures(out)
     data = load(out)
@@ -215,7 +215,7 @@ def _announce(sim: Simulation, out: Path, progress: bool) -> None:
     ``run.log`` and, with the progress bar, on stderr; a clock past its bounds warns."""
     import sys
 
-    from .clock import assess
+    from evapsph.engine.clock import assess
 
     line = f"flow step {sim.choose_dt():.3g} s, bound by the {sim.binding_limit()} limit"
     note = assess(sim.cfg)

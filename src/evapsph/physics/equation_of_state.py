@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from .state import BOUNDARY
+from evapsph.physics.phases import BOUNDARY
 
 
 @njit(cache=True, inline="always")

@@ -5,7 +5,7 @@ left and right and Dirichlet walls at the bottom and top, in the frozen mode (no
 moves): the contact of two media (harmonic conductivity), a diffusion step, the
 Stefan tube. Then the frozen drop in the Dirichlet box against the 2D quasi-steady
 law, and the moving drop with heat transfer against the wet-bulb limit and the 2D-law
-lifetimes. Each function returns :class:`evapsph.validation.Check` objects; the test
+lifetimes. Each function returns :class:`evapsph.verification.Check` objects; the test
 suite calls them with short settings, ``evapsph validate`` with the long ones.
 """
 from __future__ import annotations
@@ -14,12 +14,12 @@ import math
 
 import numpy as np
 
-from . import theory as th
-from .config import load_config
-from .geometry import build_particles, mirror_map
-from .solver import Simulation
-from .state import BOUNDARY, GAS, LIQUID
-from .validation import Check
+from evapsph.analysis import theory as th
+from evapsph.config import load_config
+from evapsph.engine.geometry import build_particles, mirror_map
+from evapsph.engine.solver import Simulation
+from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
+from evapsph.verification.checks import Check
 
 
 def strip(nx: int, n_liquid: int, n_gas: int, dx: float, *, heat: bool, mass: bool, T_l: float = 353.0,
@@ -143,7 +143,7 @@ def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,
     further config overrides ("section.key=value")."""
     cfg = load_config("single-evaporation", [f"domain.dx={dx!r}", *overrides])
     sim = Simulation(cfg)
-    from .diagnostics import history_row
+    from evapsph.analysis.diagnostics import history_row
 
     rows = [history_row(sim)]
     for k in range(1, samples + 1):

@@ -1,7 +1,7 @@
 """The evaporation clock's equivalence study: the same drop at several K against K = 1.
 
 ``evapsph clock-study`` runs a case (the paper's single drop by default) over a window of
-physical time at K = 1 and at each K asked for (a sweep, :mod:`evapsph.sweep`: runs that
+physical time at K = 1 and at each K asked for (a sweep, :mod:`evapsph.studies.sweep`: runs that
 are complete are skipped, stopped ones resumed), and compares every history row at the
 same physical time with the K = 1 run:
 
@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import atomic_write_text, load, save_figure
+from evapsph.io.output import atomic_write_text, load, save_figure
 
 #: acceptance bounds of a K against K = 1
 D2_BOUND = 2e-3
@@ -89,7 +89,7 @@ def study(out: "str | Path" = "clock-study", Ks=(2, 5, 10, 20, 50), end_time: fl
           case: str = "single-evaporation", sets: list[str] | None = None, history_interval: float = 1e-3,
           workers: int = 1, log=print) -> Path:
     """Run the study (K = 1 and ``Ks``) and write its table and figure; returns the table's path."""
-    from .sweep import run_name, sweep
+    from evapsph.studies.sweep import run_name, sweep
 
     out = Path(out)
     Ks = [float(k) for k in Ks if float(k) != 1.0]
@@ -151,7 +151,7 @@ def report(runs: dict, out: Path, case: str, end_time: float, log=print) -> Path
 
 
 def _figure(runs: dict, rows: list[dict], path: Path) -> Path:
-    from .plotting import _plt
+    from evapsph.io.plotting import _plt
 
     plt = _plt()
     fig, axes = plt.subplots(2, 3, figsize=(13, 7.5), constrained_layout=True)

@@ -29,7 +29,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .config import Config, ConfigError, from_dict, read_toml, to_toml
+from evapsph.config import Config, ConfigError, from_dict, read_toml, to_toml
 
 # dataset name -> Particles attribute
 FRAME_FIELDS = {"x": "x", "v": "v", "rho": "rho", "p": "p", "m": "m", "phase": "phase", "T": "T", "Y": "Y",
@@ -316,7 +316,7 @@ def write_status(out: Path, status: str, message: str = "") -> None:
 
 
 def write_checkpoint(out: Path, sim, extra: dict) -> Path:
-    """``checkpoint.h5``: the simulation's :meth:`~evapsph.solver.Simulation.snapshot`
+    """``checkpoint.h5``: the simulation's :meth:`~evapsph.engine.solver.Simulation.snapshot`
     plus the runner's counters (``extra``), written atomically."""
     snap = sim.snapshot()
     path = Path(out) / "checkpoint.h5"

@@ -12,10 +12,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-GAS = 0
-LIQUID = 1
-BOUNDARY = 2
-PHASE_NAMES = {GAS: "gas", LIQUID: "liquid", BOUNDARY: "boundary"}
+from evapsph.physics.phases import BOUNDARY, GAS, LIQUID, PHASE_NAMES  # noqa: F401 (re-exported)
 
 
 @dataclass

@@ -9,14 +9,14 @@ for a linear f on any arrangement. The pair average keeps grad~_i W_ij = -grad~_
 corrected pair pressure stays antisymmetric and momentum is conserved pair by pair.
 
 Why it is here: a uniform pressure p gives a lattice particle the virial stress
-p V sum_j r_ij (x) grad_i W_ij = p M_i (:mod:`evapsph.lattice`), which depends on how the
+p V sum_j r_ij (x) grad_i W_ij = p M_i (:mod:`evapsph.analysis.lattice`), which depends on how the
 lattice is strained: an elastic shear modulus G in proportion to p (0.235 p on the square
 lattice at h = 1.3 dx), the mode-2 period deficit of the default. With the corrected
 gradient the same stress is p M_i L_i^T = -p I under any homogeneous strain, so G = 0.
 
 The correction applies to the pair pressure of eq. (4) and to the raw-colour gradient that
 the CSF force uses (``numerics.csf_gradient = "colour"``), so that the particle-by-particle
-balance of the two at a static interface (:mod:`evapsph.surface_tension`) holds with the
+balance of the two at a static interface (:mod:`evapsph.physics.surface_tension`) holds with the
 same corrected gradient. Viscosity, artificial stress, continuity and transport keep the
 plain gradient. A wall particle's support is cut off at the box edge, so a wall-fluid pair
 uses the fluid member's L for both (still antisymmetric).
@@ -46,7 +46,7 @@ def corrected_offset(lxx, lxy, lyy, L, j, wall_i, wall_j, rx, ry):
 @njit(cache=True, inline="always")
 def correction_matrix(mxx, mxy, myy):
     """L = -M^{-1} of the moment matrix M = sum_j V_j r_ij (x) grad_i W_ij (symmetric, so
-    (xx, xy, yy)), summed with the kernel refresh (:func:`evapsph.neighbours.refresh_kernel`);
+    (xx, xy, yy)), summed with the kernel refresh (:func:`evapsph.engine.neighbours.refresh_kernel`);
     the identity where M is singular (an isolated particle)."""
     det = mxx * myy - mxy * mxy
     if det > 0.0 and det > 1e-12 * (mxx * mxx + myy * myy):

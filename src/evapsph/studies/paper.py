@@ -13,11 +13,11 @@ figure     experiment                                      full / ``--quick``
 =========  ==============================================  ===========================
 
 The full version is the paper's, with the evaporation cases' clock K
-(:mod:`evapsph.clock`): at K = 1 the 3 s runs take ~6 million steps (hours); the clock
+(:mod:`evapsph.engine.clock`): at K = 1 the 3 s runs take ~6 million steps (hours); the clock
 divides that by K. ``--quick`` keeps every figure but shortens the runs; its interacting-drop
 study uses the frozen mode (heat and mass transfer without motion), which is what
 sets the drops' interaction through the vapour field. Each run lands in
-``OUT/runs/<name>``, the two studies are sweeps (:mod:`evapsph.sweep`) in
+``OUT/runs/<name>``, the two studies are sweeps (:mod:`evapsph.studies.sweep`) in
 ``OUT/study_resolution`` and ``OUT/study_spacing``; every run can be resumed or
 re-plotted like any run, and running the command again skips what is complete.
 """
@@ -31,8 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import atomic_write_text, load
-from .runner import run
+from evapsph.io.output import atomic_write_text, load
+from evapsph.studies.runner import run
 
 RESOLUTIONS = {2401: 5e-5, 3721: 4e-5, 6561: 3e-5, 14641: 2e-5}
 SPACINGS = (2, 3, 6, 8, 9, 10)
@@ -66,8 +66,8 @@ PAPER_LIFETIMES_3D = (4.2835, 24.0503)     # the 3D D^2-law lifetimes of its Fig
 
 def statements(single, spread: float, lost_spread: float) -> list[str]:
     """The paper's statements on the single drop beside ours (a markdown table)."""
-    from . import theory as th
-    from .saturation import Saturation
+    from evapsph.analysis import theory as th
+    from evapsph.physics.saturation import Saturation
 
     cfg, h = single.config, single.history
     liq, gas = cfg.liquid, cfg.gas
@@ -115,12 +115,12 @@ def _copy(src: Path, dst: Path) -> Path:
 
 def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False) -> Path:
     """Run the paper's experiments and write its figures and ``report.md`` into ``out``."""
-    from .plotting import compare_figures, initial_distributions
+    from evapsph.io.plotting import compare_figures, initial_distributions
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    from .config import load_config
+    from evapsph.config import load_config
 
     K = load_config("single-evaporation").evaporation.acceleration
     lines = ["# The paper's experiments, reproduced by evapsph", "",
@@ -134,7 +134,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     # --- section 4.1: capillary cases
     lines += ["## Section 4.1: surface tension", "", "| figure | case | max/min radius at end | paper |",
               "|---|---|---|---|"]
-    from . import diagnostics as dg
+    from evapsph.analysis import diagnostics as dg
 
     for fig, case in (("fig03", "square-droplet"), ("fig04", "square-droplet-quintic"),
                       ("fig05", "droplet-coalescence")):
@@ -146,7 +146,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
         lines.append(f"| {fig[3:].lstrip('0')} | {case} | {rnd:.3f} (t = {f['t'] * 1e3:.3g} ms) | round at 5 ms |")
     # --- section 4.2: resolution study and the single drop
     ev_end = ends["evaporation"]
-    from .sweep import run_name, sweep
+    from evapsph.studies.sweep import run_name, sweep
 
     dxs = [repr(dx) for dx in RESOLUTIONS.values()]
     sweep("single-evaporation", ["domain.dx=" + ",".join(dxs)], out / "study_resolution", end_time=ev_end,
@@ -191,7 +191,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
     walls.append(("single drop in the C = 10 box", _wall(ref)))
     paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
     _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
-    from .plotting import snapshot_grid
+    from evapsph.io.plotting import snapshot_grid
 
     # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
     pick = [runs[0], runs[SPACINGS.index(6)], runs[-1], ref]

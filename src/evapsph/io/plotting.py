@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .output import RunData, load, save_figure
-from .state import BOUNDARY, GAS, LIQUID
+from evapsph.io.output import RunData, load, save_figure
+from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 
 PHASE_COLOURS = {GAS: "#9ecae1", LIQUID: "#08306b", BOUNDARY: "#bdbdbd"}
 
@@ -53,39 +53,96 @@ def snapshot_times(run: RunData, n: int = 4) -> list[int]:
     return sorted(set(int(round(x)) for x in np.linspace(0, k - 1, n)))
 
 
-def draw_particles(ax, frame: dict, field: str = "phase", cmap: str = "viridis", vmin=None, vmax=None,
-                   show_walls: bool = False, size: float | None = None):
+def _spacing(frame: dict, sel: np.ndarray) -> float:
+    """Typical particle spacing: the median distance to the nearest neighbour."""
+    from scipy.spatial import cKDTree
+
+    pts = frame["x"][sel]
+    if pts.shape[0] < 2:
+        return 1.0
+    d, _ = cKDTree(pts).query(pts, k=2)
+    return float(np.median(d[:, 1]))
+
+
+def field_image(frame: dict, values: np.ndarray, dx: float | None = None, show_walls: bool = False):
+    """A particle field on a grid of spacing dx/2 over the particles' box: each pixel takes
+    the value of the nearest particle within 0.8 dx (NaN farther: empty space shows).
+    Returns (image, extent in mm)."""
+    from scipy.spatial import cKDTree
+
     x, phase = frame["x"], frame["phase"]
     sel = np.ones(phase.size, bool) if show_walls else phase != BOUNDARY
-    s = size if size is not None else max(0.5, 4000.0 / max(sel.sum(), 1))
-    ax.set_aspect("equal")
-    ax.set_xticks([])
-    ax.set_yticks([])
-    ax.set_title(f"t = {frame['t'] * 1e3:.3g} ms", fontsize=9)
+    dx = dx or _spacing(frame, sel)
+    pts = x[sel]
+    lo = pts.min(axis=0) - 0.5 * dx
+    hi = pts.max(axis=0) + 0.5 * dx
+    step = 0.5 * dx
+    nx = max(int(np.ceil((hi[0] - lo[0]) / step)), 1)
+    ny = max(int(np.ceil((hi[1] - lo[1]) / step)), 1)
+    gx = lo[0] + (np.arange(nx) + 0.5) * step
+    gy = lo[1] + (np.arange(ny) + 0.5) * step
+    X, Y = np.meshgrid(gx, gy)
+    dist, idx = cKDTree(pts).query(np.column_stack([X.ravel(), Y.ravel()]))
+    img = np.asarray(values, dtype=float)[sel][idx]
+    img[dist > 0.8 * dx] = np.nan
+    extent = (lo[0] * 1e3, (lo[0] + nx * step) * 1e3, lo[1] * 1e3, (lo[1] + ny * step) * 1e3)
+    return img.reshape(ny, nx), extent
+
+
+def _time_label(t: float) -> str:
+    return f"t = {t:.3g} s" if t >= 0.1 else f"t = {t * 1e3:.3g} ms"
+
+
+def draw_particles(ax, frame: dict, field="phase", cmap: str = "viridis", vmin=None, vmax=None,
+                   show_walls: bool = False, dx: float | None = None):
+    """Draw a frame's field on ``ax`` as an image of the particles (each a cell of its
+    spacing, equal aspect, axes in mm); returns the image for a colour bar."""
+    from matplotlib.colors import ListedColormap
+
     if field == "phase":
-        colours = np.array([PHASE_COLOURS[int(p)] for p in phase[sel]])
-        return ax.scatter(x[sel, 0] * 1e3, x[sel, 1] * 1e3, c=colours, s=s, linewidths=0)
-    values = field(frame) if callable(field) else frame[field]
-    return ax.scatter(x[sel, 0] * 1e3, x[sel, 1] * 1e3, c=values[sel], s=s, linewidths=0, cmap=cmap,
-                      vmin=vmin, vmax=vmax)
+        values = frame["phase"].astype(float)
+        cmap_obj = ListedColormap([PHASE_COLOURS[GAS], PHASE_COLOURS[LIQUID], PHASE_COLOURS[BOUNDARY]])
+        vmin, vmax = -0.5, 2.5
+    else:
+        values = field(frame) if callable(field) else frame[field]
+        cmap_obj = cmap
+    img, extent = field_image(frame, values, dx, show_walls)
+    im = ax.imshow(img, origin="lower", extent=extent, cmap=cmap_obj, vmin=vmin, vmax=vmax,
+                   interpolation="nearest")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]", fontsize=8)
+    ax.set_ylabel("y [mm]", fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.set_title(_time_label(float(frame["t"])), fontsize=9)
+    return im
+
+
+def _panel_size(frame: dict, width: float = 3.0) -> tuple[float, float]:
+    x = frame["x"][frame["phase"] != BOUNDARY]
+    span = np.ptp(x, axis=0)
+    return width, width * float(span[1] / span[0]) if span[0] > 0 else width
 
 
 def snapshot_figure(run: RunData, field: str, path: Path, label: str, frames: list[int] | None = None,
                     cmap: str = "viridis", title: str | None = None) -> Path:
+    """Snapshots of one field at several frames, one shared colour scale with its unit."""
     plt = _plt()
     idx = frames if frames is not None else snapshot_times(run)
     data = [run.frame(i) for i in idx]
-    fig, axes = plt.subplots(1, len(data), figsize=(3.2 * len(data) + 0.8, 3.4), squeeze=False)
+    w, hgt = _panel_size(data[0])
+    bar = 0.0 if field == "phase" else 0.9
+    fig, axes = plt.subplots(1, len(data), figsize=(w * len(data) + bar + 0.4, hgt + 0.9), squeeze=False,
+                             constrained_layout=True)
     vmin = vmax = None
     if field != "phase":
         vals = np.concatenate([(field(d) if callable(field) else d[field])[d["phase"] != BOUNDARY] for d in data])
         vals = vals[np.isfinite(vals)]
         vmin, vmax = np.percentile(vals, [1, 99]) if vals.size else (None, None)
-    sc = None
+    im = None
     for ax, d in zip(axes[0], data):
-        sc = draw_particles(ax, d, field, cmap=cmap, vmin=vmin, vmax=vmax)
-    if field != "phase" and sc is not None:
-        fig.colorbar(sc, ax=axes[0].tolist(), label=label, shrink=0.85)
+        im = draw_particles(ax, d, field, cmap=cmap, vmin=vmin, vmax=vmax, dx=run.config.domain.dx)
+    if field != "phase" and im is not None:
+        fig.colorbar(im, ax=axes[0].tolist(), label=label, shrink=0.9)
     fig.suptitle(title or f"{run.config.run.name}: {label}", fontsize=10)
     path.parent.mkdir(parents=True, exist_ok=True)
     save_figure(fig, path)
@@ -157,8 +214,8 @@ def evaporation_figures(run: RunData, fig_dir: Path, frames: list[int] | None = 
 
 def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
     """d^2/d0^2 of the 3D D^2 law and the 2D law at the run's extreme surface temperatures."""
-    from . import theory as th
-    from .saturation import Saturation
+    from evapsph.analysis import theory as th
+    from evapsph.physics.saturation import Saturation
 
     cfg, h = run.config, run.history
     liq, gas = cfg.liquid, cfg.gas
@@ -182,8 +239,8 @@ def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
 def d2_figure(run: RunData, path: Path) -> Path:
     """d^2/d0^2 with the theory lines (Fig. 13), and the liquid and surface temperatures
     with the wet-bulb limit."""
-    from . import theory as th
-    from .saturation import Saturation
+    from evapsph.analysis import theory as th
+    from evapsph.physics.saturation import Saturation
 
     plt = _plt()
     h = run.history
@@ -247,12 +304,28 @@ def _curves(runs, labels, y_of, ylabel: str, title: str, path: Path) -> Path:
 
 
 def initial_distributions(runs: list[RunData], labels: list[str], path: Path) -> Path:
-    """The initial particle distributions of several runs (the paper's Fig. 7)."""
+    """The initial particle distributions of several runs (the paper's Fig. 7): the
+    particles as dots (their number is the point), a zoom on the drop's edge beside each."""
     plt = _plt()
-    fig, axes = plt.subplots(1, len(runs), figsize=(3.2 * len(runs), 3.4), squeeze=False)
-    for ax, r, lab in zip(axes[0], runs, labels):
-        draw_particles(ax, r.frame(0), "phase")
-        ax.set_title(lab, fontsize=9)
+    fig, axes = plt.subplots(2, len(runs), figsize=(3.0 * len(runs), 6.2), squeeze=False, constrained_layout=True)
+    for k, (r, lab) in enumerate(zip(runs, labels)):
+        f = r.frame(0)
+        x, ph = f["x"] * 1e3, f["phase"]
+        fluid = ph != BOUNDARY
+        colours = np.array([PHASE_COLOURS[int(p)] for p in ph[fluid]])
+        for row, ax in enumerate(axes[:, k]):
+            ax.scatter(x[fluid, 0], x[fluid, 1], c=colours, s=1.5 if row == 0 else 9.0, linewidths=0)
+            ax.set_aspect("equal")
+            ax.tick_params(labelsize=7)
+            ax.set_xlabel("x [mm]", fontsize=8)
+        liq = x[ph == 1]
+        if liq.size:
+            c = liq.mean(axis=0)
+            R = float(np.max(np.hypot(*(liq - c).T)))
+            axes[1, k].set_xlim(c[0] + 0.6 * R, c[0] + 1.4 * R)
+            axes[1, k].set_ylim(c[1] - 0.4 * R, c[1] + 0.4 * R)
+        axes[0, k].set_title(f"{lab} ({int(fluid.sum())} particles)", fontsize=9)
+        axes[1, k].set_title("edge of the drop", fontsize=8)
     fig.suptitle("initial particle distributions (the paper's Fig. 7)", fontsize=10)
     save_figure(fig, path)
     plt.close(fig)
@@ -265,16 +338,19 @@ def snapshot_grid(runs: list[RunData], labels: list[str], field: str, path: Path
     frames = [r.frame(-1) for r in runs]
     vals = np.concatenate([f[field][f["phase"] != BOUNDARY] for f in frames])
     vmin, vmax = np.percentile(vals, [1, 99])
-    fig, axes = plt.subplots(len(runs), 1, figsize=(7.5, 2.3 * len(runs)), squeeze=False)
-    sc = None
-    xmax = max(float(f["x"][:, 0].max()) for f in frames) * 1e3
-    for ax, f, lab in zip(axes[:, 0], frames, labels):
-        sc = draw_particles(ax, f, field, cmap="inferno" if field == "T" else "viridis", vmin=vmin, vmax=vmax,
-                            size=1.0)
-        ax.set_xlim(float(f["x"][:, 0].min()) * 1e3, xmax)
-        ax.set_anchor("W")
-        ax.set_title(f"{lab}, t = {f['t']:.3g} s", fontsize=9)
-    fig.colorbar(sc, ax=axes[:, 0].tolist(), label=label, shrink=0.8)
+    # one row per run, each panel as wide as its own box (the boxes grow with C)
+    spans = [np.ptp(f["x"][f["phase"] != BOUNDARY], axis=0) for f in frames]
+    wmax = max(float(s[0]) for s in spans)
+    fig = plt.figure(figsize=(8.0, sum(1.0 + 6.6 * float(s[1]) / wmax for s in spans) + 0.4), constrained_layout=True)
+    grid = fig.add_gridspec(len(runs), 2, width_ratios=[1.0, 0.04],
+                            height_ratios=[float(s[1]) / wmax + 0.15 for s in spans])
+    im = None
+    for k, (f, r, lab) in enumerate(zip(frames, runs, labels)):
+        ax = fig.add_subplot(grid[k, 0])
+        im = draw_particles(ax, f, field, cmap="inferno" if field == "T" else "viridis", vmin=vmin, vmax=vmax,
+                            dx=r.config.domain.dx)
+        ax.set_title(f"{lab}, {_time_label(float(f['t']))}", fontsize=9)
+    fig.colorbar(im, cax=fig.add_subplot(grid[:, 1]), label=label)
     save_figure(fig, path)
     plt.close(fig)
     return path

@@ -1,0 +1,213 @@
+"""Capillary verification against solutions nobody tuned (validation.md): the static
+drop's Laplace jump and spurious currents, the mode-n oscillation against Rayleigh and
+Lamb (period and viscous decay), the square drop rounding and the coalescence.
+
+Each function runs the solver and returns :class:`~evapsph.verification.checks.Check`s
+with the measured figures; ``evapsph validate`` runs the long versions
+(:mod:`evapsph.verification.report`), the test suite the same functions with shorter
+settings.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from evapsph.analysis import diagnostics as dg
+from evapsph.config import load_config
+from evapsph.engine.solver import Simulation, SimulationUnstable
+from evapsph.physics.phases import LIQUID
+from evapsph.verification.checks import (Check, _advance_sampling, _variant, damped_sine_fit,  # noqa: F401
+    decay_rate, oscillation_period, rayleigh_period)
+
+
+def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4, **over) -> list[Check]:
+    """A drop at rest: Laplace jump sigma/R and spurious currents (validation.md)."""
+    dx = radius / r_over_dx
+    box = 2 * round(0.8e-3 / dx) * dx
+    sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
+            f"droplets.0.x={box / 2!r}", f"droplets.0.y={box / 2!r}", f"droplets.0.radius={radius!r}"]
+    sets += [f"{k}={v}" for k, v in over.items()]
+    cfg = load_config("static-droplet", sets)
+    sim = Simulation(cfg)
+    sigma, rho_l = cfg.liquid.sigma, cfg.liquid.rho
+    centre = (box / 2, box / 2)
+
+    def sample(s):
+        st = s.state
+        return (s.t, dg.pressure_jump(st.x, st.phase, st.p, centre, radius, 2 * s.support),
+                float(np.hypot(*st.v[st.phase != 2].T).max()))
+
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 50, sample))
+    t, jump, vmax = rows.T
+    late = t >= 0.5 * end_time
+    dp = float(jump[late].mean())
+    u_cap = math.sqrt(sigma / (rho_l * radius))
+    series = {"t": t, "jump": jump, "vmax": vmax}
+    return [
+        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: Laplace jump", dp, sigma / radius,
+              0.10 if r_over_dx < 15 else 0.05, "Pa", details={"R/dx": r_over_dx}, series=series),
+        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
+              0.0, 0.05, "", kind="max", details={"u_cap": u_cap}, series=series),
+    ]
+
+
+def _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle=0.0):
+    """Run a drop started with the potential flow of surface mode ``mode`` with a crest at
+    ``angle`` degrees; returns the resolved config and the sampled (t, m r^n cos(n (theta -
+    angle)) moment, and the mean non-affine displacement D^2_min (dx^2) at the end of the
+    liquid that starts 3 dx or more inside the surface (diagnostics.nonaffine_displacement)."""
+    dx = radius / r_over_dx
+    box = 2 * round(0.8e-3 / dx) * dx
+    sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
+            f"droplets.0.x={box / 2!r}", f"droplets.0.y={box / 2!r}", f"droplets.0.radius={radius!r}",
+            f"droplets.0.amplitude={amplitude!r}", f"droplets.0.mode={mode}",
+            f"droplets.0.mode_angle={angle!r}"]
+    sets += [f"{k}={v}" for k, v in over.items()]
+    cfg = load_config("oscillating-droplet", sets)
+    sim = Simulation(cfg)
+    x0 = sim.state.x.copy()
+    inner = (sim.state.phase == LIQUID) & (np.hypot(x0[:, 0] - box / 2, x0[:, 1] - box / 2) < radius - 3 * dx)
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 200, lambda s: (
+        s.t, dg.mode_moment(s.state.x, s.state.phase, s.state.m, mode, angle))))
+    d2 = float(np.nanmean(dg.nonaffine_displacement(x0, sim.state.x, inner, dx)))
+    return cfg, rows[:, 0], rows[:, 1], d2
+
+
+def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4,
+                     amplitude: float = 0.1, mode: int = 2, angle: float = 0.0, **over) -> list[Check]:
+    """A drop started with the potential flow of surface mode ``mode`` (amplitude in m/s
+    at the surface, a crest at ``angle`` degrees from the lattice's x axis): its period from
+    the zero crossings of the moment sum m r^n cos(n (theta - angle)) against the 2D
+    Rayleigh value."""
+    cfg, t, d, d2 = _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle)
+    T = oscillation_period(t, d)
+    ref = rayleigh_period(mode, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
+    key = "Ixx-Iyy" if mode == 2 else f"mode-{mode} moment"
+    name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx{_variant(cfg, h=False)}"
+    if angle:
+        name += f", crest at {angle:g} deg"
+    fit = damped_sine_fit(t, d)
+    return [Check(name + ": period", T, ref, 0.10, "s", series={"t": t, key: d},
+                  details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"], "nonaffine_d2": d2})]
+
+
+def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0.025, 0.05, 0.1, 0.2),
+                    variants: dict | None = None, radius: float = 3e-4) -> list[dict]:
+    """Mode-2 period error against the starting amplitude (m/s at the surface) for each
+    variant (name -> overrides): the crossings' and the fit's error, the fitted decay rate
+    and the inner liquid's final mean D^2_min. Shows where the period deficit is the
+    lattice's elasticity (D^2_min << 1: the arrangement keeps its neighbours) and where the
+    arrangement yields and the period comes back towards Rayleigh's (docs/verification.md, lattice.py).
+    A run that goes unstable gives nan."""
+    variants = variants or {"default": {}}
+    rows = []
+    for name, over in variants.items():
+        for a in amplitudes:
+            row = {"variant": name, "amplitude": a}
+            try:
+                cfg, t, d, d2 = _mode_signal(r_over_dx, end_time, radius, a, 2, dict(over))
+            except SimulationUnstable:
+                rows.append(row | dict.fromkeys(("crossings", "fit", "decay_rate", "d2", "strain"), math.nan))
+                continue
+            ref = rayleigh_period(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
+            fit = damped_sine_fit(t, d)
+            rows.append(row | {"crossings": oscillation_period(t, d) / ref - 1, "fit": fit["period"] / ref - 1,
+                               "decay_rate": fit["decay_rate"], "d2": d2,
+                               # surface displacement over R of the potential flow started at speed a
+                               "strain": a * ref / (2 * math.pi * radius)})
+    return rows
+
+
+def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.01, radius: float = 3e-4,
+                  amplitude: float = 0.1, mode: int = 2, **over) -> list[Check]:
+    """Viscous decay of a mode-n oscillation with each viscous pair term, against the
+    irrotational (Lamb) rate 2 n (n - 1) nu / R^2 of validation.md.
+
+    Eq. 4's Laplacian term dissipates mu |grad u|^2, half of the 2 mu e:e of an
+    irrotational flow; the ``"full"`` term dissipates 2 mu e:e. The two runs share the
+    numerical damping, so their difference in rate is predicted to be half the Lamb rate."""
+    rates, series = {}, {}
+    for form in ("laplacian", "full"):
+        cfg, t, d, _ = _mode_signal(r_over_dx, end_time, radius, amplitude, mode,
+                               {"liquid.mu": mu, "numerics.viscosity": f'"{form}"', **over})
+        rates[form] = decay_rate(t, d)
+        series["t"] = t
+        series[f"moment ({form})"] = d
+    lamb = 2 * mode * (mode - 1) * (mu / cfg.liquid.rho) / radius**2
+    tag = f"mode-{mode} decay R/dx={r_over_dx:.3g}, mu_l={mu:g} Pa s"
+    return [Check(f"{tag}, viscosity=full: decay rate (numerical damping included)", rates["full"], lamb, 0.20,
+                  "1/s", series=series),
+            Check(f"{tag}, viscosity=laplacian: decay rate (numerical damping included)", rates["laplacian"],
+                  lamb, 0.20, "1/s", series=series),
+            Check(f"{tag}: rate(full) - rate(laplacian), predicted half the Lamb rate",
+                  rates["full"] - rates["laplacian"], lamb / 2, 0.15, "1/s", series=series)]
+
+
+def _shape_case(case: str, end_time: float, overrides: list[str]):
+    cfg = load_config(case, overrides)
+    sim = Simulation(cfg)
+    s = sim.state
+    liq = s.phase == LIQUID
+    area0 = float((s.m[liq] / s.rho[liq]).sum())
+    dx = cfg.domain.dx
+
+    def sample(sm):
+        st = sm.state
+        lq = st.phase == LIQUID
+        area = float((st.m[lq] / st.rho[lq]).sum())
+        return (sm.t, dg.roundness(st.x, st.phase, st.m, dx, rho=st.rho), area / area0 - 1,
+                dg.gas_depths(st.x, st.phase, st.m, dx, rho=st.rho).max(initial=0.0) / sm.h,
+                dg.roundness(st.x, st.phase, st.m, dx, method="particles"),
+                dg.gas_penetration(st.x, st.phase, st.m, dx, rho=st.rho) / sm.h)
+
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 25, sample))
+    return sim, rows, area0
+
+
+SQUARE_CASES = {"hyperbolic": "square-droplet", "quintic": "square-droplet-quintic"}
+
+
+def square_drop(kernel: str = "hyperbolic", end_time: float = 5e-3, dx: float | None = None, **over) -> list[Check]:
+    """The paper's square drop (Fig. 3; Fig. 4 with the quintic kernel and its case's h);
+    ``over``: further config overrides, e.g. ``**{"domain.lattice": '"square"'}``."""
+    case = SQUARE_CASES.get(kernel, "square-droplet")
+    sets = [f'numerics.kernel="{kernel}"'] + ([f"domain.dx={dx!r}"] if dx else [])
+    sim, rows, area0 = _shape_case(case, end_time, sets + [f"{k}={v}" for k, v in over.items()])
+    return _shape_checks(f"square drop ({kernel})", sim, rows, area0, math.sqrt(area0 / math.pi))
+
+
+# The viscous coalescence: mu_l = 0.1 Pa s puts the merged drop's mode-2 decay time
+# R_m^2 / (4 nu) (validation.md, R_m = sqrt(2) R = 0.42 mm) at 0.45 ms, a tenth of the run;
+# with water's 1 mPa s it is 45 ms, and the merged drop still rings at 5 ms.
+VISCOUS_MU = 0.1
+
+
+def coalescence(end_time: float = 5e-3, dx: float | None = None, mu: float | None = None, **over) -> list[Check]:
+    """Fig. 5: two touching drops merge into one of radius sqrt(2) R; ``mu`` overrides
+    the liquid viscosity (the viscous variant, whose mode 2 decays within the run);
+    ``over``: further config overrides."""
+    sets = ([f"domain.dx={dx!r}"] if dx else []) + ([f"liquid.mu={mu!r}"] if mu else [])
+    sim, rows, area0 = _shape_case("droplet-coalescence", end_time, sets + [f"{k}={v}" for k, v in over.items()])
+    name = "coalescence" + (f" (mu_l = {mu:g} Pa s)" if mu else "")
+    return _shape_checks(name, sim, rows, area0, math.sqrt(2) * sim.cfg.droplets[0].radius)
+
+
+def _shape_checks(name, sim, rows, area0, r_expected):
+    t, rnd, darea, pen, rnd_particles, pen_radial = rows.T
+    s = sim.state
+    r_final = dg.interface_radii(s.x, s.phase, s.m, sim.cfg.domain.dx, rho=s.rho)
+    # the gas criterion on the enclosed-region depth (diagnostics.gas_depths): a gas
+    # particle counts as inside where the liquid's colour contour encloses it; the radial
+    # measure along rays from the centroid (gas_penetration) beside it, for comparison:
+    # it also counts the gas beside a tip or in an open dimple of a non-round body
+    series = {"t": t, "roundness": rnd, "roundness (outermost particle)": rnd_particles,
+              "area_change": darea, "penetration_h": pen, "penetration_h (radial)": pen_radial}
+    name += _variant(sim.cfg, kernel=False)
+    return [
+        Check(f"{name}: max/min interface radius at end", float(rnd[-1]), 1.0, 0.10, "", series=series),
+        Check(f"{name}: liquid area change", float(abs(darea[-1])), 0.0, 0.02, "", kind="max", series=series),
+        Check(f"{name}: deepest gas particle inside liquid / h (any output)", float(pen.max()), 0.0, 1.0, "",
+              kind="max", series=series, details={"radial_measure_h": float(pen_radial.max())}),
+        Check(f"{name}: mean interface radius vs expected", float(np.nanmean(r_final)), r_expected, 0.05, "m"),
+    ]
