@@ -10,6 +10,10 @@ from evapsph.verification import evaporation as ve
 from evapsph.physics.saturation import Saturation
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID
 
+#: the paper's physics exactly: the model is verified at K = 1 (the clock is verified in
+#: tests/test_clock.py and by `evapsph clock-study`)
+EXACT = "evaporation.acceleration=1"
+
 WATER = Saturation(2.3e6, 0.018, 0.029, 373.0)
 
 
@@ -87,7 +91,7 @@ def test_frozen_drop_rate_converges_to_the_2d_law():
 
 
 def _run_budget(steps, overrides=()):
-    cfg = evapsph.load_config("single-evaporation", list(overrides))
+    cfg = evapsph.load_config("single-evaporation", [EXACT, *overrides])
     sim = evapsph.Simulation(cfg)
     return sim
 
@@ -136,7 +140,7 @@ def test_merging_and_splitting_in_the_step_conserve_everything():
 
 def test_frozen_needs_something_to_evolve():
     with pytest.raises(evapsph.ConfigError, match="nothing"):
-        evapsph.load_config("single-evaporation", ["evaporation.frozen=true", "evaporation.heat_transfer=false",
+        evapsph.load_config("single-evaporation", [EXACT, "evaporation.frozen=true", "evaporation.heat_transfer=false",
                                                    "evaporation.mass_transfer=false"])
 
 
@@ -155,7 +159,7 @@ def test_resolution_study_evaporated_mass_agrees():
     masses agree within 5 % (the liquid-mass curves then agree to ~1e-5)."""
     lost = []
     for dx in (5e-5, 4e-5, 3e-5, 2e-5):
-        cfg = evapsph.load_config("single-evaporation", ["evaporation.frozen=true", f"domain.dx={dx!r}"])
+        cfg = evapsph.load_config("single-evaporation", [EXACT, "evaporation.frozen=true", f"domain.dx={dx!r}"])
         sim = evapsph.Simulation(cfg)
         sim.advance(5e-3)
         lost.append(sim.evaporated_mass)
@@ -170,7 +174,7 @@ def test_interacting_drops_trend_and_budget():
     per_drop = {}
     for label, sets in (("C=2", ["drop_row.spacing_ratio=2"]), ("C=4", ["drop_row.spacing_ratio=4"]),
                         ("single", ["drop_row.count=1", "drop_row.spacing_ratio=4"])):
-        cfg = evapsph.load_config("interacting-evaporation", ["evaporation.frozen=true", "domain.dx=5e-05"] + sets)
+        cfg = evapsph.load_config("interacting-evaporation", [EXACT, "evaporation.frozen=true", "domain.dx=5e-05"] + sets)
         sim = evapsph.Simulation(cfg)
         sim.advance(0.02)
         assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12

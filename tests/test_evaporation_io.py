@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import evapsph
+from figures import assert_figure
 
 COLUMNS = ("liquid_T_mean liquid_T_min liquid_T_max interface_T_mean interface_Y_mean evaporation_rate d2 "
            "absorbed_vapour_mass energy_total").split()
@@ -18,7 +19,8 @@ def evap_runs(tmp_path_factory):
     runs = []
     for dx in ("6e-5", "4e-5"):
         runs.append(evapsph.run("single-evaporation", root / f"dx{dx}",
-                                overrides=[f"domain.dx={dx}", "run.output_interval=2.5e-4", "output.vtk=false"],
+                                overrides=[f"domain.dx={dx}", "run.output_interval=2.5e-4", "output.vtk=false",
+                                           "evaporation.acceleration=1"],
                                 end_time=1e-3))
     return runs
 
@@ -45,13 +47,14 @@ def test_frames_carry_T_Y_and_vapour_mass(evap_runs):
 
 def test_plot_makes_the_papers_figures(evap_runs, tmp_path):
     run = evap_runs[0]
-    for name in ("phase", "temperature", "vapour", "gas_mass", "d2"):
-        assert (run.path / "figures" / f"{name}.png").stat().st_size > 1000
+    for name in ("phase", "pressure", "history", "temperature", "vapour", "gas_mass", "d2"):
+        assert_figure(run.path / "figures" / f"{name}.png")
     out = tmp_path / "cmp"
     p = subprocess.run([sys.executable, "-m", "evapsph", "plot", str(evap_runs[0].path), str(evap_runs[1].path),
                         "--out", str(out)], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
-    assert (out / "liquid_mass.png").exists() and (out / "evaporated_mass.png").exists()
+    assert_figure(out / "liquid_mass.png")
+    assert_figure(out / "evaporated_mass.png")
 
 
 def test_theory_lines_of_the_d2_plot(evap_runs):

@@ -10,7 +10,7 @@ import pytest
 
 import evapsph
 
-CASE = ["run", "single-evaporation", "--set", "domain.dx=6e-5", "--set", "run.output_interval=2.5e-4",
+CASE = ["run", "single-evaporation", "--set", "evaporation.acceleration=1", "--set", "domain.dx=6e-5", "--set", "run.output_interval=2.5e-4",
         "--set", "output.figures=false", "--end-time", "2e-3", "--quiet"]
 
 

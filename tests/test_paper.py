@@ -1,5 +1,6 @@
 """`evapsph paper --quick`, shrunk further: every figure file and the report are written."""
 import evapsph.studies.paper as paper_mod
+from figures import assert_figure
 
 FIGS = ["fig03_square-droplet.png", "fig04_square-droplet-quintic.png", "fig05_droplet-coalescence.png",
         "fig07_resolutions.png", "fig08_resolution_liquid_mass.png", "fig09_single_drop.png",
@@ -14,7 +15,7 @@ def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
     monkeypatch.setattr(paper_mod, "SPACINGS", (2, 6, 10))
     report = paper_mod.paper(tmp_path, quick=True, quiet=True)
     for f in FIGS:
-        assert (tmp_path / f).stat().st_size > 1000, f
+        assert_figure(tmp_path / f)
     text = report.read_text()
     assert "| ratio |" in text and "C > 8" in text and "Resolution study" in text
     # the paper's statements beside ours, and each experiment's wall time

@@ -193,6 +193,57 @@ def coalescence(end_time: float = 5e-3, dx: float | None = None, mu: float | Non
     return _shape_checks(name, sim, rows, area0, math.sqrt(2) * sim.cfg.droplets[0].radius)
 
 
+def merged_drop_ringing(end_time: float = 2e-2, dx: float | None = None, t_fit: float = 2e-3,
+                        every: float = 1e-4, **over) -> list[Check]:
+    """The merged drop of Fig. 5 as physics has it: two water drops of radius R merge into
+    one of R_m = sqrt(2) R (area), which rings in its mode 2 and decays by viscosity (water:
+    decay time R_m^2 / (4 nu) ~ 45 ms, so it cannot be round at 5 ms). Over ``end_time``:
+    the liquid area, no gas deeper than h inside the liquid at any output, and the ringing
+    of the moment I_xx - I_yy (a damped sine fitted from ``t_fit`` on): its period against
+    Rayleigh's mode 2 for R_m and its decay rate against Lamb's 2 n (n - 1) nu / R_m^2
+    (n = 2, the same theory as :func:`viscous_decay`)."""
+    sets = ([f"domain.dx={dx!r}"] if dx else []) + [f"{k}={v}" for k, v in over.items()]
+    cfg = load_config("droplet-coalescence", sets)
+    sim = Simulation(cfg)
+    s = sim.state
+    liq = s.phase == LIQUID
+    area0 = float((s.m[liq] / s.rho[liq]).sum())
+    dx_ = cfg.domain.dx
+
+    def sample(sm):
+        st = sm.state
+        lq = st.phase == LIQUID
+        return (sm.t, dg.mode_moment(st.x, st.phase, st.m, 2), float((st.m[lq] / st.rho[lq]).sum()) / area0 - 1,
+                dg.gas_depths(st.x, st.phase, st.m, dx_, rho=st.rho).max(initial=0.0) / sm.h,
+                dg.roundness(st.x, st.phase, st.m, dx_, rho=st.rho))
+
+    rows = np.array(_advance_sampling(sim, end_time, every, sample))
+    t, moment, darea, pen, rnd = rows.T
+    R_m = math.sqrt(2.0) * cfg.droplets[0].radius
+    T_ref = rayleigh_period(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, R_m)
+    lamb = 2 * 2 * (2 - 1) * (cfg.liquid.mu / cfg.liquid.rho) / R_m**2
+    sel = t >= t_fit
+    fit = damped_sine_fit(t[sel], moment[sel])
+    series = {"t": t, "Ixx-Iyy": moment, "roundness": rnd, "area_change": darea, "penetration_h": pen}
+    name = f"merged drop ringing to {end_time * 1e3:g} ms" + _variant(cfg, kernel=False)
+    if cfg.numerics.viscosity != "laplacian":
+        name += f", viscosity={cfg.numerics.viscosity}"
+    from evapsph.analysis.lattice import predicted_mode2_error
+
+    details = {"lattice_predicted_period_error": predicted_mode2_error(cfg, R_m), "fit": fit,
+               "roundness_at_5ms": float(np.interp(5e-3, t, rnd)), "roundness_at_end": float(rnd[-1]),
+               "paper": "round after a slight oscillation (its Fig. 5, at 5 ms)"}
+    return [
+        Check(f"{name}: liquid area change", float(np.abs(darea).max()), 0.0, 0.02, "", kind="max", series=series),
+        Check(f"{name}: deepest gas particle inside liquid / h (any output)", float(pen.max()), 0.0, 1.0, "",
+              kind="max", series=series),
+        Check(f"{name}: mode-2 period against Rayleigh for R_m", fit["period"], T_ref, 0.15, "s", series=series,
+              details=details),
+        Check(f"{name}: mode-2 decay rate against Lamb for R_m", fit["decay_rate"], lamb, 0.30, "1/s",
+              series=series, details=details),
+    ]
+
+
 def _shape_checks(name, sim, rows, area0, r_expected):
     t, rnd, darea, pen, rnd_particles, pen_radial = rows.T
     s = sim.state

@@ -21,6 +21,10 @@ from evapsph.engine.solver import Simulation
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.verification.checks import Check
 
+#: the paper's physics exactly: the model is verified at K = 1 (the clock is verified in
+#: tests/test_clock.py and by `evapsph clock-study`)
+EXACT = "evaporation.acceleration=1"
+
 
 def strip(nx: int, n_liquid: int, n_gas: int, dx: float, *, heat: bool, mass: bool, T_l: float = 353.0,
           T_g: float = 373.0, Y_low: float = 0.0, liquid: bool = True, extra: list[str] | None = None) -> Simulation:
@@ -118,7 +122,7 @@ def stefan_tube(dx: float = 4e-5, n_gas: int = 40, t_end: float = 0.1) -> list[C
 def frozen_drop(dx: float = 4e-5, t_end: float = 0.05, overrides=()) -> Check:
     """A frozen drop at fixed T in the Dirichlet box: steady rate against the 2D law;
     ``overrides``: further config overrides ("section.key=value")."""
-    cfg = load_config("single-evaporation", ["evaporation.frozen=true", "evaporation.heat_transfer=false",
+    cfg = load_config("single-evaporation", [EXACT, "evaporation.frozen=true", "evaporation.heat_transfer=false",
                                              f"domain.dx={dx!r}", *overrides])
     sim = Simulation(cfg)
     s = sim.state
@@ -141,7 +145,7 @@ def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,
     toward (and stays above) the wet bulb, and the lifetime extrapolated from the rate
     lies between the 2D-law lifetimes at the extreme surface temperatures; ``overrides``:
     further config overrides ("section.key=value")."""
-    cfg = load_config("single-evaporation", [f"domain.dx={dx!r}", *overrides])
+    cfg = load_config("single-evaporation", [EXACT, f"domain.dx={dx!r}", *overrides])
     sim = Simulation(cfg)
     from evapsph.analysis.diagnostics import history_row
 
