@@ -100,20 +100,36 @@ def _coalescence(mu=None):
     return V.coalescence(5e-3, mu=mu)
 
 
-def test_coalescence_keeps_area_and_phases():
-    """Fig. 5 to 5 ms: area within 2 %, no gas deeper than h inside the liquid at any
-    output time (measured 0.26 %, 0.15 h; 0.085 h by the radial measure)."""
-    for c in _coalescence()[1:3]:
+@lru_cache(maxsize=None)
+def _ringing():
+    """The water coalescence over 20 ms (the merged drop's mode 2 and its decay)."""
+    return V.merged_drop_ringing(2e-2)
+
+
+def test_merged_drop_keeps_area_and_phases():
+    """Fig. 5 over 20 ms: area within 2 %, no gas deeper than h inside the liquid at any
+    output time (measured 0.47 %, 0.11 h)."""
+    for c in _ringing()[:2]:
         _assert(c)
 
 
+def test_merged_drop_rings_at_rayleighs_period():
+    """The merged drop (R_m = sqrt(2) 0.3 mm) rings in mode 2, as water's must (decay time
+    R_m^2 / (4 nu) = 45 ms; it cannot be round at 5 ms, where the paper says "round after a
+    slight oscillation"): the fitted period within 10 % of Rayleigh's 2.63 ms (measured
+    2.79 ms, +6.3 %: the amplitude's lengthening outweighs the lattice's -12 %)."""
+    c = _ringing()[2]
+    _assert(c)
+    assert c.details["roundness_at_5ms"] > 1.1  # still ringing at 5 ms, as the theory says
+
+
 @NOT_MET
-def test_coalescence_rounds():
-    """Measured at 5 ms: max/min radius 1.58. The merged drop (R_m = 0.42 mm) is in its
-    mode-2 oscillation, as water's is: the roundness swings between 1.07 and 2.28 with a
-    period near 3 ms (linear 2D Rayleigh: 2.6 ms), and the viscous decay time
-    R_m^2 / (4 nu) is 45 ms."""
-    _assert(_coalescence()[0])
+def test_merged_drop_decays_at_lambs_rate():
+    """The ringing's decay rate against Lamb's 2 n (n - 1) nu / R_m^2 = 22.2 1/s, within
+    20 % (the bound of the oscillating-drop decay check): measured 62.9 1/s (2.8 x) with the
+    default viscous term, 81.8 1/s with `viscosity = "full"`. The scheme's own damping of a
+    mode-2 drop (about 100 1/s at R/dx = 15, docs/verification.md) dominates water's."""
+    _assert(_ringing()[3])
 
 
 def test_viscous_coalescence_rounds():

@@ -237,9 +237,9 @@ def merged_drop_ringing(end_time: float = 2e-2, dx: float | None = None, t_fit: 
         Check(f"{name}: liquid area change", float(np.abs(darea).max()), 0.0, 0.02, "", kind="max", series=series),
         Check(f"{name}: deepest gas particle inside liquid / h (any output)", float(pen.max()), 0.0, 1.0, "",
               kind="max", series=series),
-        Check(f"{name}: mode-2 period against Rayleigh for R_m", fit["period"], T_ref, 0.15, "s", series=series,
+        Check(f"{name}: mode-2 period against Rayleigh for R_m", fit["period"], T_ref, 0.10, "s", series=series,
               details=details),
-        Check(f"{name}: mode-2 decay rate against Lamb for R_m", fit["decay_rate"], lamb, 0.30, "1/s",
+        Check(f"{name}: mode-2 decay rate against Lamb for R_m", fit["decay_rate"], lamb, 0.20, "1/s",
               series=series, details=details),
     ]
 

@@ -8,8 +8,8 @@ import numpy as np
 
 from evapsph.config import load_config
 from evapsph.io.output import atomic_write_text, save_figure
-from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalescence, oscillating_drop,
-                                            square_drop, static_drop, viscous_decay)
+from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalescence, merged_drop_ringing,
+                                            oscillating_drop, square_drop, static_drop, viscous_decay)
 from evapsph.verification.checks import Check, _guard
 
 
@@ -56,6 +56,10 @@ def validate(out: Path, quick: bool = False) -> Path:
                    + _guard("coalescence, viscous", lambda: coalescence(end, mu=VISCOUS_MU))
                    + _guard("coalescence (gradient-corrected)", lambda: coalescence(end, **corrected))
                    + _guard("coalescence, h=1.35 dx", lambda: coalescence(end, **h135))))
+    # the water merged drop rings for ~45 ms: its period and decay against theory over 20 ms
+    # (the roundness at 5 ms above is what the paper states, not what physics does)
+    groups.append(("Merged drop ringing (Fig. 5 to 20 ms)",
+                   _guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
     groups += _evaporation_groups(quick)
     elapsed = time.perf_counter() - t0
     lines = ["# evapsph validation report", "",
