@@ -144,7 +144,9 @@ def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.0
                   rates["full"] - rates["laplacian"], lamb / 2, 0.15, "1/s", series=series)]
 
 
-def _shape_case(case: str, end_time: float, overrides: list[str]):
+def _shape_case(case: str, end_time: float, overrides: list[str], every: float | None = None, extra=None):
+    """Run ``case`` sampling every ``every`` (default end_time/25): t, roundness, area change,
+    gas depth / h, outermost-particle roundness, radial gas depth / h, then ``extra(sim)``."""
     cfg = load_config(case, overrides)
     sim = Simulation(cfg)
     s = sim.state
@@ -159,9 +161,10 @@ def _shape_case(case: str, end_time: float, overrides: list[str]):
         return (sm.t, dg.roundness(st.x, st.phase, st.m, dx, rho=st.rho), area / area0 - 1,
                 dg.gas_depths(st.x, st.phase, st.m, dx, rho=st.rho).max(initial=0.0) / sm.h,
                 dg.roundness(st.x, st.phase, st.m, dx, method="particles"),
-                dg.gas_penetration(st.x, st.phase, st.m, dx, rho=st.rho) / sm.h)
+                dg.gas_penetration(st.x, st.phase, st.m, dx, rho=st.rho) / sm.h) + (
+                   (extra(sm),) if extra else ())
 
-    rows = np.array(_advance_sampling(sim, end_time, end_time / 25, sample))
+    rows = np.array(_advance_sampling(sim, end_time, every or end_time / 25, sample))
     return sim, rows, area0
 
 
@@ -203,22 +206,13 @@ def merged_drop_ringing(end_time: float = 2e-2, dx: float | None = None, t_fit: 
     Rayleigh's mode 2 for R_m and its decay rate against Lamb's 2 n (n - 1) nu / R_m^2
     (n = 2, the same theory as :func:`viscous_decay`)."""
     sets = ([f"domain.dx={dx!r}"] if dx else []) + [f"{k}={v}" for k, v in over.items()]
-    cfg = load_config("droplet-coalescence", sets)
-    sim = Simulation(cfg)
-    s = sim.state
-    liq = s.phase == LIQUID
-    area0 = float((s.m[liq] / s.rho[liq]).sum())
-    dx_ = cfg.domain.dx
 
-    def sample(sm):
-        st = sm.state
-        lq = st.phase == LIQUID
-        return (sm.t, dg.mode_moment(st.x, st.phase, st.m, 2), float((st.m[lq] / st.rho[lq]).sum()) / area0 - 1,
-                dg.gas_depths(st.x, st.phase, st.m, dx_, rho=st.rho).max(initial=0.0) / sm.h,
-                dg.roundness(st.x, st.phase, st.m, dx_, rho=st.rho))
+    def moment(sm):
+        return dg.mode_moment(sm.state.x, sm.state.phase, sm.state.m, 2)
 
-    rows = np.array(_advance_sampling(sim, end_time, every, sample))
-    t, moment, darea, pen, rnd = rows.T
+    sim, rows, _ = _shape_case("droplet-coalescence", end_time, sets, every, moment)
+    cfg = sim.cfg
+    t, rnd, darea, pen, _, _, moment = rows.T
     R_m = math.sqrt(2.0) * cfg.droplets[0].radius
     T_ref = rayleigh_period(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, R_m)
     lamb = 2 * 2 * (2 - 1) * (cfg.liquid.mu / cfg.liquid.rho) / R_m**2
