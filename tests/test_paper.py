@@ -13,7 +13,7 @@ def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
     monkeypatch.setattr(paper_mod, "QUICK", {"capillary": 1e-4, "evaporation": 2e-4, "interacting": 2e-3})
     monkeypatch.setattr(paper_mod, "RESOLUTIONS", {2401: 6e-5, 3721: 4e-5})
     monkeypatch.setattr(paper_mod, "SPACINGS", (2, 6, 10))
-    report = paper_mod.paper(tmp_path, quick=True, quiet=True)
+    report = paper_mod.paper(tmp_path, quick=True, quiet=True, workers=2)
     for f in FIGS:
         assert_figure(tmp_path / f)
     text = report.read_text()
@@ -22,6 +22,7 @@ def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
     assert "| surface temperature over the run | 353 K falling to 321 K over 2.4 s |" in text
     assert "(lifetime 4.2835 s)" in text and "24.0503 s" in text and "2D lifetimes in this box" in text
     assert "| two drops, C = 6 |" in text and "| single drop, n = 3721 |" in text and "| all runs |" in text
+    assert "Still running" not in text  # every section finished
     # the studies ran as sweeps, with their tables
     assert (tmp_path / "study_resolution" / "sweep.csv").exists()
     assert (tmp_path / "study_spacing" / "sweep.csv").exists()
@@ -29,3 +30,29 @@ def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
     log = (tmp_path / "study_spacing" / "completions.log").read_text().split()
     paper_mod.paper(tmp_path, quick=True, quiet=True)
     assert (tmp_path / "study_spacing" / "completions.log").read_text().split() == log
+
+
+def test_a_stopped_paper_run_leaves_the_sections_it_finished(tmp_path, monkeypatch):
+    """report.md is rewritten as each section completes: stopped in the resolution study,
+    it has the capillary, single-drop and interacting sections and names what is left."""
+    import pytest
+
+    import evapsph.studies.sweep as sw
+
+    monkeypatch.setattr(paper_mod, "QUICK", {"capillary": 1e-4, "evaporation": 2e-4, "interacting": 2e-3})
+    monkeypatch.setattr(paper_mod, "RESOLUTIONS", {2401: 6e-5, 3721: 4e-5})
+    monkeypatch.setattr(paper_mod, "SPACINGS", (2, 6, 10))
+    real = sw.sweep
+
+    def stopped(case, *a, **kw):
+        if case == "single-evaporation":
+            raise KeyboardInterrupt("stopped")
+        return real(case, *a, **kw)
+
+    monkeypatch.setattr(sw, "sweep", stopped)
+    with pytest.raises(KeyboardInterrupt):
+        paper_mod.paper(tmp_path, quick=True, quiet=True)
+    text = (tmp_path / "report.md").read_text()
+    assert "## Section 4.1: surface tension" in text and "## Section 4.2: interacting drops" in text
+    assert "| surface temperature over the run |" in text
+    assert "## Still running" in text and "Section 4.2: resolution study" in text.split("## Still running")[1]

@@ -73,6 +73,7 @@ def _parser() -> argparse.ArgumentParser:
     pp.add_argument("--out", default="paper", help="output directory (default paper/)")
     pp.add_argument("--quick", action="store_true", help="reduced runs that finish in minutes")
     pp.add_argument("--quiet", action="store_true", help="no progress bars")
+    pp.add_argument("--workers", type=int, default=1, help="runs of a study at once (default 1)")
     return p
 
 
@@ -174,7 +175,9 @@ def _dispatch(args) -> int:
     if args.command == "paper":
         from evapsph.studies.paper import paper
 
-        print(f"report: {paper(args.out, quick=args.quick, quiet=args.quiet)}")
+        if args.workers < 1:
+            raise ConfigError(f"--workers {args.workers}: must be at least 1")
+        print(f"report: {paper(args.out, quick=args.quick, quiet=args.quiet, workers=args.workers)}")
         return 0
     return 2
 

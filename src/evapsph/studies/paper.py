@@ -64,7 +64,7 @@ PAPER_SURFACE_T = (353.0, 321.0, 2.4)      # from [K], to [K], over [s]
 PAPER_LIFETIMES_3D = (4.2835, 24.0503)     # the 3D D^2-law lifetimes of its Fig. 13 [s]
 
 
-def statements(single, spread: float, lost_spread: float) -> list[str]:
+def statements(single) -> list[str]:
     """The paper's statements on the single drop beside ours (a markdown table)."""
     from evapsph.analysis import theory as th
     from evapsph.physics.saturation import Saturation
@@ -91,9 +91,7 @@ def statements(single, spread: float, lost_spread: float) -> list[str]:
             f"({PAPER_LIFETIMES_3D[1]:g} s) | {d2[-1]:.4f} |",
             f"| 2D lifetimes in this box at the extreme surface temperatures | - | {life_2d[0]:.2f} s at {T_hi:.1f} K, "
             f"{life_2d[1]:.1f} s at {T_lo:.1f} K; our d^2 extrapolated linearly from the last half: "
-            f"{_extrapolated_lifetime(t, d2):.2f} s |",
-            f"| spread of the resolution curves | 'almost coincide' | {spread * 100:.3g} % of the liquid mass, "
-            f"{lost_spread * 100:.3g} % of the evaporated mass |", ""]
+            f"{_extrapolated_lifetime(t, d2):.2f} s |", ""]
     return rows
 
 
@@ -113,86 +111,126 @@ def _copy(src: Path, dst: Path) -> Path:
     return dst
 
 
-def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False) -> Path:
-    """Run the paper's experiments and write its figures and ``report.md`` into ``out``."""
-    from evapsph.io.plotting import compare_figures, initial_distributions
+def _run_at(case, path: Path, sets, end, quiet):
+    """Run (or resume, or reuse) ``case`` in ``path``."""
+    if (path / "status.txt").exists():
+        status = load(path).status
+        if status == "complete":
+            return load(path)
+        if status in ("running", "interrupted") and (path / "checkpoint.h5").exists():
+            return run(None, path, resume=True, progress=not quiet)
+    return run(case, path, overrides=sets, end_time=end, progress=not quiet, force=True)
+
+
+class _Report:
+    """``report.md``, rewritten as each section completes: a paper run that is stopped
+    leaves the sections it finished (and says which are still to come)."""
+
+    ORDER = ("capillary", "single", "interacting", "resolution")
+    TITLES = {"capillary": "Section 4.1: surface tension", "single": "Section 4.2: single drop",
+              "interacting": "Section 4.2: interacting drops", "resolution": "Section 4.2: resolution study"}
+
+    def __init__(self, out: Path, header: list[str]):
+        self.path = out / "report.md"
+        self.header = header
+        self.sections: dict[str, list[str]] = {}
+        self.walls: list[tuple[str, float]] = []
+        self.t0 = time.perf_counter()
+
+    def add(self, name: str, lines: list[str]) -> None:
+        self.sections[name] = lines
+        self.write()
+
+    def write(self) -> Path:
+        lines = list(self.header)
+        for name in self.ORDER:
+            if name in self.sections:
+                lines += self.sections[name]
+        todo = [self.TITLES[n] for n in self.ORDER if n not in self.sections]
+        if todo:
+            lines += ["## Still running", "", "Not finished when this report was written (run `evapsph paper` "
+                      "again to resume them): " + "; ".join(todo) + ".", ""]
+        lines += ["## Wall time of each experiment", "", "| experiment | wall [s] |", "|---|---|"]
+        lines += [f"| {name} | {w:.0f} |" for name, w in self.walls]
+        total = sum(w for _, w in self.walls if np.isfinite(w))
+        lines += [f"| all runs | {total:.0f} ({total / 3600:.2f} h) |", "",
+                  f"This invocation took {time.perf_counter() - self.t0:.0f} s (runs that were complete are "
+                  "skipped).", ""]
+        atomic_write_text(self.path, "\n".join(lines))
+        return self.path
+
+
+def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False, workers: int = 1) -> Path:
+    """Run the paper's experiments and write its figures and ``report.md`` into ``out``.
+
+    The order is the cost's: the capillary cases, the single drop at n = 3721 (Figs. 9-13),
+    the interacting drops, then the resolution study, whose finest run is the longest;
+    ``report.md`` is rewritten after each. ``workers`` runs that many runs of a study at
+    once (each with cores / workers threads)."""
+    from evapsph.analysis import diagnostics as dg
+    from evapsph.config import load_config
+    from evapsph.io.plotting import compare_figures, initial_distributions, snapshot_grid
+    from evapsph.studies.sweep import run_name, sweep
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    from evapsph.config import load_config
-
     K = load_config("single-evaporation").evaporation.acceleration
-    lines = ["# The paper's experiments, reproduced by evapsph", "",
-             f"`evapsph paper{' --quick' if quick else ''}`. Our numbers beside the paper's "
-             "(Xiao et al. 2023); every number of ours was measured by this run. The evaporation runs use "
-             f"the cases' evaporation clock K = {K:g} (docs/user-guide.md, \"The evaporation clock\"); every time "
-             "below is physical time. Wall times are this machine's, summed over a run's segments.", ""]
-    walls: list[tuple[str, float]] = []
+    rep = _Report(out, ["# The paper's experiments, reproduced by evapsph", "",
+                        f"`evapsph paper{' --quick' if quick else ''}`. Our numbers beside the paper's "
+                        "(Xiao et al. 2023); every number of ours was measured by this run. The evaporation runs "
+                        f"use the cases' evaporation clock K = {K:g} (docs/user-guide.md, \"The evaporation "
+                        "clock\"); every time below is physical time. Wall times are this machine's, summed over "
+                        "a run's segments.", ""])
     ends = QUICK if quick else FULL
     cap_end = ends["capillary"]
     # --- section 4.1: capillary cases
-    lines += ["## Section 4.1: surface tension", "", "| figure | case | max/min radius at end | paper |",
-              "|---|---|---|---|"]
-    from evapsph.analysis import diagnostics as dg
-
+    lines = ["## Section 4.1: surface tension", "", "| figure | case | max/min radius at end | paper |",
+             "|---|---|---|---|"]
     for fig, case in (("fig03", "square-droplet"), ("fig04", "square-droplet-quintic"),
                       ("fig05", "droplet-coalescence")):
         data = _run(case, out, [], cap_end, quiet)
-        walls.append((case, _wall(data)))
+        rep.walls.append((case, _wall(data)))
         f = data.frame(-1)
         rnd = dg.roundness(f["x"], f["phase"], f["m"], data.config.domain.dx, rho=f["rho"])
         _copy(data.path / "figures" / "phase.png", out / f"{fig}_{case}.png")
         lines.append(f"| {fig[3:].lstrip('0')} | {case} | {rnd:.3f} (t = {f['t'] * 1e3:.3g} ms) | round at 5 ms |")
-    # --- section 4.2: resolution study and the single drop
+    lines += ["", "The water drop merged from two cannot be round at 5 ms: it rings in mode 2 with a viscous "
+              "decay time of ~45 ms (the check against theory is `capillary.merged_drop_ringing`, "
+              "docs/verification.md).", ""]
+    rep.add("capillary", lines)
+    # --- the single drop at n = 3721 (Figs. 9-13): the resolution study's run of that dx
     ev_end = ends["evaporation"]
-    from evapsph.studies.sweep import run_name, sweep
-
     dxs = [repr(dx) for dx in RESOLUTIONS.values()]
-    sweep("single-evaporation", ["domain.dx=" + ",".join(dxs)], out / "study_resolution", end_time=ev_end,
-          log=lambda msg: None)
-    study = [(n, load(out / "study_resolution" / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
-    walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study]
-    initial_distributions([d for _, d in study], [f"n = {n}" for n, _ in study], out / "fig07_resolutions.png")
-    paths = compare_figures([d for _, d in study], out / "study_resolution" / "comparison",
-                            [f"n = {n}" for n, _ in study])
-    _copy(paths[0], out / "fig08_resolution_liquid_mass.png")
-    finals = np.array([d.history["liquid_mass"][-1] / d.history["liquid_mass"][0] for _, d in study])
-    spread = float(finals.max() - finals.min()) / float(finals.mean())
-    lost = 1.0 - finals
-    lost_spread = float(lost.max() - lost.min()) / float(lost.mean())
-    lines += ["", "## Section 4.2: single drop", "",
-              f"Resolution study (Figs. 7, 8), liquid mass / initial at t = {ev_end:g} s: "
-              + ", ".join(f"n = {n}: {v:.6f}" for (n, _), v in zip(study, finals))
-              + f"; spread {spread * 100:.3g} % of the liquid mass, {lost_spread * 100:.3g} % of the evaporated mass "
-              "(the paper: the curves 'almost coincide').", ""]
-    single = dict(study)[3721]
+    study_dir = out / "study_resolution"
+    dx_single = repr(RESOLUTIONS[3721])
+    single = _run_at("single-evaporation", study_dir / run_name([("domain.dx", dx_single)]),
+                     [f"domain.dx={dx_single}"], ev_end, quiet)
+    rep.walls.append(("single drop, n = 3721", _wall(single)))
     names = {"phase.png": "fig09_single_drop.png", "temperature.png": "fig10_temperature.png",
              "vapour.png": "fig11_vapour_mass_fraction.png", "gas_mass.png": "fig12_gas_particle_mass.png",
              "d2.png": "fig13_d2_against_time.png"}
     for src, dst in names.items():
         _copy(single.path / "figures" / src, out / dst)
     h = single.history
-    lines += [f"Single drop (Figs. 9-13) at t = {h['t'][-1]:g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, "
-              f"liquid T {h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K, surface T "
-              f"{np.nanmin(h['interface_T_min']):.2f}-{np.nanmax(h['interface_T_max']):.2f} K. "
-              "Our lines on Fig. 13 add the 2D law, the right reference for a 2D run (see docs/theory.md).", ""]
-    lines += statements(single, spread, lost_spread)
+    rep.add("single", ["## Section 4.2: single drop", "",
+                       f"Single drop (Figs. 9-13) at t = {h['t'][-1]:g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, "
+                       f"liquid T {h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K, surface T "
+                       f"{np.nanmin(h['interface_T_min']):.2f}-{np.nanmax(h['interface_T_max']):.2f} K. Our lines "
+                       "on Fig. 13 add the 2D law, the right reference for a 2D run (see docs/theory.md).", ""]
+            + statements(single))
     # --- interacting drops
     inter_end = ends["interacting"]
     frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
     sweep("interacting-evaporation", ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)],
-          out / "study_spacing", base=frozen, end_time=inter_end, log=lambda msg: None)
+          out / "study_spacing", base=frozen, end_time=inter_end, workers=workers, log=lambda msg: None)
     runs = [load(out / "study_spacing" / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
-    walls += [(f"two drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
+    rep.walls += [(f"two drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
     labels = [f"C = {C}" for C in SPACINGS]
     ref = _run("interacting-evaporation", out, frozen + ["drop_row.count=1", "drop_row.spacing_ratio=10",
                                                          "drop_row.box_spacing_ratio=10"], inter_end, quiet)
-    walls.append(("single drop in the C = 10 box", _wall(ref)))
+    rep.walls.append(("single drop in the C = 10 box", _wall(ref)))
     paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
     _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
-    from evapsph.io.plotting import snapshot_grid
-
     # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
     pick = [runs[0], runs[SPACINGS.index(6)], runs[-1], ref]
     snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "T", out / "fig14_temperature_vs_C.png", "T [K]")
@@ -205,19 +243,35 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False)
         if abs(q - 1) > 0.02:
             break
         smallest = C
-    lines += ["## Section 4.2: interacting drops", "",
-              f"Evaporated mass per drop at t = {inter_end:g} s over the single drop's"
-              f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
-              "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
-              "| ratio | " + " | ".join(f"{q:.4f}" for q in ratios) + " |", "",
-              f"Smallest C within 2 % of the single drop: {smallest if smallest else 'none of those run'}; "
-              f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
-              "to the walls, so the box grows with C.", ""]
-    lines += ["## Wall time of each experiment", "", "| experiment | wall [s] |", "|---|---|"]
-    lines += [f"| {name} | {w:.0f} |" for name, w in walls]
-    total = sum(w for _, w in walls if np.isfinite(w))
-    lines += [f"| all runs | {total:.0f} ({total / 3600:.2f} h) |", "",
-              f"This invocation took {time.perf_counter() - t0:.0f} s (runs that were complete are skipped).", ""]
-    report = out / "report.md"
-    atomic_write_text(report, "\n".join(lines))
-    return report
+    rep.add("interacting", [
+        "## Section 4.2: interacting drops", "",
+        f"Evaporated mass per drop at t = {inter_end:g} s over the single drop's"
+        f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
+        "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
+        "| ratio | " + " | ".join(f"{q:.4f}" for q in ratios) + " |", "",
+        f"Smallest C within 2 % of the single drop: {smallest if smallest else 'none of those run'}; "
+        f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
+        "to the walls, so the box grows with C.", ""])
+    # --- the resolution study (Figs. 7, 8): the finest first, it is the longest
+    order = sorted(dxs, key=float)
+    sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, workers=workers,
+          log=lambda msg: None)
+    study = [(n, load(study_dir / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
+    rep.walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study if n != 3721]
+    initial_distributions([d for _, d in study], [f"n = {n}" for n, _ in study], out / "fig07_resolutions.png")
+    paths = compare_figures([d for _, d in study], study_dir / "comparison", [f"n = {n}" for n, _ in study])
+    _copy(paths[0], out / "fig08_resolution_liquid_mass.png")
+    finals = np.array([d.history["liquid_mass"][-1] / d.history["liquid_mass"][0] for _, d in study])
+    spread = float(finals.max() - finals.min()) / float(finals.mean())
+    lost = 1.0 - finals
+    lost_spread = float(lost.max() - lost.min()) / float(lost.mean())
+    rep.add("resolution", [
+        "## Section 4.2: resolution study", "",
+        f"Resolution study (Figs. 7, 8), liquid mass / initial at t = {ev_end:g} s: "
+        + ", ".join(f"n = {n}: {v:.6f}" for (n, _), v in zip(study, finals))
+        + f"; spread {spread * 100:.3g} % of the liquid mass, {lost_spread * 100:.3g} % of the evaporated mass "
+        "(the paper: the curves 'almost coincide').", "",
+        "| statement | paper | evapsph |", "|---|---|---|",
+        f"| spread of the resolution curves | 'almost coincide' | {spread * 100:.3g} % of the liquid mass, "
+        f"{lost_spread * 100:.3g} % of the evaporated mass |", ""])
+    return rep.path
