@@ -19,7 +19,9 @@ def _threading_defaults() -> None:
 
     if "NUMBA_THREADING_LAYER" not in os.environ:
         os.environ["NUMBA_THREADING_LAYER"] = "omp"
-        os.environ.setdefault("GOMP_SPINCOUNT", "100000")
+        if "OMP_WAIT_POLICY" not in os.environ:
+            # an explicit GOMP_SPINCOUNT would override the user's OMP_WAIT_POLICY=passive
+            os.environ.setdefault("GOMP_SPINCOUNT", "100000")
 
 
 def _parser() -> argparse.ArgumentParser:

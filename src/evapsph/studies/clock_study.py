@@ -118,14 +118,15 @@ def report(runs: dict, out: Path, case: str, end_time: float, log=print) -> Path
     ok = [r["K"] for r in rows if r.get("accepted")]
     best = max(ok) if ok else None
     wall1 = rows[0]["wall_s"]
+    steps1 = rows[0]["steps"]
     lines = [f"# The evaporation clock against K = 1: `{case}` to {end_time:g} s", "",
              "Largest deviation from the K = 1 run over the rows at the same physical times "
              f"(every {ref['t'][1] - ref['t'][0]:.3g} s). Acceptance: d^2 within {D2_BOUND * 100:g} % of d0^2, "
              f"mean liquid and interface T within {T_BOUND:g} K.", "",
              f"Interface means as {SMOOTH_ROWS}-row running means (row by row in brackets); the K = 1 run's own "
              f"row-to-row scatter of the interface T: {noise_floor(ref):.3f} K.", "",
-             "| K | d^2/d0^2 | liquid T [K] | interface T [K] | interface Y | steps | wall [s] | speed-up | "
-             "accepted |", "|---|---|---|---|---|---|---|---|---|"]
+             "| K | d^2/d0^2 | liquid T [K] | interface T [K] | interface Y | flow steps | fewer steps | wall [s] | "
+             "speed-up | accepted |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["K"] == 1.0:
             dev = "reference | - | - | -"
@@ -137,8 +138,10 @@ def report(runs: dict, out: Path, case: str, end_time: float, log=print) -> Path
         else:
             dev = f"{r['status']} | - | - | -"
             acc = "no"
-        speed = wall1 / r["wall_s"] if r["wall_s"] and np.isfinite(r["wall_s"]) else float("nan")
-        lines.append(f"| {r['K']:g} | {dev} | {r['steps']} | {r['wall_s']:.0f} | {speed:.1f} | {acc} |")
+        done = r["status"] == "complete"
+        speed = wall1 / r["wall_s"] if done and r["wall_s"] and np.isfinite(r["wall_s"]) else float("nan")
+        fewer = steps1 / r["steps"] if done else float("nan")
+        lines.append(f"| {r['K']:g} | {dev} | {r['steps']} | {fewer:.1f} | {r['wall_s']:.0f} | {speed:.1f} | {acc} |")
     lines += ["", f"Largest accepted K: {best:g}." if best else "No K was accepted.", ""]
     unstable = [r for r in rows if r["status"] == "unstable"]
     for r in unstable:
@@ -148,6 +151,16 @@ def report(runs: dict, out: Path, case: str, end_time: float, log=print) -> Path
     _figure(runs, rows, out / "clock_study.png")
     log(f"clock study: {table} (largest accepted K: {best})")
     return table
+
+
+def _k_ticks(ax, ks) -> None:
+    """Ticks at the K values run (a log axis's minor labels would overlap)."""
+    from matplotlib.ticker import NullFormatter, NullLocator
+
+    ax.xaxis.set_minor_locator(NullLocator())
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xticks(list(ks))
+    ax.set_xticklabels([f"{k:g}" for k in ks])
 
 
 def _figure(runs: dict, rows: list[dict], path: Path) -> Path:
@@ -161,8 +174,10 @@ def _figure(runs: dict, rows: list[dict], path: Path) -> Path:
         ax = axes.flat[n]
         for i, K in enumerate(Ks):
             h = runs[K].history
+            ok = runs[K].status == "complete"
             ax.plot(h["t"], _series(h, key), color="k" if K == 1.0 else cmap(i / max(len(Ks) - 1, 1)),
-                    lw=2.0 if K == 1.0 else 1.0, label=f"K = {K:g}")
+                    lw=2.0 if K == 1.0 else 1.0, ls="-" if ok else ":",
+                    label=f"K = {K:g}" + ("" if ok else f" ({runs[K].status})"))
         ax.set_xlabel("t [s]")
         ax.set_ylabel(f"{label}" + (f" [{unit}]" if unit != "-" else ""))
         ax.set_title(label)
@@ -177,13 +192,15 @@ def _figure(runs: dict, rows: list[dict], path: Path) -> Path:
         ax.loglog(k, [max(r["interface_T_mean"], 1e-9) / T_BOUND for r in done], "^-", label="interface T / 0.2 K")
         ax.axhline(1.0, color="r", ls="--", lw=1)
         ax.legend(fontsize=8)
+        _k_ticks(ax, k)
     ax.set_xlabel("K")
     ax.set_ylabel("largest deviation / bound")
     ax.set_title("deviation from K = 1 over the window")
     ax.grid(alpha=0.3, which="both")
     ax = axes.flat[5]
-    timed = [r for r in rows if np.isfinite(r["wall_s"])]
+    timed = [r for r in rows if np.isfinite(r["wall_s"]) and r["status"] == "complete"]
     ax.loglog([r["K"] for r in timed], [r["wall_s"] for r in timed], "o-")
+    _k_ticks(ax, [r["K"] for r in timed])
     ax.set_xlabel("K")
     ax.set_ylabel("wall time [s]")
     ax.set_title("cost of the window")
