@@ -45,13 +45,7 @@ QUICK = {"capillary": 1e-3, "evaporation": 2e-3, "interacting": 0.1}
 def _run(case, out, sets, end, quiet):
     path = out / "runs" / (case if not sets else case + "_" + "_".join(s.split("=")[0].split(".")[-1] + "-" +
                                                                      s.split("=")[1] for s in sets))
-    if (path / "status.txt").exists():
-        status = load(path).status
-        if status == "complete":
-            return load(path)
-        if status in ("running", "interrupted") and (path / "checkpoint.h5").exists():
-            return run(None, path, resume=True, progress=not quiet)
-    return run(case, path, overrides=sets, end_time=end, progress=not quiet, force=True)
+    return _run_at(case, path, sets, end, quiet)
 
 
 def _wall(data) -> float:
@@ -112,10 +106,15 @@ def _copy(src: Path, dst: Path) -> Path:
 
 
 def _run_at(case, path: Path, sets, end, quiet):
-    """Run (or resume, or reuse) ``case`` in ``path``."""
+    """Run (or resume, or reuse) ``case`` in ``path``; a complete run stopped before its
+    figures were drawn gets them now."""
     if (path / "status.txt").exists():
         status = load(path).status
         if status == "complete":
+            if not (path / "figures" / "phase.png").exists():
+                from evapsph.io.plotting import run_figures
+
+                run_figures(path)
             return load(path)
         if status in ("running", "interrupted") and (path / "checkpoint.h5").exists():
             return run(None, path, resume=True, progress=not quiet)
