@@ -48,6 +48,15 @@ def _run(case, out, sets, end, quiet):
     return _run_at(case, path, sets, end, quiet)
 
 
+def _not_complete(runs) -> list[str]:
+    """Report lines for the runs of a study that did not complete (empty if all did)."""
+    bad = [(label, d) for label, d in runs if d.status != "complete"]
+    if not bad:
+        return []
+    return ["Not every run of this study completed, so its figures and numbers are not given:", ""] + [
+        f"- {label}: {d.status}" + (f", {d.message}" if d.message else "") for label, d in bad]
+
+
 def _wall(data) -> float:
     """The run's wall time from its ``timing.json`` (NaN if it wrote none)."""
     return float(data.timing.get("wall_s", float("nan")))
@@ -224,39 +233,47 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
           out / "study_spacing", base=frozen, end_time=inter_end, workers=workers, log=lambda msg: None)
     runs = [load(out / "study_spacing" / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
     rep.walls += [(f"two drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
-    labels = [f"C = {C}" for C in SPACINGS]
-    ref = _run("interacting-evaporation", out, frozen + ["drop_row.count=1", "drop_row.spacing_ratio=10",
-                                                         "drop_row.box_spacing_ratio=10"], inter_end, quiet)
-    rep.walls.append(("single drop in the C = 10 box", _wall(ref)))
-    paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
-    _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
-    # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
-    pick = [runs[0], runs[SPACINGS.index(6)], runs[-1], ref]
-    snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "T", out / "fig14_temperature_vs_C.png", "T [K]")
-    snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "Y", out / "fig15_vapour_vs_C.png", "Y")
-    m_ref = (ref.history["liquid_mass"][0] - ref.history["liquid_mass"][-1])
-    ratios = [float((r.history["liquid_mass"][0] - r.history["liquid_mass"][-1]) / 2 / m_ref) for r in runs]
-    # the smallest C from which every larger spacing is within 2 % of the single drop
-    smallest = None
-    for C, q in reversed(list(zip(SPACINGS, ratios))):
-        if abs(q - 1) > 0.02:
-            break
-        smallest = C
-    rep.add("interacting", [
-        "## Section 4.2: interacting drops", "",
-        f"Evaporated mass per drop at t = {inter_end:g} s over the single drop's"
-        f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
-        "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
-        "| ratio | " + " | ".join(f"{q:.4f}" for q in ratios) + " |", "",
-        f"Smallest C within 2 % of the single drop: {smallest if smallest else 'none of those run'}; "
-        f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
-        "to the walls, so the box grows with C.", ""])
+    failed = _not_complete([(f"C = {C}", r) for C, r in zip(SPACINGS, runs)])
+    if failed:
+        rep.add("interacting", ["## Section 4.2: interacting drops", "", *failed, ""])
+    if not failed:
+        labels = [f"C = {C}" for C in SPACINGS]
+        ref = _run("interacting-evaporation", out, frozen + ["drop_row.count=1", "drop_row.spacing_ratio=10",
+                                                             "drop_row.box_spacing_ratio=10"], inter_end, quiet)
+        rep.walls.append(("single drop in the C = 10 box", _wall(ref)))
+        paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
+        _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
+        # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
+        pick = [runs[0], runs[SPACINGS.index(6)], runs[-1], ref]
+        snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "T", out / "fig14_temperature_vs_C.png", "T [K]")
+        snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "Y", out / "fig15_vapour_vs_C.png", "Y")
+        m_ref = (ref.history["liquid_mass"][0] - ref.history["liquid_mass"][-1])
+        ratios = [float((r.history["liquid_mass"][0] - r.history["liquid_mass"][-1]) / 2 / m_ref) for r in runs]
+        # the smallest C from which every larger spacing is within 2 % of the single drop
+        smallest = None
+        for C, q in reversed(list(zip(SPACINGS, ratios))):
+            if abs(q - 1) > 0.02:
+                break
+            smallest = C
+        rep.add("interacting", [
+            "## Section 4.2: interacting drops", "",
+            f"Evaporated mass per drop at t = {inter_end:g} s over the single drop's"
+            f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
+            "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
+            "| ratio | " + " | ".join(f"{q:.4f}" for q in ratios) + " |", "",
+            f"Smallest C within 2 % of the single drop: {smallest if smallest else 'none of those run'}; "
+            f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
+            "to the walls, so the box grows with C.", ""])
     # --- the resolution study (Figs. 7, 8): the finest first, it is the longest
     order = sorted(dxs, key=float)
     sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, workers=workers,
           log=lambda msg: None)
     study = [(n, load(study_dir / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
     rep.walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study if n != 3721]
+    failed = _not_complete([(f"n = {n}", d) for n, d in study])
+    if failed:
+        rep.add("resolution", ["## Section 4.2: resolution study", "", *failed, ""])
+        return rep.path
     initial_distributions([d for _, d in study], [f"n = {n}" for n, _ in study], out / "fig07_resolutions.png")
     paths = compare_figures([d for _, d in study], study_dir / "comparison", [f"n = {n}" for n, _ in study])
     _copy(paths[0], out / "fig08_resolution_liquid_mass.png")
