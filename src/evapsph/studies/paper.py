@@ -185,10 +185,10 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
     K = load_config("single-evaporation").evaporation.acceleration
     rep = _Report(out, ["# The paper's experiments, reproduced by evapsph", "",
                         f"`evapsph paper{' --quick' if quick else ''}`. Our numbers beside the paper's "
-                        "(Xiao et al. 2023); every number of ours was measured by this run. The evaporation runs "
-                        f"use the cases' evaporation clock K = {K:g} (docs/user-guide.md, \"The evaporation "
-                        "clock\"); every time below is physical time. Wall times are this machine's, summed over "
-                        "a run's segments.", ""])
+                        "(Xiao et al. 2023); every number of ours was measured by this run. Each evaporation "
+                        "experiment states its evaporation clock K (docs/user-guide.md, \"The evaporation clock\"; "
+                        f"the cases' default is now K = {K:g}); every time below is physical time. Wall times are "
+                        "this machine's, summed over a run's segments.", ""])
     ends = QUICK if quick else FULL
     cap_end = ends["capillary"]
     # --- section 4.1: capillary cases
@@ -221,7 +221,8 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
         _copy(single.path / "figures" / src, out / dst)
     h = single.history
     rep.add("single", ["## Section 4.2: single drop", "",
-                       f"Single drop (Figs. 9-13) at t = {h['t'][-1]:g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, "
+                       f"Single drop (Figs. 9-13, K = {single.config.evaporation.acceleration:g}) at "
+                       f"t = {h['t'][-1]:g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, "
                        f"liquid T {h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K, surface T "
                        f"{np.nanmin(h['interface_T_min']):.2f}-{np.nanmax(h['interface_T_max']):.2f} K. Our lines "
                        "on Fig. 13 add the 2D law, the right reference for a 2D run (see docs/theory.md).", ""]
@@ -257,7 +258,8 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
             smallest = C
         rep.add("interacting", [
             "## Section 4.2: interacting drops", "",
-            f"Evaporated mass per drop at t = {inter_end:g} s over the single drop's"
+            f"Evaporated mass per drop at t = {inter_end:g} s (K = {runs[0].config.evaporation.acceleration:g}) "
+        "over the single drop's"
             f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
             "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
             "| ratio | " + " | ".join(f"{q:.4f}" for q in ratios) + " |", "",
