@@ -169,3 +169,25 @@ def test_acceleration_leaves_a_capillary_case_unchanged():
 def test_bad_K_raises_config_error_from_python():
     with pytest.raises(ConfigError, match=r"\[evaporation\] acceleration"):
         load_config("single-evaporation", ["evaporation.acceleration=-1"])
+
+
+def test_the_default_clock_holds_through_the_start_where_K50_does_not():
+    """The cases' default K = 35 was chosen below K = 50 because K = 50 went unstable at
+    dx = 0.05 mm in the start's vapour burst (a corner gas particle left the box at 15 ms,
+    step 462). Both at that dx for 20 ms: the default holds, K = 50 does not."""
+    from evapsph.engine.solver import SimulationUnstable
+
+    cfg = load_config("single-evaporation", ["domain.dx=5e-5"])
+    assert cfg.evaporation.acceleration == 35.0
+    sim = Simulation(cfg)
+    while sim.t < 2e-2 * (1 - 1e-12):
+        sim.step(2e-2 - sim.t)
+        if sim.step_count % 50 == 0:
+            sim.check()
+    sim.check()
+    bad = _sim(50.0, "domain.dx=5e-5")  # the later dx overrides COARSE
+    with pytest.raises(SimulationUnstable):
+        while bad.t < 2e-2:
+            bad.step()
+            if bad.step_count % 50 == 0:
+                bad.check()
