@@ -75,24 +75,26 @@ def kick(dt, v, phase, acc, acc_st, gx, gy):
 
 
 @njit(cache=True)
-def kick_transfer(dt, v, m, mdot, ptr, phase, acc, acc_st, gx, gy):
-    """The kick with mass transfer, in momentum form: (m v)_new = m v + dt (m a + p_tr),
-    v = (m v)_new / (m + dt mdot); p_tr carries each transferred mass's momentum."""
+def kick_transfer(dt, f, v, m, mdot, ptr, phase, acc, acc_st, gx, gy):
+    """The kick with mass transfer, in momentum form: (m v)_new = m v + dt (m a + f p_tr),
+    v = (m v)_new / (m + dt f mdot); p_tr carries each transferred mass's momentum and f
+    is the evaporation clock's factor on the transport rates (1: none)."""
     for i in range(phase.size):
         if phase[i] != BOUNDARY:
             mi = m[i]
-            mn = mi + dt * mdot[i]
-            v[i, 0] = (mi * v[i, 0] + dt * (mi * (acc[i, 0] + acc_st[i, 0] + gx) + ptr[i, 0])) / mn
-            v[i, 1] = (mi * v[i, 1] + dt * (mi * (acc[i, 1] + acc_st[i, 1] + gy) + ptr[i, 1])) / mn
+            mn = mi + dt * (f * mdot[i])
+            v[i, 0] = (mi * v[i, 0] + dt * (mi * (acc[i, 0] + acc_st[i, 0] + gx) + f * ptr[i, 0])) / mn
+            v[i, 1] = (mi * v[i, 1] + dt * (mi * (acc[i, 1] + acc_st[i, 1] + gy) + f * ptr[i, 1])) / mn
 
 
 @njit(cache=True)
-def wall_sum(a, phase):
+def wall_sum(a, phase, f):
+    """sum over the wall particles of f a_i."""
     out = np.zeros(a.shape[1])
     for i in range(phase.size):
         if phase[i] == BOUNDARY:
             for d in range(a.shape[1]):
-                out[d] += a[i, d]
+                out[d] += f * a[i, d]
     return out
 
 
@@ -106,23 +108,23 @@ def drift(dt, x, v, rho, phase, drho, xsph):
 
 
 @njit(cache=True)
-def integrate_transfer(dt, m, rho, T, Y, M, phase, mdot, qdot, dT, cp, frozen, drho):
-    """T, m, M, Y of the fluid (walls are Dirichlet); the mass source of eq. (3) goes
-    into ``drho`` (or, frozen, straight into rho). Returns the budget increments
-    (vapour absorbed by the walls, heat conducted into them, evaporated mass, sum of
-    mdot c_p T_new)."""
+def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, qdot, dT, cp, frozen, drho):
+    """T, m, M, Y of the fluid (walls are Dirichlet) over dt with the transport rates
+    times f (the evaporation clock); the mass source of eq. (3) goes into ``drho`` (or,
+    frozen, straight into rho). Returns the budget increments (vapour absorbed by the
+    walls, heat conducted into them, evaporated mass, sum of mdot c_p T_new)."""
     absorbed = 0.0
     wall_heat = 0.0
     evaporated = 0.0
     enthalpy = 0.0
     for i in range(m.size):
         ph = phase[i]
-        md = mdot[i]
+        md = f * mdot[i]
         if ph == BOUNDARY:
             absorbed += dt * md
-            wall_heat += dt * qdot[i]
+            wall_heat += dt * (f * qdot[i])
             continue
-        T[i] += dt * dT[i]
+        T[i] += dt * (f * dT[i])
         if ph == GAS:
             M[i] += dt * md
             if frozen:
@@ -253,12 +255,14 @@ class Simulation:
         self.dt_transport = min(transport) if transport else math.inf  # bound on K dt of one transport pass
         if K == 1.0 or self.frozen:
             # the transport limits bound the flow step itself (K = 1: the paper's step, unchanged)
-            self.dt_fixed = min(v / K if k in TRANSPORT_LIMITS else v for k, v in self.limits.items())
+            self.flow_limits = {k: (v / K if k in TRANSPORT_LIMITS else v) for k, v in self.limits.items()}
         else:
             # K > 1 sub-cycles the transport instead (see step())
-            flow = [v for k, v in self.limits.items() if k not in TRANSPORT_LIMITS]
-            self.dt_fixed = min(flow) if flow else self.dt_transport / K
-        self._rates_k = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2)))
+            self.flow_limits = {k: v for k, v in self.limits.items() if k not in TRANSPORT_LIMITS} or {
+                k: v / K for k, v in self.limits.items()}
+        self.dt_fixed = min(self.flow_limits.values())
+        # scratch of the sub-cycled step: mass before the step, summed scaled rates, source
+        self._sub = (np.empty(n), np.empty(n), np.empty((n, 2)), np.empty(n), np.empty(n), np.empty((n, 2)))
         area = self.layout.cell_area  # the paper's V = (spacing)^2 on the square lattice
         self.m_ref = (cfg.liquid.rho * area, cfg.gas.rho * area)
         self.energy0 = self.energy_total()
@@ -341,27 +345,12 @@ class Simulation:
         return self.t / self.K
 
     def binding_limit(self) -> str:
-        """Name of the limit that sets the flow step now (``transport x n`` when sub-cycled)."""
-        lim = dict(self.limits)
-        K = self.K
-        if K == 1.0 or self.frozen:
-            lim = {k: (v / K if k in TRANSPORT_LIMITS else v) for k, v in lim.items()}
-        else:
-            lim = {k: v for k, v in lim.items() if k not in TRANSPORT_LIMITS} or {
-                k: v / K for k, v in lim.items()}
+        """Name of the limit that sets the flow step now."""
+        lim = dict(getattr(self, "flow_limits", self.limits))
         if not self.frozen:
             a_max = max_acceleration(self.acc, self.acc_st, self.state.phase, *self.gravity)
             lim["body force"] = force_limit(a_max, self.h)
         return min(lim, key=lim.get)
-
-    def _scaled_rates(self, factor: float):
-        """(mdot, qdot, dT, ptr) times ``factor`` (the arrays themselves when it is 1)."""
-        if factor == 1.0:
-            return self.mdot, self.qdot, self.dT, self.ptr
-        out = self._rates_k
-        for src, dst in zip((self.mdot, self.qdot, self.dT, self.ptr), out):
-            np.multiply(src, factor, out=dst)
-        return out
 
     def _tally(self, budget) -> None:
         absorbed, wall_heat, evaporated, enthalpy = budget
@@ -394,17 +383,16 @@ class Simulation:
                 self.wall_impulse += dt * wall
                 self.csf_impulse += dt * csf
                 if self.evaporation:
-                    mdot, qdot, dT, ptr = self._scaled_rates(K)
-                    self.wall_impulse += dt * wall_sum(ptr, s.phase)
-                    kick_transfer(dt, s.v, s.m, mdot, ptr, s.phase, self.acc, self.acc_st, *self.gravity)
+                    self.wall_impulse += dt * wall_sum(self.ptr, s.phase, K)
+                    kick_transfer(dt, K, s.v, s.m, self.mdot, self.ptr, s.phase, self.acc, self.acc_st,
+                                  *self.gravity)
                 else:
                     kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
                 kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
                                num.xsph_eps, self.drho, self.xsph)
             if self.evaporation:
-                mdot, qdot, dT, ptr = self._scaled_rates(K)
-                self._tally(integrate_transfer(dt, s.m, s.rho, s.T, s.Y, s.M, s.phase, mdot, qdot, dT,
-                                               self.props.cp, self.frozen, self.drho))
+                self._tally(integrate_transfer(dt, K, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.qdot,
+                                               self.dT, self.props.cp, self.frozen, self.drho))
             if not self.frozen:
                 drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
         self.step_count += 1
@@ -430,23 +418,22 @@ class Simulation:
         so mass, vapour, energy and momentum budgets hold as in the single-pass step."""
         s, num, nl = self.state, self.cfg.numerics, self.neighbours
         f = self.K / nsub
-        n = s.n
-        m0 = s.m.copy()
-        mdot_sum = np.zeros(n)
-        ptr_sum = np.zeros((n, 2))
-        src = np.zeros(n)
+        m0, mdot_sum, ptr_sum, src, tmp, tmp2 = self._sub
+        m0[:] = s.m
+        mdot_sum[:] = 0.0
+        ptr_sum[:] = 0.0
+        src[:] = 0.0
         for k in range(nsub):
             if k:
                 self.compute_transfer()
-            mdot, qdot, dT, ptr = self._scaled_rates(f)
-            mdot_sum += mdot
-            ptr_sum += ptr
-            self._tally(integrate_transfer(dt, s.m, s.rho, s.T, s.Y, s.M, s.phase, mdot, qdot, dT,
-                                           self.props.cp, False, src))
+            mdot_sum += np.multiply(self.mdot, f, out=tmp)
+            ptr_sum += np.multiply(self.ptr, f, out=tmp2)
+            self._tally(integrate_transfer(dt, f, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.qdot,
+                                           self.dT, self.props.cp, False, src))
         wall, csf = force_sums(m0, self.acc, self.acc_st, s.phase)
-        self.wall_impulse += dt * wall + dt * wall_sum(ptr_sum, s.phase)
+        self.wall_impulse += dt * wall + dt * wall_sum(ptr_sum, s.phase, 1.0)
         self.csf_impulse += dt * csf
-        kick_transfer(dt, s.v, m0, mdot_sum, ptr_sum, s.phase, self.acc, self.acc_st, *self.gravity)
+        kick_transfer(dt, 1.0, s.v, m0, mdot_sum, ptr_sum, s.phase, self.acc, self.acc_st, *self.gravity)
         kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
                        num.xsph_eps, self.drho, self.xsph)
         self.drho += src
