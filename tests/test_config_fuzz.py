@@ -36,7 +36,7 @@ configs = st.one_of(
 )
 
 
-@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=400, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(configs)
 def test_random_configs_give_a_one_line_error_or_a_valid_config(data):
     try:
@@ -52,7 +52,7 @@ def test_random_configs_give_a_one_line_error_or_a_valid_config(data):
     assert again.model_dump() == cfg.model_dump()
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(sorted(SECTIONS)), st.data(), values)
 def test_one_mutated_key_of_a_real_case(sec, data, value):
     """A built-in case with one key set to an arbitrary value: an error naming that section, or valid."""
@@ -80,3 +80,5 @@ def test_one_mutated_key_of_a_real_case(sec, data, value):
             Simulation(cfg).advance(1.0, max_steps=2)
         except SimulationUnstable as err:
             assert "\n" not in str(err)
+        except ConfigError as err:  # a clock whose transport would crawl (SUBSTEPS_MAX)
+            assert "\n" not in str(err) and str(err).startswith("[evaporation] acceleration"), err

@@ -47,7 +47,7 @@ import numpy as np
 from numba import njit
 
 from evapsph.physics import kernels
-from evapsph.config import Config
+from evapsph.config import Config, ConfigError
 from evapsph.physics.equation_of_state import update_pressure
 from evapsph.engine.geometry import Layout, build_particles
 from evapsph.engine.neighbours import NeighbourList
@@ -60,6 +60,11 @@ from evapsph.physics.saturation import Saturation
 from evapsph.physics.shepard import shepard_filter
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
+
+
+# Most transport sub-steps one flow step may take (engine/clock.py): past it the clock
+# buys nothing over K = 1 and a run would crawl; the paper's drop at K = 35 takes 6
+SUBSTEPS_MAX = 1000
 
 
 class SimulationUnstable(RuntimeError):
@@ -261,6 +266,8 @@ class Simulation:
             self.flow_limits = {k: v for k, v in self.limits.items() if k not in TRANSPORT_LIMITS} or {
                 k: v / K for k, v in self.limits.items()}
         self.dt_fixed = min(self.flow_limits.values())
+        if K != 1.0 and not self.frozen:
+            self._check_substeps()
         # scratch of the sub-cycled step: mass before the step, summed scaled rates, source
         self._sub = (np.empty(n), np.empty(n), np.empty((n, 2)), np.empty(n), np.empty(n), np.empty((n, 2)))
         area = self.layout.cell_area  # the paper's V = (spacing)^2 on the square lattice
@@ -268,6 +275,18 @@ class Simulation:
         self.energy0 = self.energy_total()
         self.liquid_mass0 = float(s.m[s.phase == LIQUID].sum())
         self.vapour0 = float(s.M[s.phase == GAS].sum())
+
+    def _check_substeps(self) -> None:
+        """Refuse a clock whose transport would take more than SUBSTEPS_MAX sub-steps per
+        flow step: the run would crawl with no gain over K = 1 (one line, naming the key)."""
+        need = self.K * self.dt_fixed / self.dt_transport
+        if need > SUBSTEPS_MAX:
+            name = min((k for k in self.limits if k in TRANSPORT_LIMITS), key=self.limits.get)
+            raise ConfigError(f"[evaporation] acceleration = {self.K:g} needs {need:.3g} transport sub-steps "
+                              f"per flow step (at most {SUBSTEPS_MAX}): the {name} limit "
+                              f"({self.dt_transport:.3g} s) is far below the flow's ({self.dt_fixed:.3g} s); "
+                              f"lower the acceleration, or check the conductivities, heat capacities "
+                              f"and diffusivity")
 
     # --- the models, in order -------------------------------------------------------
     def compute_rates(self):
