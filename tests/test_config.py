@@ -26,6 +26,11 @@ BAD = [
     (["domain.dx=1e-7"], "above [domain] max_particles"),
     # a sound speed past 1e154 m/s overflows c^2 into NaN pressures (found by the fuzz test)
     (["numerics.sound_speed_gas=1e200"], "[numerics] sound_speed_gas: input should be less than or equal to 10000"),
+    # a TOML true where a number belongs is not 1.0, nor "3" 3.0 (gas.cp = true ran for hours)
+    (["gas.cp=true"], "[gas] cp: input should be a valid number"),
+    (['run.end_time="3"'], "[run] end_time: input should be a valid number"),
+    (["numerics.shepard_every=2.5"], "[numerics] shepard_every: input should be a valid integer"),
+    (["domain.gravity=[true, 0.0]"], "[domain] gravity.0: input should be a valid number"),
 ]
 
 

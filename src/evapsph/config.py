@@ -11,9 +11,9 @@ import math
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, Strict, model_validator
 
 
 class ConfigError(ValueError):
@@ -27,8 +27,13 @@ def _f(default, unit: str, desc: str, **kw):
     return Field(default, description=desc, json_schema_extra={"unit": unit}, **kw)
 
 
+# Numbers are strict (a TOML true or "3" where a number belongs is an error, not 1.0 or
+# 3.0); a pair may come as a TOML array, its two entries strict numbers.
+Pair = Annotated[tuple[float, float], Strict(False)]
+
+
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False, strict=True)
 
 
 class Domain(_Section):
@@ -39,7 +44,7 @@ class Domain(_Section):
     lattice: Literal["square", "hexagonal"] = _f(
         "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
-    gravity: tuple[float, float] = _f((0.0, 0.0), "m/s^2", "gravitational acceleration (gx, gy); zero in every paper case")
+    gravity: Pair = _f((0.0, 0.0), "m/s^2", "gravitational acceleration (gx, gy); zero in every paper case")
     max_particles: int = _f(
         5_000_000, "-", "refuse a domain with more fluid particles than this (a guard against a mistyped dx: a particle "
         "takes about 2.4 kB with evaporation on); raise it on a machine with the memory", ge=1)
@@ -74,7 +79,7 @@ class Droplet(_Section):
     y: float = _f(1.2e-3, "m", "centre y")
     radius: float | None = _f(None, "m", "radius of a circular drop (give radius or side)", gt=0)
     side: float | None = _f(None, "m", "side of a square drop (give radius or side)", gt=0)
-    velocity: tuple[float, float] = _f((0.0, 0.0), "m/s", "initial velocity of the drop")
+    velocity: Pair = _f((0.0, 0.0), "m/s", "initial velocity of the drop")
     mode: int = _f(0, "-", "surface-oscillation mode n of an initial velocity perturbation (0 = none)", ge=0, le=20)
     amplitude: float = _f(0.0, "m/s", "velocity amplitude of the mode-n perturbation at the surface", ge=0)
     mode_angle: float = _f(0.0, "degree", "direction of the mode's first crest from the x axis", ge=-180, le=180)
