@@ -26,6 +26,9 @@ BAD = [
     (["domain.dx=1e-7"], "above [domain] max_particles"),
     # a sound speed past 1e154 m/s overflows c^2 into NaN pressures (found by the fuzz test)
     (["numerics.sound_speed_gas=1e200"], "[numerics] sound_speed_gas: input should be less than or equal to 10000"),
+    # found by the fuzz test: c^2 underflowing to 0, and width/dx overflowing an int
+    (["numerics.sound_speed_liquid=2e-263"], "[numerics] sound_speed_liquid: input should be greater than or equal to 0.01"),
+    (["domain.dx=2e-263"], "[domain] width/dx = 1.2e+260 particles across; check [domain] dx"),
     # a TOML true where a number belongs is not 1.0, nor "3" 3.0 (gas.cp = true ran for hours)
     (["gas.cp=true"], "[gas] cp: input should be a valid number"),
     (['run.end_time="3"'], "[run] end_time: input should be a valid number"),

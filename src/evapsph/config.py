@@ -118,10 +118,11 @@ class Numerics(_Section):
     kernel: Literal["hyperbolic", "cubic", "quintic"] = _f("hyperbolic", "-", "smoothing kernel (paper eq. 2 = hyperbolic)")
     cfl: float = _f(0.2, "-", "acoustic CFL number", gt=0, le=1)
     # at most 1e4 m/s, above any real fluid's: a larger one only shrinks the time step
-    # (and past 1e154 m/s its square overflows)
-    sound_speed_liquid: float = _f(5.0, "m/s", "numerical sound speed of the liquid", gt=0, le=1e4)
+    # (and past 1e154 m/s its square overflows); at least 1 cm/s, below which no drop's flow
+    # stays weakly compressible (and a tiny one's square underflows to 0)
+    sound_speed_liquid: float = _f(5.0, "m/s", "numerical sound speed of the liquid", ge=0.01, le=1e4)
     sound_speed_gas: float = _f(20.0, "m/s", "numerical sound speed of the gas; stable only if rho_g c_g^2 > 2 p_r",
-                                gt=0, le=1e4)
+                                ge=0.01, le=1e4)
     p_ref: float = _f(150.0, "Pa", "background pressure p_r of eq. 8", ge=0)
     shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
@@ -214,13 +215,16 @@ class Config(_Section):
         d = self.domain
         for name, length in (("width", d.width), ("height", d.height)):
             cells = length / d.dx
+            if not math.isfinite(cells) or cells > 1e9:
+                raise ValueError(f"[domain] {name}/dx = {cells:g} particles across; check [domain] dx "
+                                 f"(lengths are in metres: 0.04 mm is 4e-5)")
             if abs(cells - round(cells)) > 1e-6 * max(cells, 1.0):
                 raise ValueError(f"[domain] {name} = {length:g} m is not a whole number of dx = {d.dx:g} m; "
                                  f"choose dx so that {name}/dx is an integer")
             if round(cells) < 8:
                 raise ValueError(f"[domain] {name}/dx = {cells:g} is below 8 particles; reduce [domain] dx "
                                  f"(lengths are in metres: 0.04 mm is 4e-5)")
-        n_fluid = round(d.width / d.dx) * round(d.height / d.dx)
+        n_fluid = (d.width / d.dx) * (d.height / d.dx)  # a float: a dx of 1e-300 must not overflow an int
         if n_fluid > d.max_particles:
             raise ValueError(f"[domain] dx = {d.dx:g} m gives {n_fluid:.3g} fluid particles, above [domain] max_particles "
                              f"= {d.max_particles:.3g} (about 2.4 kB each); check dx (lengths are in metres: 0.04 mm "
