@@ -16,6 +16,7 @@ from evapsph.engine.state import LIQUID
 from test_long_runs import _evapsph, _same_run, _wait_for
 
 COARSE = ["domain.dx=8e-5"]
+NO_RAMP = "evaporation.acceleration_ramp=0"
 
 
 def _sim(K, *sets):
@@ -40,7 +41,7 @@ def test_frozen_transport_at_K_is_the_K1_state_at_the_same_physical_time():
 def test_K_multiplies_the_transport_per_flow_step():
     """Moving drop: after one step, the liquid's mass loss at K is K times that at K = 1
     over the same flow step (the rates themselves are the same physical rates)."""
-    a, b = _sim(1.0), _sim(10.0)
+    a, b = _sim(1.0), _sim(10.0, NO_RAMP)
     m0 = a.state.m[a.state.phase == LIQUID].sum()
     a.step()
     b.step()
@@ -70,7 +71,7 @@ def test_subcycling_past_the_conduction_limit_keeps_every_budget():
 def test_history_times_are_physical_and_flow_time_is_t_over_K(tmp_path):
     K = 20.0
     data = evapsph.run("single-evaporation", tmp_path / "r", overrides=COARSE + [
-        f"evaporation.acceleration={K!r}", "output.figures=false", "output.vtk=false",
+        f"evaporation.acceleration={K!r}", NO_RAMP, "output.figures=false", "output.vtk=false",
         "run.output_interval=2e-3", "output.history_interval=5e-4"], end_time=1e-2)
     h = data.history
     np.testing.assert_allclose(h["t"], np.arange(21) * 5e-4, rtol=1e-12, atol=1e-15)
@@ -80,6 +81,30 @@ def test_history_times_are_physical_and_flow_time_is_t_over_K(tmp_path):
     assert "clock K = 20" in (tmp_path / "r" / "run.log").read_text()
     timing = data.timing
     assert timing["steps"] == int(h["step"][-1]) and timing["wall_s"] > 0
+
+
+def test_the_clock_ramps_from_1_to_K_and_flow_time_sums_the_flow_steps():
+    """K = 50 with a 10 ms ramp: the factor rises linearly from 1 at t = 0 to 50 at 10 ms
+    and stays there; the flow time is the sum of the flow steps, within 1 % of the ramp's
+    integral ln(K) T_r / (K - 1) + (t - T_r) / K (each step takes the factor at its start)."""
+    K, T_r = 50.0, 1e-2
+    sim = _sim(K, f"evaporation.acceleration_ramp={T_r!r}")
+    seen = []
+    while sim.t < 2 * T_r:
+        seen.append((sim.t, sim.clock_factor()))
+        sim.step()
+    t, k = np.array(seen).T
+    assert k[0] == 1.0 and k[-1] == K
+    on = t < T_r
+    np.testing.assert_allclose(k[on], 1 + (K - 1) * t[on] / T_r, rtol=1e-14)
+    assert np.all(k[~on] == K) and np.all(np.diff(k) >= 0)
+    exact = np.log(K) * T_r / (K - 1) + (sim.t - T_r) / K
+    assert sim.flow_time == pytest.approx(exact, rel=1e-2)
+    assert sim.flow_time > sim.t / K * 1.5  # the ramp's slow start shows in the flow time
+    # K = 1 has no ramp to speak of: the factor is exactly 1 at every step
+    one = _sim(1.0)
+    one.step()
+    assert one.clock_factor() == 1.0 and one.flow_time == one.t
 
 
 def test_equivalence_bound_at_coarse_resolution():
@@ -190,23 +215,22 @@ def test_bad_K_raises_config_error_from_python():
         load_config("single-evaporation", ["evaporation.acceleration=-1"])
 
 
-def test_the_default_clock_holds_through_the_start_where_K50_does_not():
-    """The cases' default K = 35 was chosen below K = 50 because K = 50 went unstable at
-    dx = 0.05 mm in the start's vapour burst (a corner gas particle left the box at 15 ms,
-    step 462). Both at that dx for 20 ms: the default holds, K = 50 does not."""
+def test_the_ramp_holds_the_start_where_the_full_clock_at_t0_does_not():
+    """At full K from t = 0 the start's vapour burst throws a corner gas particle out of the
+    box (K = 50 at dx = 0.05 mm: step 350, t = 11 ms). The cases' default clock, ramped
+    from 1 over its first 20 ms, holds through 30 ms at that dx; K = 50 unramped does not."""
     from evapsph.engine.solver import SimulationUnstable
 
+    def run(sim, end=3e-2):
+        while sim.t < end * (1 - 1e-12):
+            sim.step(end - sim.t)
+            if sim.step_count % 50 == 0:
+                sim.check()
+        sim.check()
+
     cfg = load_config("single-evaporation", ["domain.dx=5e-5"])
-    assert cfg.evaporation.acceleration == 35.0
-    sim = Simulation(cfg)
-    while sim.t < 2e-2 * (1 - 1e-12):
-        sim.step(2e-2 - sim.t)
-        if sim.step_count % 50 == 0:
-            sim.check()
-    sim.check()
-    bad = _sim(50.0, "domain.dx=5e-5")  # the later dx overrides COARSE
-    with pytest.raises(SimulationUnstable):
-        while bad.t < 2e-2:
-            bad.step()
-            if bad.step_count % 50 == 0:
-                bad.check()
+    assert cfg.evaporation.acceleration >= 35 and cfg.evaporation.acceleration_ramp == 2e-2
+    run(Simulation(cfg))
+    with pytest.raises(SimulationUnstable, match="left the domain"):
+        run(Simulation(load_config("single-evaporation", ["domain.dx=5e-5", "evaporation.acceleration=50",
+                                                          NO_RAMP])))

@@ -165,6 +165,10 @@ class Evaporation(_Section):
         1.0, "-", "evaporation clock K: every transport rate (conduction, latent heat, vapour transfer, the walls' "
         "uptake, the mass source) runs K times faster than the flow; times shown are transport time (1 = the "
         "paper's physics; docs/user-guide.md)", gt=0, le=ACCELERATION_MAX)
+    acceleration_ramp: float = _f(
+        0.02, "s", "the clock's start: K rises linearly from 1 to acceleration over this much transport time "
+        "(at full K from t = 0 the start's vapour burst can throw a gas particle out of the box; 0 = no ramp; "
+        "not in frozen mode)", ge=0, le=1e3)
     heat_transfer: bool = _f(True, "-", "conduction with the latent-heat sink (eq. 5); false: T stays fixed")
     mass_transfer: bool = _f(True, "-", "gas-liquid (eq. 10) and gas-gas (eq. 12) transfer")
     frozen: bool = _f(False, "-", "verification mode: particles do not move, only T, Y and mass evolve")

@@ -30,7 +30,10 @@ The evaporation clock (``[evaporation] acceleration = K``, :mod:`evapsph.engine.
 transport rate (conduction and the latent-heat sink, the gas-liquid and gas-gas vapour
 transfer, the walls' uptake and the mass source of continuity) is multiplied by K, so
 one flow step dt carries K dt of transport. ``Simulation.t`` is the transport (physical)
-time; the flow has advanced ``flow_time = t / K``. The conduction and diffusion limits
+time; the flow has advanced ``flow_time`` (the sum of the flow steps; t / K past the ramp's
+end). The clock starts at 1 and rises linearly to K over ``acceleration_ramp`` of transport
+time (not in frozen mode): at full K from t = 0 the start's vapour burst sent a corner gas
+particle out of the box (K = 50 at dx = 0.05 mm, 11 ms). The conduction and diffusion limits
 bound K dt; past them (K > 1 only) the transport is sub-cycled within the flow step:
 n sub-steps of K dt / n, each a full transport pass on the flow step's pair list.
 K = 1 is the paper's model bit for bit.
@@ -211,6 +214,7 @@ class Simulation:
         self.gravity = tuple(float(g) for g in cfg.domain.gravity)
         self.eta2 = (num.eta * self.h) ** 2
         self.t = 0.0
+        self.flow_t = 0.0
         self.step_count = 0
         self.dt = 0.0
         self.wall_impulse = np.zeros(2)
@@ -239,7 +243,8 @@ class Simulation:
         self.ptr = np.zeros((n, 2))
         self.reservoir = 1.0
         self.mirror = None            # optional symmetry walls (see geometry.mirror_map)
-        self.K = float(ev.acceleration) if self.evaporation else 1.0
+        self.K = float(ev.acceleration) if self.evaporation else 1.0  # the clock's factor (its ramp: clock_factor)
+        self.ramp = float(ev.acceleration_ramp) if self.evaporation and not ev.frozen else 0.0
         self.substeps = 1             # transport sub-steps of the last step
         if not self.evaporation:
             return
@@ -352,16 +357,23 @@ class Simulation:
     def choose_dt(self, dt_max: float = math.inf) -> float:
         """The flow step: the smallest limit, and at most ``dt_max`` of transport time
         (dt_max / K of flow time)."""
-        K = self.K
+        K = self.clock_factor()
         if self.frozen:
             return min(self.dt_fixed, dt_max / K)
         a_max = max_acceleration(self.acc, self.acc_st, self.state.phase, *self.gravity)
         return min(self.dt_fixed, force_limit(a_max, self.h), dt_max / K)
 
+    def clock_factor(self) -> float:
+        """The clock's factor now: 1 at t = 0 rising linearly to K at t = acceleration_ramp
+        (K throughout without a ramp)."""
+        if self.t >= self.ramp:
+            return self.K
+        return 1.0 + (self.K - 1.0) * (self.t / self.ramp)
+
     @property
     def flow_time(self) -> float:
-        """Time the flow has advanced: t / K."""
-        return self.t / self.K
+        """Time the flow has advanced: the sum of the flow steps (t / K without a ramp)."""
+        return self.flow_t if (self.ramp and self.K != 1.0) else self.t / self.K
 
     def binding_limit(self) -> str:
         """Name of the limit that sets the flow step now."""
@@ -388,14 +400,14 @@ class Simulation:
         if self.evaporation:
             self.compute_transfer()
         dt = self.choose_dt(dt_max)
-        K = self.K
+        K = self.clock_factor()
         nsub = 1
-        if self.evaporation and not self.frozen and K != 1.0 and K * dt > self.dt_transport:
+        if self.evaporation and not self.frozen and self.K != 1.0 and K * dt > self.dt_transport:
             nsub = math.ceil(K * dt / self.dt_transport * (1 - 1e-12))
         self.substeps = nsub
         nl = self.neighbours
         if nsub > 1:
-            self._step_subcycled(dt, nsub)
+            self._step_subcycled(dt, nsub, K)
         else:
             if not self.frozen:
                 wall, csf = force_sums(s.m, self.acc, self.acc_st, s.phase)
@@ -415,6 +427,7 @@ class Simulation:
             if not self.frozen:
                 drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
         self.step_count += 1
+        self.flow_t += dt
         self.t += dt_max if dt == dt_max / K else K * dt  # land on dt_max exactly
         self.dt = K * dt
         if num.shepard_every and self.step_count % num.shepard_every == 0:
@@ -426,7 +439,7 @@ class Simulation:
         update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
         return dt
 
-    def _step_subcycled(self, dt: float, nsub: int) -> None:
+    def _step_subcycled(self, dt: float, nsub: int, K: float) -> None:
         """One flow step dt with ``nsub`` transport sub-steps of K dt / nsub each.
 
         The sub-steps run first, on the positions and velocities at the start of the
@@ -436,7 +449,7 @@ class Simulation:
         (m v)_new = m_0 v + dt m_0 a + sum of the sub-steps' carried momentum,
         so mass, vapour, energy and momentum budgets hold as in the single-pass step."""
         s, num, nl = self.state, self.cfg.numerics, self.neighbours
-        f = self.K / nsub
+        f = K / nsub
         m0, mdot_sum, ptr_sum, src, tmp, tmp2 = self._sub
         m0[:] = s.m
         mdot_sum[:] = 0.0
@@ -488,7 +501,7 @@ class Simulation:
                 break
 
     # --- restart ------------------------------------------------------------------
-    _SCALARS = ("t", "step_count", "dt", "absorbed_mass", "evaporated_mass", "wall_heat", "transfer_enthalpy",
+    _SCALARS = ("t", "flow_t", "step_count", "dt", "absorbed_mass", "evaporated_mass", "wall_heat", "transfer_enthalpy",
                 "merges", "energy0", "mass0", "liquid_mass0", "vapour0")
     _ARRAYS = ("wall_impulse", "csf_impulse", "momentum0")
 
@@ -514,6 +527,8 @@ class Simulation:
         for k, v in snap["scalars"].items():
             if k in self._SCALARS:
                 setattr(self, k, int(v) if k in ("step_count", "merges") else float(v))
+        if "flow_t" not in snap["scalars"]:  # a checkpoint from before the ramp
+            self.flow_t = self.t / self.K
         self.colour[:] = self.state.phase == LIQUID
         nl = self.neighbours
         if "nl/nbr" in snap:

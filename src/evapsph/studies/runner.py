@@ -220,7 +220,9 @@ def _announce(sim: Simulation, out: Path, progress: bool) -> None:
     line = f"flow step {sim.choose_dt():.3g} s, bound by the {sim.binding_limit()} limit"
     note = assess(sim.cfg)
     if note is not None:
-        line += (f"; evaporation clock K = {note.K:g} (transport time = K x flow time), "
+        ramp = sim.cfg.evaporation.acceleration_ramp if not sim.frozen else 0.0
+        line += (f"; evaporation clock K = {note.K:g} (transport time = K x flow time"
+                 + (f", rising from 1 over the first {ramp:g} s" if ramp and note.K != 1 else "") + "), "
                  f"transport limit {sim.dt_transport:.3g} s per pass"
                  f"; Stefan Mach {note.stefan_mach:.3g}, lifetime/K = {note.lifetime_ratio:.3g} capillary times")
     with open(out / "run.log", "a") as fh:
