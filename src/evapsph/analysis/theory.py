@@ -9,6 +9,10 @@ Evaporation of a drop in stagnant gas with a Spalding number B = (Y_s - Y_inf)/(
   for a cylinder inside a Dirichlet circle of radius R_inf, the right reference for a
   2D simulation: mdot' = 2 pi rho_g D ln(1+B) / ln(R_inf/R).
 * :func:`conformal_radius_square` -- R_inf of a square Dirichlet box (0.5394 a).
+* :func:`rate_sphere`, :func:`lifetime_sphere`, :func:`radius_sphere` -- the **3D**
+  quasi-steady sphere inside a Dirichlet sphere of radius R_inf (the D^2 law as R_inf -> inf),
+  and the sphere's capillarity: :func:`laplace_jump_sphere`, :func:`lamb_frequency_sphere`,
+  :func:`lamb_decay_rate_sphere` (the references of an axisymmetric run).
 
 Why the paper's comparison is 3D theory against a 2D simulation: the paper simulates a
 plane (a cylinder of infinite length) but compares with the spherical D^2 law. In 2D
@@ -84,6 +88,58 @@ def radius_2d(t, R0, R_inf, rho_l, rho_g, D, Y_s, Y_inf=0.0):
     for tk in np.atleast_1d(np.asarray(t, dtype=float)):
         target = G0 - c * tk
         out.append(0.0 if target <= 0 else brentq(lambda R: G(R) - target, 1e-12 * R0, R0 * (1 + 1e-12)))
+    out = np.array(out)
+    return out if np.ndim(t) else float(out[0])
+
+
+# --- 3D: the sphere (the references of the axisymmetric mode, issue 16) ----------------
+def laplace_jump_sphere(sigma: float, R: float) -> float:
+    """Pressure jump across a spherical interface, 2 sigma / R (the planar drop's is sigma / R)."""
+    return 2.0 * sigma / R
+
+
+def lamb_frequency_sphere(n: int, sigma, rho_l, rho_g, R) -> float:
+    """Angular frequency of a drop's mode n in another fluid (Lamb 1932, section 275):
+    omega^2 = n (n-1) (n+1) (n+2) sigma / (R^3 ((n+1) rho_l + n rho_g)); n = 2 gives
+    24 sigma / (R^3 (3 rho_l + 2 rho_g)), and rho_g = 0 Rayleigh's n (n-1) (n+2) sigma / (rho_l R^3)."""
+    return math.sqrt(n * (n - 1) * (n + 1) * (n + 2) * sigma / (R**3 * ((n + 1) * rho_l + n * rho_g)))
+
+
+def lamb_period_sphere(n: int, sigma, rho_l, rho_g, R) -> float:
+    return 2.0 * math.pi / lamb_frequency_sphere(n, sigma, rho_l, rho_g, R)
+
+
+def lamb_decay_rate_sphere(n: int, nu, R) -> float:
+    """Amplitude decay rate of a liquid sphere's mode n by its own viscosity (Lamb 1932,
+    section 355): (n-1) (2n+1) nu / R^2, 5 nu / R^2 for n = 2."""
+    return (n - 1) * (2 * n + 1) * nu / (R * R)
+
+
+def rate_sphere(R, R_inf, rho_g, D, Y_s, Y_inf=0.0) -> float:
+    """Quasi-steady evaporation rate [kg/s] of a sphere of radius R with Stefan flow inside a
+    Dirichlet sphere of radius R_inf: 4 pi rho_g D ln(1+B) / (1/R - 1/R_inf) (R_inf = inf: the
+    D^2 law's 2 pi rho_g D d ln(1+B))."""
+    return 4.0 * math.pi * rho_g * D * math.log1p(spalding(Y_s, Y_inf)) / (1.0 / R - 1.0 / R_inf)
+
+
+def lifetime_sphere(R0, R_inf, rho_l, rho_g, D, Y_s, Y_inf=0.0) -> float:
+    """t = rho_l R0^2 (1/2 - R0 / (3 R_inf)) / (rho_g D ln(1+B)): the integral of
+    rho_l 4 pi R^2 dR/dt = -rate_sphere(R); R_inf = inf gives the D^2 law's lifetime."""
+    return rho_l * R0 * R0 * (0.5 - R0 / (3.0 * R_inf)) / (rho_g * D * math.log1p(spalding(Y_s, Y_inf)))
+
+
+def radius_sphere(t, R0, R_inf, rho_l, rho_g, D, Y_s, Y_inf=0.0):
+    """R(t) from d/dt [R^2/2 - R^3/(3 R_inf)] = -rho_g D ln(1+B)/rho_l (0 after the lifetime)."""
+    c = rho_g * D * math.log1p(spalding(Y_s, Y_inf)) / rho_l
+
+    def G(R):
+        return R * R * (0.5 - R / (3.0 * R_inf))
+
+    G0 = G(R0)
+    out = []
+    for tk in np.atleast_1d(np.asarray(t, dtype=float)):
+        target = G0 - c * tk
+        out.append(0.0 if target <= 0 else brentq(lambda R: G(R) - target, 0.0, R0 * (1 + 1e-12), xtol=1e-15 * R0))
     out = np.array(out)
     return out if np.ndim(t) else float(out[0])
 
