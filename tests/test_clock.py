@@ -173,15 +173,16 @@ def test_bad_acceleration_is_a_one_line_error_and_writes_nothing(tmp_path, value
 
 
 def test_a_clock_whose_transport_would_crawl_is_refused_in_one_line(tmp_path):
-    """gas.cp = 0.003 J/(kg K) puts the conduction limit 1e4 x below the flow's: at K = 35 the
-    transport would take ~7e5 sub-steps per flow step. Refused before anything is written;
+    """gas.cp = 0.003 J/(kg K) puts the conduction limit 1e4 x below the flow's: at the
+    default K the transport would take ~1e6 sub-steps per flow step. Refused before anything is written;
     at K = 1 the same properties only shorten the step (the paper's scheme)."""
     out = tmp_path / "r"
     p = subprocess.run([sys.executable, "-m", "evapsph", "run", "single-evaporation", "--out", str(out),
                         "--set", "gas.cp=0.003", "--set", "domain.dx=8e-5"], capture_output=True, text=True)
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
-    assert len(lines) == 1 and "[evaporation] acceleration = 35" in lines[0] and "sub-steps" in lines[0], lines
+    K = load_config("single-evaporation").evaporation.acceleration
+    assert len(lines) == 1 and f"[evaporation] acceleration = {K:g} needs" in lines[0] and "sub-steps" in lines[0], lines
     assert "conduction limit" in lines[0] and not out.exists()
     sim = Simulation(load_config("single-evaporation", COARSE + ["gas.cp=0.003", "evaporation.acceleration=1"]))
     assert sim.dt_fixed == pytest.approx(sim.dt_transport)
