@@ -66,7 +66,7 @@ from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits, force_limit,
 
 
 # Most transport sub-steps one flow step may take (engine/clock.py): past it the clock
-# buys nothing over K = 1 and a run would crawl; the paper's drop at K = 100 takes 6
+# a run would crawl (each sub-step is a full transport pass); the paper's drop at K = 100 takes 6
 SUBSTEPS_MAX = 1000
 
 
