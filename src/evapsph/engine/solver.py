@@ -65,7 +65,7 @@ from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
 
 
-# Most transport sub-steps one flow step may take (engine/clock.py): past it the clock
+# Most transport sub-steps one flow step may take (engine/clock.py): past it
 # a run would crawl (each sub-step is a full transport pass); the paper's drop at K = 100 takes 6
 SUBSTEPS_MAX = 1000
 
