@@ -71,3 +71,29 @@ def test_dask_sweep_survives_a_killed_worker(tmp_path):
     assert len(rows) == 4 and all(r["status"] == "complete" for r in rows)
     done = (tmp_path / "completions.log").read_text().split()
     assert sorted(done) == sorted(f"cfl-{v}" for v in values.split(","))  # each completed exactly once
+
+
+def test_a_run_directory_in_use_is_refused_and_a_sweep_waits_for_it(tmp_path):
+    """Two processes never write one run: a second run there is a one-line error, and a
+    sweep (or ``paper``) that reaches a directory in use waits for the run to end."""
+    import subprocess
+    import sys
+
+    from evapsph import run
+    from evapsph.io.output import wait_for_run
+
+    out = tmp_path / "cfl-0.1"
+    out.mkdir()
+    holder = subprocess.Popen([sys.executable, "-c", "import fcntl, sys, time; fh = open(sys.argv[1], 'a'); "
+                               "fcntl.flock(fh, fcntl.LOCK_EX); print('locked', flush=True); time.sleep(3)",
+                               str(out / ".lock")], stdout=subprocess.PIPE, text=True)
+    assert holder.stdout.readline().strip() == "locked"
+    with pytest.raises(ConfigError, match="in use by another evapsph run"):
+        run("static-droplet", out, overrides=BASE, end_time=5e-4)
+    assert not (out / "history.csv").exists()  # nothing written over the run in use
+    t0 = time.perf_counter()
+    assert wait_for_run(out, poll=0.1)
+    assert holder.wait() == 0 and time.perf_counter() - t0 > 1.0  # it waited for the holder to end
+    assert not wait_for_run(out)  # nothing runs there now
+    data = run("static-droplet", out, overrides=BASE, end_time=5e-4)  # and the directory is free again
+    assert data.status == "complete"

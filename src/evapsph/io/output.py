@@ -67,6 +67,60 @@ def _atomic_h5(path: Path, fill) -> None:
 RUN_FILES = ("history.csv", "particles.h5", "particles.pvd", "checkpoint.h5", "status.txt", "timing.json", "run.log")
 
 
+LOCK_FILE = ".lock"
+
+
+class RunLock:
+    """An exclusive lock on a run directory, held for the life of its run (``flock`` on a
+    ``.lock`` file; the system drops it when the process ends, however it ends). A
+    second run in the same directory is refused instead of writing over the first."""
+
+    def __init__(self, out: Path):
+        self.path = Path(out) / LOCK_FILE
+        self._fh = None
+
+    def acquire(self) -> "RunLock":
+        import fcntl
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fh = open(self.path, "a")
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            fh.close()
+            raise ConfigError(f"'{self.path.parent}' is in use by another evapsph run; wait for it to end "
+                              "or choose another --out") from None
+        self._fh = fh
+        return self
+
+    def release(self) -> None:
+        if self._fh is not None:
+            self._fh.close()  # closing drops the lock
+            self._fh = None
+
+
+def wait_for_run(out: Path, poll: float = 5.0) -> bool:
+    """Block while another process runs in ``out``; True if one was waited for."""
+    import fcntl
+
+    path = Path(out) / LOCK_FILE
+    if not path.exists():
+        return False
+    with open(path, "a") as fh:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return False
+        except OSError:
+            pass
+        while True:
+            time.sleep(poll)
+            try:
+                fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                return True
+            except OSError:
+                continue
+
+
 def prepare_directory(out: Path, force: bool = False) -> None:
     """Create ``out``; refuse one that already holds a run unless ``force``."""
     if out.exists() and not out.is_dir():

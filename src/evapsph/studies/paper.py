@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from evapsph.io.output import atomic_write_text, load
+from evapsph.io.output import atomic_write_text, load, wait_for_run
 from evapsph.studies.runner import run
 
 RESOLUTIONS = {2401: 5e-5, 3721: 4e-5, 6561: 3e-5, 14641: 2e-5}
@@ -116,7 +116,9 @@ def _copy(src: Path, dst: Path) -> Path:
 
 def _run_at(case, path: Path, sets, end, quiet):
     """Run (or resume, or reuse) ``case`` in ``path``; a complete run stopped before its
-    figures were drawn gets them now."""
+    figures were drawn gets them now. A run going on in ``path`` (another process) is
+    waited for first."""
+    wait_for_run(path)
     if (path / "status.txt").exists():
         status = load(path).status
         if status == "complete":

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from evapsph.config import Config, ConfigError, from_dict, load_config, read_toml, to_toml
 from evapsph.analysis.diagnostics import history_row
-from evapsph.io.output import (RunData, RunWriter, atomic_write_text, load, prepare_directory, read_checkpoint,
+from evapsph.io.output import (RunData, RunLock, RunWriter, atomic_write_text, load, prepare_directory, read_checkpoint,
                      write_checkpoint, write_status)
 from evapsph.engine.solver import Simulation, SimulationUnstable
 
@@ -138,6 +138,17 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
         cfg.run.max_steps = int(max_steps)
     out = Path(out) if out is not None else Path("runs") / cfg.run.name
     sim = Simulation(cfg)
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"output path '{out}' exists and is not a directory; choose another --out")
+    lock = RunLock(out).acquire()
+    try:
+        return _run_locked(cfg, sim, out, resume, force, progress, end_time)
+    finally:
+        lock.release()
+
+
+def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bool, progress: bool,
+                end_time: float | None) -> RunData:
     if resume:
         snap, mark = read_checkpoint(out)
         sim.restore(snap)

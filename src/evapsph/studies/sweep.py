@@ -28,7 +28,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from evapsph.config import ConfigError, load_config
-from evapsph.io.output import atomic_write_text
+from evapsph.io.output import atomic_write_text, wait_for_run
 
 SUMMARY = ("t", "step", "n_liquid", "liquid_mass", "equivalent_radius", "max_speed", "d2", "evaporation_rate",
            "absorbed_vapour_mass", "liquid_T_mean", "mass_error")
@@ -72,6 +72,7 @@ def run_task(case: str, sets: list[str], out: str, end_time: float | None = None
              threads: int | None = None) -> dict:
     """Run (or resume, or skip) one run of a sweep; returns its summary row."""
     out = Path(out)
+    wait_for_run(out)  # a run already going in that directory (another sweep, a user) is waited for
     status = _status(out)
     if status != "complete":
         cmd = [sys.executable, "-m", "evapsph", "run", "--quiet"]
@@ -144,7 +145,8 @@ def sweep(case: str, vary: list[str], out: "str | Path", *, workers: int = 1, sc
                        for i, (a, r) in enumerate(zip(args, runs))]
             rows = client.gather(futures)
     else:
-        threads = max(1, (os.cpu_count() or 1) // max(workers, 1))
+        cores = int(os.environ.get("NUMBA_NUM_THREADS", 0)) or os.cpu_count() or 1  # the user's bound, if set
+        threads = max(1, cores // max(workers, 1))
         with ThreadPoolExecutor(max_workers=max(workers, 1)) as pool:  # each task is a subprocess
             rows = list(pool.map(lambda a: run_task(*a, threads=threads), args))
     for r, row in zip(runs, rows):
