@@ -41,6 +41,9 @@ class Domain(_Section):
     height: float = _f(2.4e-3, "m", "height of the fluid domain", gt=0)
     dx: float = _f(4.0e-5, "m", "initial particle spacing", gt=0)
     h_factor: float = _f(1.3, "-", "smoothing length h = h_factor * dx", ge=0.8, le=3.0)
+    geometry: Literal["planar", "axisymmetric"] = _f(
+        "planar", "-", "planar: x, y of a 2D (per unit depth) flow; axisymmetric: x is the radius r >= 0 and y the axis "
+        "z, each particle a ring about the axis x = 0 (a symmetry line, not a wall); docs/axisymmetric.md")
     lattice: Literal["square", "hexagonal"] = _f(
         "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
@@ -233,9 +236,16 @@ class Config(_Section):
             raise ValueError(f"[domain] dx = {d.dx:g} m gives {n_fluid:.3g} fluid particles, above [domain] max_particles "
                              f"= {d.max_particles:.3g} (about 2.4 kB each); check dx (lengths are in metres: 0.04 mm "
                              f"is 4e-5) or raise [domain] max_particles")
+        axis = d.geometry == "axisymmetric"
+        if axis:
+            self._check_axisymmetric()
         for n, drop in enumerate(self.droplets):
             a = drop.half_extent
-            if drop.x - a < 0 or drop.x + a > d.width or drop.y - a < 0 or drop.y + a > d.height:
+            if axis and drop.x == 0.0:
+                a_x = 0.0  # on the axis: its far half is the mirror image
+            else:
+                a_x = a
+            if drop.x - a_x < 0 or drop.x + a > d.width or drop.y - a < 0 or drop.y + a > d.height:
                 raise ValueError(f"[[droplets]] #{n + 1} at ({drop.x:g}, {drop.y:g}) m with half-size {a:g} m lies "
                                  f"outside the {d.width:g} x {d.height:g} m domain; move it or shrink it (SI units)")
             if 2 * a < 2 * d.dx:
@@ -250,6 +260,32 @@ class Config(_Section):
         if self.run.output_interval > self.run.end_time:
             self.run.output_interval = self.run.end_time
         return self
+
+    def _check_axisymmetric(self):
+        """What the axisymmetric mode needs: drops on the axis, the models it has."""
+        if self.drop_row is not None:
+            raise ValueError("[drop_row] lays drops along x, off the axis of an axisymmetric run; use [[droplets]] "
+                             "with x = 0 ([domain] geometry)")
+        for n, drop in enumerate(self.droplets):
+            if drop.x != 0.0:
+                raise ValueError(f"[[droplets]] #{n + 1} x = {drop.x:g} m: in an axisymmetric run a drop is a body of "
+                                 "revolution and must sit on the axis; set x = 0 ([domain] geometry)")
+        for n, drop in enumerate(self.droplets):
+            if drop.mode not in (0, 2) or (drop.mode == 2 and drop.mode_angle != 0.0):
+                raise ValueError(f"[[droplets]] #{n + 1} mode = {drop.mode}: an axisymmetric drop takes the "
+                                 "axisymmetric mode 2 only (mode = 2, mode_angle = 0) or none (mode = 0)")
+        if self.evaporation.enabled:
+            raise ValueError("[evaporation] enabled: the axisymmetric mode has no heat and mass transfer yet "
+                             "(docs/axisymmetric.md); use [domain] geometry = \"planar\" or disable evaporation")
+        if self.numerics.gradient_correction:
+            raise ValueError("[numerics] gradient_correction is not available in the axisymmetric mode yet; "
+                             "set it to false ([domain] geometry)")
+        if self.numerics.viscosity != "laplacian":
+            raise ValueError(f"[numerics] viscosity = \"{self.numerics.viscosity}\" is not available in the "
+                             "axisymmetric mode yet; use \"laplacian\" ([domain] geometry)")
+        if any(g != 0.0 for g in (self.domain.gravity[0],)):
+            raise ValueError("[domain] gravity: in an axisymmetric run gravity can only point along the axis; "
+                             "set its x component to 0")
 
     def _place_row(self):
         row = self.drop_row

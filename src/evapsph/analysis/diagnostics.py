@@ -24,8 +24,13 @@ def history_row(sim) -> dict[str, float]:
     gas = s.phase == GAS
     fluid = s.phase != BOUNDARY
     area = float((s.m[liq] / s.rho[liq]).sum())
+    axis = getattr(sim, "axis", False)
+    # axisymmetric: m is a ring's mass per radian, so the extensive sums are 2 pi sum m (SI, the whole body)
+    # and the liquid's volume 2 pi sum m / rho gives the sphere-equivalent radius
+    ring = 2.0 * math.pi if axis else 1.0
+    radius = (1.5 * area) ** (1.0 / 3.0) if axis else math.sqrt(area / math.pi)
     speed2 = (s.v[fluid] ** 2).sum(axis=1)
-    mom = sim.fluid_momentum()
+    mom = ring * sim.fluid_momentum()
     err = sim.momentum_error()
     rho_ref = sim.props.rho_ref
     return {
@@ -35,10 +40,10 @@ def history_row(sim) -> dict[str, float]:
         "dt": sim.dt,
         "n_liquid": int(liq.sum()),
         "n_gas": int(gas.sum()),
-        "liquid_mass": float(s.m[liq].sum()),
-        "total_mass": float(s.m[fluid].sum()),
-        "equivalent_radius": math.sqrt(area / math.pi),
-        "kinetic_energy": float(0.5 * (s.m[fluid] * speed2).sum()),
+        "liquid_mass": ring * float(s.m[liq].sum()),
+        "total_mass": ring * float(s.m[fluid].sum()),
+        "equivalent_radius": radius,
+        "kinetic_energy": ring * float(0.5 * (s.m[fluid] * speed2).sum()),
         "max_speed": float(np.sqrt(speed2.max())) if speed2.size else 0.0,
         "liquid_pressure_mean": float(s.p[liq].mean()) if liq.any() else float("nan"),
         "gas_pressure_mean": float(s.p[gas].mean()) if gas.any() else float("nan"),

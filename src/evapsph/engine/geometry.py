@@ -101,6 +101,14 @@ def mode_velocity(drop: Droplet, pts: np.ndarray) -> np.ndarray:
     return np.column_stack([ur * np.cos(th) - ut * np.sin(th), ur * np.sin(th) + ut * np.cos(th)])
 
 
+def mode2_velocity_axisymmetric(drop: Droplet, pts: np.ndarray) -> np.ndarray:
+    """Potential flow of a sphere's axisymmetric mode 2 (phi ~ r^2 P_2(cos theta)):
+    u = (A/R) (r, -2 z) about the drop's centre, A the radial speed at the equator;
+    divergence-free in 3D, (1/r) d(r u_r)/dr + du_z/dz = 2A/R - 2A/R = 0."""
+    A, R = drop.amplitude, drop.equivalent_radius
+    return np.column_stack([A / R * (pts[:, 0] - drop.x), -2.0 * A / R * (pts[:, 1] - drop.y)])
+
+
 def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     d = cfg.domain
     dx = d.dx
@@ -111,6 +119,9 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
         pts, area = hexagonal_lattice(d.width, d.height, dx, nb * dx)
     else:
         pts, area = lattice(nx, ny, dx, pad=nb), dx * dx
+    axis = d.geometry == "axisymmetric"
+    if axis:
+        pts = pts[pts[:, 0] > 0]  # no wall on the axis: the mirror images stand there (neighbours.py)
     in_box = (pts[:, 0] > 0) & (pts[:, 0] < d.width) & (pts[:, 1] > 0) & (pts[:, 1] < d.height)
     phase = np.where(in_box, GAS, BOUNDARY).astype(np.int64)
     n = pts.shape[0]
@@ -122,15 +133,17 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
         phase[sel] = LIQUID
         p0 = num.p_ref
         if num.initial_pressure == "laplace" and num.surface_tension:
-            p0 += cfg.liquid.sigma / drop.equivalent_radius
+            p0 += (2.0 if axis else 1.0) * cfg.liquid.sigma / drop.equivalent_radius  # 2 sigma / R for a sphere
         rho[sel] = density_for_pressure(p0, cfg.liquid.rho, num.sound_speed_liquid, num.p_ref)
         v[sel] = drop.velocity
         if drop.mode > 0 and drop.amplitude > 0:
-            v[sel] += mode_velocity(drop, pts[sel])
+            v[sel] += mode2_velocity_axisymmetric(drop, pts[sel]) if axis else mode_velocity(drop, pts[sel])
     # fluid first, walls last: keeps the fluid block contiguous for output and loops
     order = np.argsort(phase == BOUNDARY, kind="stable")
     pts, phase, rho, v = pts[order], phase[order], rho[order], v[order]
     m = rho * area
+    if axis:
+        m = m * pts[:, 0]  # a ring's mass per radian: rho A r (solver.py: the areal mass m / r)
     T = np.where(phase == LIQUID, cfg.liquid.T0, cfg.gas.T0).astype(np.float64)
     Y = np.where(phase == LIQUID, 0.0, cfg.gas.Y0).astype(np.float64)
     p = np.empty(n)

@@ -63,10 +63,22 @@ def bin_particles(x, origin_x, origin_y, cell, ncx, ncy):
     return order, counts, cell_of, xs
 
 
+@njit(cache=True, inline="always")
+def image(code):
+    """Decode a neighbour entry: (j, s) with s = 1.0 for particle j itself and s = -1.0
+    for its mirror image across the axis x = 0 (entry -(j + 1); axisymmetric runs only).
+    The image of j sits at (-x_j, y_j) with velocity (-u_j, v_j) and j's scalars."""
+    if code < 0:
+        return -code - 1, -1.0
+    return code, 1.0
+
+
 @njit(cache=True, parallel=True)
-def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, end, nbr):
+def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, end, nbr, axis, origin_x, cell):
     """Fill each particle's row with the candidates within ``radius`` (support + skin);
-    returns the largest count (> stride: overflow, rebuild with a larger stride)."""
+    returns the largest count (> stride: overflow, rebuild with a larger stride). With
+    ``axis``, a particle within ``radius`` of x = 0 also lists the mirror images of the
+    particles near its own image (-x_i, y_i), its own image included, as -(j + 1)."""
     n = xs.shape[0]
     r2max = radius * radius
     counts = np.zeros(n, np.int64)
@@ -90,6 +102,20 @@ def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, en
                         if k < kmax:
                             nbr[k] = order[a]
                         k += 1
+        if axis and xi < radius:
+            # |x_i - image(a)| = |(-x_i, y_i) - x_a|: scan the cells around i's image
+            px = -xi
+            cxm = min(max(int((px - origin_x) / cell), 0), ncx - 1)
+            for ny in range(max(cy - 1, 0), min(cy + 2, ncy)):
+                for nx in range(max(cxm - 1, 0), min(cxm + 2, ncx)):
+                    c = ny * ncx + nx
+                    for a in range(cell_start[c], cell_start[c + 1]):
+                        dx = px - xs[a, 0]
+                        dy = yi - xs[a, 1]
+                        if dx * dx + dy * dy < r2max:
+                            if k < kmax:
+                                nbr[k] = -order[a] - 1
+                            k += 1
         counts[i] = k - k0
         end[i] = min(k, kmax)
     return counts.max()
@@ -121,8 +147,8 @@ def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
         mxy = 0.0
         myy = 0.0
         for k in range(start[i], end[i]):
-            j = nbr[k]
-            dx = xi - x[j, 0]
+            j, sj = image(nbr[k])
+            dx = xi - sj * x[j, 0]
             dy = yi - x[j, 1]
             r2 = dx * dx + dy * dy
             if r2 < r2max:
@@ -180,7 +206,8 @@ class NeighbourList:
     dx : initial spacing (first guess of the row stride, and the unit of ``skin``).
     """
 
-    def __init__(self, lo, hi, radius, kernel_id, h, norm, dx, skin=0.25):
+    def __init__(self, lo, hi, radius, kernel_id, h, norm, dx, skin=0.25, axis=False):
+        self.axis = bool(axis)  # list the mirror images across x = 0 (axisymmetric runs)
         self.radius = float(radius)
         self.skin = float(skin) * dx
         self.list_radius = self.radius + self.skin
@@ -214,7 +241,8 @@ class NeighbourList:
             x, self.origin[0], self.origin[1], self.list_radius, self.ncx, self.ncy)
         while True:
             most = fill_neighbours(xs, order, cell_start, cell_of, self.ncx, self.ncy,
-                                   self.list_radius, self.stride, self.end, self.nbr)
+                                   self.list_radius, self.stride, self.end, self.nbr, self.axis,
+                                   self.origin[0], self.list_radius)
             if most <= self.stride:
                 break
             self.stride = int(most * 1.25) + 4
@@ -245,10 +273,11 @@ class NeighbourList:
         return self.end - self.start
 
     def pairs(self):
-        """(i, j) arrays of every pair within the support (for tests and tools)."""
+        """(i, j) arrays of every pair of particles within the support (for tests and
+        tools; mirror images across the axis are left out)."""
         i_all = np.repeat(np.arange(self.n), self.count)
         sel = np.concatenate([np.arange(s, e) for s, e in zip(self.start, self.end)]) if self.n else np.empty(0, np.int64)
-        keep = self.w[sel] > 0
+        keep = (self.w[sel] > 0) & (self.nbr[sel] >= 0)
         return i_all[keep], self.nbr[sel][keep].astype(np.int64)
 
     @property

@@ -29,6 +29,7 @@ import math
 
 from numba import njit, prange
 
+from evapsph.engine.neighbours import image
 from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
 from evapsph.physics.continuity import density_rate_pair
 from evapsph.physics.energy import conduction_pair, latent_rate
@@ -59,8 +60,8 @@ def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, 
         lxy = L[i, 1]
         lyy = L[i, 2]
         for k in range(start[i], end[i]):
-            j = nbr[k]
-            rx = xi - x[j, 0]
+            j, sj = image(nbr[k])
+            rx = xi - sj * x[j, 0]
             ry = yi - x[j, 1]
             a, b = normal_pair(V[j], ci, cbar[j], g[k], rx, ry)
             nx += a
@@ -97,12 +98,12 @@ def curvature_pass(start, end, nbr, g, x, V, phase, unit_normal, corrected, kapp
         kap = 0.0
         mom = 0.0
         for k in range(start[i], end[i]):
-            j = nbr[k]
-            njx = unit_normal[j, 0]
+            j, sj = image(nbr[k])
+            njx = sj * unit_normal[j, 0]
             njy = unit_normal[j, 1]
             if corrected and njx == 0.0 and njy == 0.0:
                 continue
-            dk, dm = curvature_pair(V[j], g[k], xi - x[j, 0], yi - x[j, 1], nix, niy, njx, njy)
+            dk, dm = curvature_pair(V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], nix, niy, njx, njy)
             kap += dk
             mom += dm
         if corrected:
@@ -121,7 +122,7 @@ def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0,
         ks = wi * kappa[i]
         kw = wi
         for k in range(start[i], end[i]):
-            j = nbr[k]
+            j = image(nbr[k])[0]
             if unit_normal[j, 0] != 0.0 or unit_normal[j, 1] != 0.0:
                 wgt = V[j] * math.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2) * w[k]
                 ks += wgt * kappa[j]
@@ -133,11 +134,21 @@ def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0,
 def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
                full_stress, kgc, L, cross_shift, limited,
                as_eps, as_eps2, as_n, as_p0, inv_w_dx,
-               csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad,
+               csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad, axis, wr, hoop,
                acc, acc_st):
     """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration
     (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
-    pair pressure with the corrected gradient if ``kgc``."""
+    pair pressure with the corrected gradient if ``kgc``.
+
+    ``wr``: 1 for every particle in planar runs (the weights below are then exactly 1);
+    the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
+    pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
+    the pressure p r of each member, the viscosity times the pair's mid radius
+    (r_i + r_j) / 2 (signed for a mirror image: no flux across the axis), the artificial
+    stress times the unsigned mean radius (a repulsion, toward an image too). With ``axis`` the pass adds
+    the hoop pressure, the pair sum at i's own pressure (so that a uniform pressure
+    exerts no force), and writes its pressure-free weight sum to ``hoop`` (the
+    continuity's hoop term, :func:`evapsph.physics.axisymmetric.hoop_density_rate`)."""
     use_as = as_eps > 0.0 or as_eps2 > 0.0
     for i in prange(rho.size):
         rho_i = rho[i]
@@ -158,11 +169,16 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
         lyy = L[i, 2]
         fx = 0.0
         fy = 0.0
+        hx = 0.0
+        hy = 0.0
+        w_i = wr[i]
         for k in range(start[i], end[i]):
-            j = nbr[k]
+            j, sj = image(nbr[k])
+            w_j = sj * wr[j]
+            w_ij = 0.5 * (w_i + w_j)
             rho_j = rho[j]
             gk = g[k]
-            rxk = xi - x[j, 0]
+            rxk = xi - sj * x[j, 0]
             ryk = yi - x[j, 1]
             Vj2 = V[j] * V[j]
             p_a = p_i
@@ -177,19 +193,29 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
             qy = ryk
             if kgc:
                 qx, qy = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rxk, ryk)
-            ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a, p_b, mu_pair[ph_i, phase[j]],
-                                           gk, rxk, ryk, qx, qy, vix - v[j, 0], viy - v[j, 1], eta2,
+            ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a * w_i, p_b * w_j, mu_pair[ph_i, phase[j]] * w_ij,
+                                           gk, rxk, ryk, qx, qy, vix - sj * v[j, 0], viy - v[j, 1], eta2,
                                            density_weighted, full_stress)
             fx += ax
             fy += ay
+            if axis:
+                c = (Vi2 * w_i + Vj2 * w_j) * gk
+                hx += c * qx
+                hy += c * qy
+                fx += p_i * c * qx  # i's own pressure: the cross-phase shift's jump force stays
+                fy += p_i * c * qy
             if use_as and phase[j] == ph_i:
                 sx, sy = artificial_stress_pair(Vi2, Vj2, rho_i, rho_j, S_i,
                                                 stress_coefficient(p[j] - as_p0, as_eps, as_eps2),
                                                 w[k], inv_w_dx, as_n, gk, rxk, ryk)
-                fx += sx
-                fy += sy
+                w_as = 0.5 * (w_i + wr[j])  # unsigned: the repulsion of a ring's far side stays one
+                fx += sx * w_as
+                fy += sy * w_as
         acc[i, 0] = fx / m[i]
         acc[i, 1] = fy / m[i]
+        if axis:
+            hoop[i, 0] = hx
+            hoop[i, 1] = hy
         if do_csf:
             kap = kappa[i]
             acc_st[i, 0], acc_st[i, 1] = csf_acceleration(sigma, kap, csf_grad[i, 0], csf_grad[i, 1],
@@ -212,10 +238,10 @@ def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph)
         xx = 0.0
         xy = 0.0
         for k in range(start[i], end[i]):
-            j = nbr[k]
-            uijx = vix - v[j, 0]
+            j, sj = image(nbr[k])
+            uijx = vix - sj * v[j, 0]
             uijy = viy - v[j, 1]
-            dr += density_rate_pair(rho_i, V[j], g[k], xi - x[j, 0], yi - x[j, 1], uijx, uijy)
+            dr += density_rate_pair(rho_i, V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], uijx, uijy)
             cx, cy = xsph_pair(xsph_eps, m[j], rho_i, rho[j], w[k], uijx, uijy)
             xx += cx
             xy += cy
@@ -254,9 +280,9 @@ def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D,
             gk = g[k]
             if gk == 0.0:
                 continue
-            j = nbr[k]
+            j, sj = image(nbr[k])
             ph_j = phase[j]
-            rx = xi - x[j, 0]
+            rx = xi - sj * x[j, 0]
             ry = yi - x[j, 1]
             r2 = rx * rx + ry * ry
             F = 0.5 * (corr[i] + corr[j]) * gk * r2 / (r2 + eta2)
@@ -291,7 +317,7 @@ def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D,
                 hs += dm * (T[j] - T_i)
             # the transferred mass carries the velocity of the particle it leaves
             if dm > 0.0:
-                px += dm * v[j, 0]
+                px += dm * sj * v[j, 0]
                 py += dm * v[j, 1]
             else:
                 px += dm * vix
@@ -307,3 +333,28 @@ def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D,
         elif ph_i == GAS:
             d += hs / m_i
         dT[i] = d if heat else 0.0
+
+
+@njit(cache=True, parallel=True)
+def hoop_curvature_pass(start, end, nbr, w, x, V, normal, unit_normal, w0, kappa):
+    """Axisymmetric runs: the azimuthal curvature -n_r / r added to ``kappa`` on the band,
+    as the ratio of two band averages with the curvature smoothing's weights V |n| W,
+    -<n_r> / <r> (mirror images in both, with n_r and r signed). Far from the axis that
+    is -n_r / r smoothed over the kernel; on the axis, where both vanish, it is their
+    ratio's limit d n_r / d r, the meridian curvature, as a surface of revolution has
+    (:mod:`evapsph.physics.axisymmetric`)."""
+    for i in prange(V.size):
+        if unit_normal[i, 0] == 0.0 and unit_normal[i, 1] == 0.0:
+            continue
+        wi = V[i] * math.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2) * w0
+        num = wi * unit_normal[i, 0]
+        den = wi * x[i, 0]
+        for k in range(start[i], end[i]):
+            j, sj = image(nbr[k])
+            if unit_normal[j, 0] != 0.0 or unit_normal[j, 1] != 0.0:
+                wgt = V[j] * math.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2) * w[k]
+                num += wgt * sj * unit_normal[j, 0]
+                den += wgt * sj * x[j, 0]
+        if den > 0.0:
+            kappa[i] -= num / den
+

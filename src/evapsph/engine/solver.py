@@ -58,7 +58,9 @@ from evapsph.physics.momentum import pair_table
 from evapsph.physics.energy import conductivity_table
 from evapsph.physics.mass_transfer import STEFAN_Y
 from evapsph.physics.merge_split import merge_and_split, split_candidates
-from evapsph.engine.rates import curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass, transport_pass
+from evapsph.engine.rates import (curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass,
+                                  transport_pass, hoop_curvature_pass)
+from evapsph.physics.axisymmetric import hoop_density_rate, hoop_viscous, reflect_at_axis
 from evapsph.physics.saturation import Saturation
 from evapsph.physics.shepard import shepard_filter
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
@@ -189,10 +191,15 @@ class Simulation:
         self.support = kernels.support_radius(self.kernel_id, self.h)
         self.w0 = kernels.w_and_dwdr(self.kernel_id, 0.0, self.h, self.norm)[0]
         self.w_dx = kernels.w_and_dwdr(self.kernel_id, cfg.domain.dx, self.h, self.norm)[0]
+        self.axis = cfg.domain.geometry == "axisymmetric"
         self.neighbours = NeighbourList(layout.lo, layout.hi, self.support, self.kernel_id, self.h, self.norm,
-                                        cfg.domain.dx)
+                                        cfg.domain.dx, axis=self.axis)
         n = particles.n
         self.V = np.empty(n)
+        # the pair sums' mass: the state's m (planar), or the areal m / r of a ring (axisymmetric)
+        self.mu = np.empty(n) if self.axis else particles.m
+        self.wr = np.empty(n) if self.axis else np.ones(n)  # the pair terms' weight: r (axisymmetric) or 1
+        self.hoop = np.zeros((n, 2) if self.axis else (1, 2))
         self.colour = (particles.phase == LIQUID).astype(np.float64)
         self.cbar = np.zeros(n)
         self.normal = np.zeros((n, 2))
@@ -305,6 +312,9 @@ class Simulation:
                          self.normal, self.unit_normal, self.colour_gradient)
             curvature_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, s.phase, self.unit_normal,
                            num.curvature == "corrected", self.kappa_raw)
+            if self.axis:
+                hoop_curvature_pass(nl.start, nl.end, nl.nbr, nl.w, s.x, self.V, self.normal, self.unit_normal,
+                                    self.w0, self.kappa_raw)
             if num.curvature_smoothing:
                 smooth_curvature_pass(nl.start, nl.end, nl.nbr, nl.w, self.V, self.normal, self.unit_normal,
                                       self.kappa_raw, self.w0, self.kappa)
@@ -325,13 +335,20 @@ class Simulation:
                    csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
                    self.unit_normal, self.kappa,
                    self.colour_gradient if num.csf_gradient == "colour" else self.normal,
-                   self.acc, self.acc_st)
+                   self.axis, self.wr, self.hoop, self.acc, self.acc_st)
+        if self.axis:
+            hoop_viscous(s.x, s.v, s.rho, s.phase, self.props.mu, self.acc)
 
     def refresh_neighbours(self):
         """Volumes, then the pair kernel values with the smoothed colour (and the
         Laplacian normalisation of the transport pass when it is on)."""
         s = self.state
-        np.divide(s.m, s.rho, out=self.V)
+        if self.axis:
+            self.wr[:] = s.x[:, 0]
+            np.divide(s.m, self.wr, out=self.mu)
+        else:
+            self.mu = s.m
+        np.divide(self.mu, s.rho, out=self.V)
         self.neighbours.update(s.x, self.V, self.colour, self.cfg.numerics.colour_normalised, self.cbar,
                                *self._lap_args, grad_corr=self.L if self.kgc else None)
 
@@ -419,20 +436,19 @@ class Simulation:
                                   *self.gravity)
                 else:
                     kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
-                kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
-                               num.xsph_eps, self.drho, self.xsph)
+                self._kinematics()
             if self.evaporation:
                 self._tally(integrate_transfer(dt, K, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.qdot,
                                                self.dT, self.props.cp, self.frozen, self.drho))
             if not self.frozen:
-                drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
+                self._drift(dt)
         self.step_count += 1
         self.flow_t += dt
         self.t += dt_max if dt == dt_max / K else K * dt  # land on dt_max exactly
         self.dt = K * dt
         if num.shepard_every and self.step_count % num.shepard_every == 0:
             nl = self.neighbours
-            shepard_filter(nl.start, nl.end, nl.nbr, nl.w, s.m, s.rho, s.phase, self.w0, self._rho_tmp)
+            shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.mu, s.rho, s.phase, self.w0, self._rho_tmp)
             s.rho[:] = self._rho_tmp
         if self.evaporation and self.cfg.evaporation.merge_split:
             self.merge_split()
@@ -466,10 +482,24 @@ class Simulation:
         self.wall_impulse += dt * wall + dt * wall_sum(ptr_sum, s.phase, 1.0)
         self.csf_impulse += dt * csf
         kick_transfer(dt, 1.0, s.v, m0, mdot_sum, ptr_sum, s.phase, self.acc, self.acc_st, *self.gravity)
-        kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V,
-                       num.xsph_eps, self.drho, self.xsph)
+        self._kinematics()
         self.drho += src
+        self._drift(dt)
+
+    def _kinematics(self) -> None:
+        """Continuity and XSPH with the kicked velocities (eqs. 3, 21; the hoop term of
+        continuity in axisymmetric runs)."""
+        s, nl = self.state, self.neighbours
+        kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, self.mu, self.V,
+                       self.cfg.numerics.xsph_eps, self.drho, self.xsph)
+        if self.axis:
+            hoop_density_rate(s.x, s.v, s.rho, self.V, s.phase, self.hoop, self.drho)
+
+    def _drift(self, dt: float) -> None:
+        s = self.state
         drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
+        if self.axis:
+            reflect_at_axis(s.x, s.v, s.phase)
 
     def merge_split(self) -> int:
         """Section 3.2: merge light liquid particles, split as many heavy gas particles."""

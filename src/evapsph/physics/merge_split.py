@@ -32,6 +32,8 @@ def _nearest(i, start, end, nbr, x, phase, want):
     d2best = math.inf
     for k in range(start[i], end[i]):
         j = nbr[k]
+        if j < 0:
+            continue  # a mirror image across the axis is no merge partner
         if want >= 0 and phase[j] != want:
             continue
         dx = x[j, 0] - x[i, 0]
@@ -58,8 +60,11 @@ def _split_site(s, start, end, nbr, x, phase, half, dmin2):
     bx, by = x[s, 0] - half * tx, x[s, 1] - half * ty
     for k in range(start[s], end[s]):
         j = nbr[k]
+        sj = 1.0
+        if j < 0:
+            j, sj = -j - 1, -1.0  # the mirror image of j across the axis
         for px, py in ((ax, ay), (bx, by)):
-            dx = x[j, 0] - px
+            dx = sj * x[j, 0] - px
             dy = x[j, 1] - py
             if dx * dx + dy * dy < dmin2:
                 return math.nan, math.nan, math.nan, math.nan

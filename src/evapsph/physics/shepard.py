@@ -24,6 +24,8 @@ def shepard_filter(start, end, nbr, w, m, rho, phase, w0, out):
         den = m[i] / rho[i] * w0
         for k in range(start[i], end[i]):
             j = nbr[k]
+            if j < 0:
+                j = -j - 1  # the mirror image of j across the axis (axisymmetric runs): j's scalars
             if phase[j] == ph:
                 num += m[j] * w[k]
                 den += m[j] / rho[j] * w[k]

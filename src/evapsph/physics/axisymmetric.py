@@ -1,0 +1,90 @@
+"""The axisymmetric (r, z) mode: what the 3D operators add to the meridian-plane sums.
+
+In an axisymmetric run (``[domain] geometry = "axisymmetric"``) x is the radius r >= 0
+and y the axis z; each particle is a ring about the axis. Its state mass ``m`` is the
+ring's mass per radian, m = rho A r (A its area in the meridian plane), so the total
+mass is 2 pi sum m and ``m`` is conserved as the ring moves. Sums that estimate a field
+(the smoothed colour, normals, curvature, continuity's divergence, XSPH, Shepard) run in
+the meridian plane with the areal mass m / r and the volume V = A = m / (rho r). The
+force and the continuity equations take the ring-weighted forms that keep the scheme's
+energy balance (the planar one's, with every pair weighted by its radii; cf. the
+axisymmetric SPH of Brookshaw 2003 and Omang, Borve & Trulsen 2006), with these terms
+that cylindrical coordinates add (no swirl):
+
+* momentum, pressure (eq. 4): -(1/rho) grad p = -(1/(rho r)) grad(p r) + (p / (rho r)) e_r.
+  The pair sum takes p_i r_i and p_j r_j in place of eq. 4's pressures and divides by the
+  ring mass; the hoop pressure p/(rho r) e_r is added as the same pair sum at i's own
+  pressure, p_i sum_j (V_i^2 r_i + V_j^2 r_j) grad_i W_ij / m_i, which is p_i A_i e_r / m_i
+  in the continuum and makes a uniform pressure exert no force on any lattice, up to the
+  axis (engine.rates.force_pass);
+* momentum, viscosity (eq. 4, the Laplacian form mu lap v): the pair term weighted by the
+  pair's mid radius (r_i + r_j)/2 and divided by the ring mass is Brookshaw's estimate of
+  (mu / (rho r)) div(r grad v) = (mu/rho)(lap_m v + (1/r) d_r v); the vector Laplacian
+  adds a_r -= (mu / rho) u_r / r^2                           (:func:`hoop_viscous`);
+  the artificial stress (eqs. 17-19) is weighted the same way;
+* continuity (eq. 3): div v = div_m v + u_r / r, so d rho/dt += -rho u_r / r, written as
+  -rho_i (u_i . H_i) / (A_i r_i) with H_i the weight sum of the hoop pressure above
+  (A_i e_r in the continuum): the discrete conjugate of the hoop force, so that the
+  pressure's work and the internal energy balance pair by pair (:func:`hoop_density_rate`);
+* CSF (eqs. 15, 16): the mean curvature of a surface of revolution is the meridian
+  curvature plus the azimuthal one, kappa = -div n = kappa_m - n_r / r with the unit
+  normal n pointing into the liquid (a sphere: 1/R + 1/R = 2/R)  (:func:`hoop_curvature`).
+
+Not yet in this mode (refused with a one-line error): heat and mass transfer, merging
+and splitting, the full viscous stress and the gradient correction.
+
+The axis (r < support): mirror particles. Every particle within a kernel support of the
+axis sees the mirror images of its neighbours across it, (r, z) -> (-r, z) with
+(u_r, u_z) -> (-u_r, u_z) and the same scalars (:mod:`evapsph.engine.neighbours`). Why
+mirrors rather than the kernel corrections of Garcia-Senz & Relano (2009) or Omang et al.
+(2006): with the areal mass the fields summed near the axis (rho, T, Y, p) are even in r,
+and a mirror reproduces an even field exactly, so a uniform block stays uniform up to the
+axis with no correction table and no tuning; every gradient of an even field vanishes on
+the axis by construction; and the pair sums stay the planar ones, so the axis adds no new
+kernel code. The hoop terms divide by r, and the nearest rings sit at r >= dx / 2; a ring
+that would cross the axis is reflected (the axis is a symmetry line).
+"""
+from __future__ import annotations
+
+from numba import njit, prange
+
+from evapsph.physics.phases import BOUNDARY
+
+
+@njit(cache=True, parallel=True)
+def hoop_density_rate(x, v, rho, V, phase, hoop, drho):
+    """Continuity's hoop term, d rho_i/dt += -rho_i (u_i . H_i) / (V_i r_i) (fluid
+    particles; H_i ~ V_i e_r, so this is -rho_i u_r,i / r_i)."""
+    for i in prange(rho.size):
+        if phase[i] != BOUNDARY:
+            drho[i] -= rho[i] * (v[i, 0] * hoop[i, 0] + v[i, 1] * hoop[i, 1]) / (V[i] * x[i, 0])
+
+
+@njit(cache=True, parallel=True)
+def hoop_viscous(x, v, rho, phase, mu, acc):
+    """The vector Laplacian's hoop term, a_r -= (mu / rho) u_r / r^2 (``mu`` per phase)."""
+    for i in prange(rho.size):
+        ph = phase[i]
+        if ph != BOUNDARY:
+            r = x[i, 0]
+            acc[i, 0] -= mu[ph] / rho[i] * v[i, 0] / (r * r)
+
+
+@njit(cache=True, parallel=True)
+def hoop_curvature(x, unit_normal, kappa):
+    """kappa_i -= n_r,i / r_i on the band (where the unit normal is set)."""
+    for i in prange(kappa.size):
+        if unit_normal[i, 0] != 0.0 or unit_normal[i, 1] != 0.0:
+            kappa[i] -= unit_normal[i, 0] / x[i, 0]
+
+
+@njit(cache=True)
+def reflect_at_axis(x, v, phase) -> int:
+    """Reflect any fluid particle that crossed the axis (r < 0); returns how many."""
+    n = 0
+    for i in range(x.shape[0]):
+        if x[i, 0] < 0.0 and phase[i] != BOUNDARY:
+            x[i, 0] = -x[i, 0]
+            v[i, 0] = -v[i, 0]
+            n += 1
+    return n
