@@ -56,3 +56,19 @@ def test_a_stopped_paper_run_leaves_the_sections_it_finished(tmp_path, monkeypat
     assert "## Section 4.1: surface tension" in text and "## Section 4.2: interacting drops" in text
     assert "| surface temperature over the run |" in text
     assert "## Still running" in text and "Section 4.2: resolution study" in text.split("## Still running")[1]
+
+
+def test_an_unfinished_resolution_study_shows_its_curves_so_far(tmp_path):
+    """A study that outlasts a session: the report gives Fig. 8 as far as every run has
+    come and the spread at the time all have reached (the shorter run's end)."""
+    from evapsph import run
+
+    base = ["domain.dx=5e-5", "output.figures=false", "output.vtk=false", "run.output_interval=1e-4"]
+    runs = [(n, run("single-evaporation", tmp_path / f"r{n}", overrides=base, end_time=end))
+            for n, end in ((2401, 2e-4), (3721, 4e-4))]
+    lines = paper_mod._resolution_so_far(runs, tmp_path)
+    assert "at t = 0.0002 s, the time every run has reached" in lines[0]
+    assert "n = 2401: 0.0002 s, n = 3721: 0.0004 s" in lines[0]
+    assert "% of the evaporated mass" in lines[0]
+    assert_figure(tmp_path / "fig08_resolution_liquid_mass_so_far.png")
+    assert paper_mod._resolution_so_far(runs[:1], tmp_path) == []  # one run is no study

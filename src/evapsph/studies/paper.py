@@ -114,6 +114,31 @@ def _copy(src: Path, dst: Path) -> Path:
     return dst
 
 
+def _resolution_so_far(study, out: Path) -> list[str]:
+    """The resolution curves as far as every run has come (a study that outlasts a session
+    shows its progress): Fig. 8 so far and the spread at the time all runs have reached."""
+    from evapsph.io.plotting import compare_figures
+
+    have = [(n, d) for n, d in study if len(d.history.get("t", ())) > 1]
+    if len(have) < 2:
+        return []
+    t_common = min(float(d.history["t"][-1]) for _, d in have)
+    vals = []
+    for n, d in have:
+        h = d.history
+        vals.append((n, float(np.interp(t_common, h["t"], h["liquid_mass"] / h["liquid_mass"][0]))))
+    paths = compare_figures([d for _, d in have], out / "study_resolution" / "comparison", [f"n = {n}" for n, _ in have])
+    _copy(paths[0], out / "fig08_resolution_liquid_mass_so_far.png")
+    v = np.array([q for _, q in vals])
+    lost = 1.0 - v
+    reached = ", ".join(f"n = {n}: {float(d.history['t'][-1]):.3g} s" for n, d in have)
+    return [f"So far (runs reached {reached}), liquid mass / initial at t = {t_common:.3g} s, the time every run "
+            "has reached: " + ", ".join(f"n = {n}: {q:.6f}" for n, q in vals)
+            + f"; spread {float(v.max() - v.min()) / float(v.mean()) * 100:.3g} % of the liquid mass"
+            + (f", {float(lost.max() - lost.min()) / float(lost.mean()) * 100:.3g} % of the evaporated mass"
+               if lost.mean() > 0 else "") + ". Figure: fig08_resolution_liquid_mass_so_far.png.", ""]
+
+
 def _run_at(case, path: Path, sets, end, quiet):
     """Run (or resume, or reuse) ``case`` in ``path``; a complete run stopped before its
     figures were drawn gets them now. A run going on in ``path`` (another process) is
@@ -276,7 +301,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
     rep.walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study if n != 3721]
     failed = _not_complete([(f"n = {n}", d) for n, d in study])
     if failed:
-        rep.add("resolution", ["## Section 4.2: resolution study", "", *failed, ""])
+        rep.add("resolution", ["## Section 4.2: resolution study", "", *failed, "", *_resolution_so_far(study, out)])
         return rep.path
     initial_distributions([d for _, d in study], [f"n = {n}" for n, _ in study], out / "fig07_resolutions.png")
     paths = compare_figures([d for _, d in study], study_dir / "comparison", [f"n = {n}" for n, _ in study])
