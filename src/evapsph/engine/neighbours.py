@@ -73,12 +73,31 @@ def image(code):
     return code, 1.0
 
 
+@njit(cache=True, inline="always")
+def _scan_cells(px, py, cx, cy, skip, mirrored, xs, order, cell_start, ncx, ncy, r2max, k, kmax, nbr):
+    """Append to nbr[k:kmax] the particles of the 3 x 3 cells around (cx, cy) within the
+    radius of (px, py) (sorted index ``skip`` left out), as j or, ``mirrored``, -(j + 1);
+    returns the new count (past kmax: overflow)."""
+    for ny in range(max(cy - 1, 0), min(cy + 2, ncy)):
+        for nx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+            c = ny * ncx + nx
+            for a in range(cell_start[c], cell_start[c + 1]):
+                dx = px - xs[a, 0]
+                dy = py - xs[a, 1]
+                if dx * dx + dy * dy < r2max and a != skip:
+                    if k < kmax:
+                        nbr[k] = -order[a] - 1 if mirrored else order[a]
+                    k += 1
+    return k
+
+
 @njit(cache=True, parallel=True)
 def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, end, nbr, axis, origin_x, cell):
     """Fill each particle's row with the candidates within ``radius`` (support + skin);
     returns the largest count (> stride: overflow, rebuild with a larger stride). With
     ``axis``, a particle within ``radius`` of x = 0 also lists the mirror images of the
-    particles near its own image (-x_i, y_i), its own image included, as -(j + 1)."""
+    particles near its own image (-x_i, y_i), its own image included, as -(j + 1):
+    |x_i - image(a)| = |(-x_i, y_i) - x_a|, so the cells scanned are those around i's image."""
     n = xs.shape[0]
     r2max = radius * radius
     counts = np.zeros(n, np.int64)
@@ -90,32 +109,11 @@ def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, en
         xi = xs[ai, 0]
         yi = xs[ai, 1]
         k0 = i * stride
-        k = k0
         kmax = k0 + stride
-        for ny in range(max(cy - 1, 0), min(cy + 2, ncy)):
-            for nx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                c = ny * ncx + nx
-                for a in range(cell_start[c], cell_start[c + 1]):
-                    dx = xi - xs[a, 0]
-                    dy = yi - xs[a, 1]
-                    if dx * dx + dy * dy < r2max and a != ai:
-                        if k < kmax:
-                            nbr[k] = order[a]
-                        k += 1
+        k = _scan_cells(xi, yi, cx, cy, ai, False, xs, order, cell_start, ncx, ncy, r2max, k0, kmax, nbr)
         if axis and xi < radius:
-            # |x_i - image(a)| = |(-x_i, y_i) - x_a|: scan the cells around i's image
-            px = -xi
-            cxm = min(max(int((px - origin_x) / cell), 0), ncx - 1)
-            for ny in range(max(cy - 1, 0), min(cy + 2, ncy)):
-                for nx in range(max(cxm - 1, 0), min(cxm + 2, ncx)):
-                    c = ny * ncx + nx
-                    for a in range(cell_start[c], cell_start[c + 1]):
-                        dx = px - xs[a, 0]
-                        dy = yi - xs[a, 1]
-                        if dx * dx + dy * dy < r2max:
-                            if k < kmax:
-                                nbr[k] = -order[a] - 1
-                            k += 1
+            cxm = min(max(int((-xi - origin_x) / cell), 0), ncx - 1)
+            k = _scan_cells(-xi, yi, cxm, cy, -1, True, xs, order, cell_start, ncx, ncy, r2max, k, kmax, nbr)
         counts[i] = k - k0
         end[i] = min(k, kmax)
     return counts.max()
