@@ -110,8 +110,9 @@ def test_a_uniform_state_stays_at_rest_up_to_the_axis(drops, sets):
 
 def test_gas_noise_decays_next_to_the_axis():
     """The ring-weighted pressure (its hoop force the conjugate of continuity's hoop term)
-    is stable at the axis: random velocities of 1 cm/s in the gas decay. The unweighted
-    meridian-gradient form grew them 30-fold in 0.4 ms near the axis (measured)."""
+    is stable at the axis: random velocities of 1 cm/s rms in the gas decay. The unweighted
+    meridian-gradient form grew them to 0.32 m/s at 0.4 ms and 0.84 m/s at 0.6 ms next to
+    the axis (measured, docs/axisymmetric.md)."""
     sim = _box(drops=False)
     s = sim.state
     f = s.phase != BOUNDARY

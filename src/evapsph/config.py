@@ -241,10 +241,7 @@ class Config(_Section):
             self._check_axisymmetric()
         for n, drop in enumerate(self.droplets):
             a = drop.half_extent
-            if axis and drop.x == 0.0:
-                a_x = 0.0  # on the axis: its far half is the mirror image
-            else:
-                a_x = a
+            a_x = 0.0 if axis else a  # on the axis, a drop's far half is the mirror image
             if drop.x - a_x < 0 or drop.x + a > d.width or drop.y - a < 0 or drop.y + a > d.height:
                 raise ValueError(f"[[droplets]] #{n + 1} at ({drop.x:g}, {drop.y:g}) m with half-size {a:g} m lies "
                                  f"outside the {d.width:g} x {d.height:g} m domain; move it or shrink it (SI units)")
@@ -270,7 +267,6 @@ class Config(_Section):
             if drop.x != 0.0:
                 raise ValueError(f"[[droplets]] #{n + 1} x = {drop.x:g} m: in an axisymmetric run a drop is a body of "
                                  "revolution and must sit on the axis; set x = 0 ([domain] geometry)")
-        for n, drop in enumerate(self.droplets):
             if drop.mode not in (0, 2) or (drop.mode == 2 and drop.mode_angle != 0.0):
                 raise ValueError(f"[[droplets]] #{n + 1} mode = {drop.mode}: an axisymmetric drop takes the "
                                  "axisymmetric mode 2 only (mode = 2, mode_angle = 0) or none (mode = 0)")
@@ -283,7 +279,7 @@ class Config(_Section):
         if self.numerics.viscosity != "laplacian":
             raise ValueError(f"[numerics] viscosity = \"{self.numerics.viscosity}\" is not available in the "
                              "axisymmetric mode yet; use \"laplacian\" ([domain] geometry)")
-        if any(g != 0.0 for g in (self.domain.gravity[0],)):
+        if self.domain.gravity[0] != 0.0:
             raise ValueError("[domain] gravity: in an axisymmetric run gravity can only point along the axis; "
                              "set its x component to 0")
 

@@ -24,7 +24,7 @@ def history_row(sim) -> dict[str, float]:
     gas = s.phase == GAS
     fluid = s.phase != BOUNDARY
     area = float((s.m[liq] / s.rho[liq]).sum())
-    axis = getattr(sim, "axis", False)
+    axis = sim.axis
     # axisymmetric: m is a ring's mass per radian, so the extensive sums are 2 pi sum m (SI, the whole body)
     # and the liquid's volume 2 pi sum m / rho gives the sphere-equivalent radius
     ring = 2.0 * math.pi if axis else 1.0

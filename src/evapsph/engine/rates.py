@@ -140,8 +140,7 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
     (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
     pair pressure with the corrected gradient if ``kgc``.
 
-    ``wr``: 1 for every particle in planar runs (the weights below are then exactly 1);
-    the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
+    ``wr`` (read only with ``axis``): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
     pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
     the pressure p r of each member, the viscosity times the pair's mid radius
     (r_i + r_j) / 2 (signed for a mirror image: no flux across the axis), the artificial
@@ -171,11 +170,16 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
         fy = 0.0
         hx = 0.0
         hy = 0.0
-        w_i = wr[i]
+        w_i = wr[i] if axis else 1.0
+        w_j = 1.0
+        w_ij = 1.0
+        w_as = 1.0
         for k in range(start[i], end[i]):
             j, sj = image(nbr[k])
-            w_j = sj * wr[j]
-            w_ij = 0.5 * (w_i + w_j)
+            if axis:  # the ring weights (planar: all 1, so the products below are exact)
+                w_j = sj * wr[j]
+                w_ij = 0.5 * (w_i + w_j)
+                w_as = 0.5 * (w_i + wr[j])  # unsigned: the repulsion of a ring's far side stays one
             rho_j = rho[j]
             gk = g[k]
             rxk = xi - sj * x[j, 0]
@@ -208,7 +212,6 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
                 sx, sy = artificial_stress_pair(Vi2, Vj2, rho_i, rho_j, S_i,
                                                 stress_coefficient(p[j] - as_p0, as_eps, as_eps2),
                                                 w[k], inv_w_dx, as_n, gk, rxk, ryk)
-                w_as = 0.5 * (w_i + wr[j])  # unsigned: the repulsion of a ring's far side stays one
                 fx += sx * w_as
                 fy += sy * w_as
         acc[i, 0] = fx / m[i]

@@ -198,7 +198,7 @@ class Simulation:
         self.V = np.empty(n)
         # the pair sums' mass: the state's m (planar), or the areal m / r of a ring (axisymmetric)
         self.mu = np.empty(n) if self.axis else particles.m
-        self.wr = np.empty(n) if self.axis else np.ones(n)  # the pair terms' weight: r (axisymmetric) or 1
+        self.wr = np.empty(n if self.axis else 1)  # the pair terms' ring weight r (read in axisymmetric runs only)
         self.hoop = np.zeros((n, 2) if self.axis else (1, 2))
         self.colour = (particles.phase == LIQUID).astype(np.float64)
         self.cbar = np.zeros(n)

@@ -82,6 +82,7 @@ class RunLock:
     def acquire(self) -> "RunLock":
         import fcntl
 
+        _check_not_a_file(self.path.parent)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         fh = open(self.path, "a")
         try:
@@ -121,10 +122,14 @@ def wait_for_run(out: Path, poll: float = 5.0) -> bool:
                 continue
 
 
-def prepare_directory(out: Path, force: bool = False) -> None:
-    """Create ``out``; refuse one that already holds a run unless ``force``."""
+def _check_not_a_file(out: Path) -> None:
     if out.exists() and not out.is_dir():
         raise ConfigError(f"output path '{out}' exists and is not a directory; choose another --out")
+
+
+def prepare_directory(out: Path, force: bool = False) -> None:
+    """Create ``out``; refuse one that already holds a run unless ``force``."""
+    _check_not_a_file(out)
     if (out / "history.csv").exists() and not force:
         raise ConfigError(f"output directory '{out}' already holds a run; choose another --out, "
                           f"pass --force to overwrite it, or --resume {out} to continue it")

@@ -21,14 +21,16 @@ that cylindrical coordinates add (no swirl):
   pair's mid radius (r_i + r_j)/2 and divided by the ring mass is Brookshaw's estimate of
   (mu / (rho r)) div(r grad v) = (mu/rho)(lap_m v + (1/r) d_r v); the vector Laplacian
   adds a_r -= (mu / rho) u_r / r^2                           (:func:`hoop_viscous`);
-  the artificial stress (eqs. 17-19) is weighted the same way;
+  the artificial stress (eqs. 17-19) is weighted by the unsigned mean radius (a repulsion,
+  toward a mirror image too);
 * continuity (eq. 3): div v = div_m v + u_r / r, so d rho/dt += -rho u_r / r, written as
   -rho_i (u_i . H_i) / (A_i r_i) with H_i the weight sum of the hoop pressure above
   (A_i e_r in the continuum): the discrete conjugate of the hoop force, so that the
   pressure's work and the internal energy balance pair by pair (:func:`hoop_density_rate`);
 * CSF (eqs. 15, 16): the mean curvature of a surface of revolution is the meridian
   curvature plus the azimuthal one, kappa = -div n = kappa_m - n_r / r with the unit
-  normal n pointing into the liquid (a sphere: 1/R + 1/R = 2/R)  (:func:`hoop_curvature`).
+  normal n pointing into the liquid (a sphere: 1/R + 1/R = 2/R), the azimuthal part as a
+  ratio of band averages (:func:`evapsph.engine.rates.hoop_curvature_pass`).
 
 Not yet in this mode (refused with a one-line error): heat and mass transfer, merging
 and splitting, the full viscous stress and the gradient correction.
@@ -41,8 +43,9 @@ mirrors rather than the kernel corrections of Garcia-Senz & Relano (2009) or Oma
 and a mirror reproduces an even field exactly, so a uniform block stays uniform up to the
 axis with no correction table and no tuning; every gradient of an even field vanishes on
 the axis by construction; and the pair sums stay the planar ones, so the axis adds no new
-kernel code. The hoop terms divide by r, and the nearest rings sit at r >= dx / 2; a ring
-that would cross the axis is reflected (the axis is a symmetry line).
+kernel code. The hoop terms divide by r: the lattice's first rings start at r = dx / 2, and
+a ring that would cross the axis is reflected (the axis is a symmetry line). Nothing yet
+keeps a ring from drifting close to the axis (docs/axisymmetric.md, the open problem).
 """
 from __future__ import annotations
 
@@ -71,20 +74,9 @@ def hoop_viscous(x, v, rho, phase, mu, acc):
 
 
 @njit(cache=True, parallel=True)
-def hoop_curvature(x, unit_normal, kappa):
-    """kappa_i -= n_r,i / r_i on the band (where the unit normal is set)."""
-    for i in prange(kappa.size):
-        if unit_normal[i, 0] != 0.0 or unit_normal[i, 1] != 0.0:
-            kappa[i] -= unit_normal[i, 0] / x[i, 0]
-
-
-@njit(cache=True)
-def reflect_at_axis(x, v, phase) -> int:
-    """Reflect any fluid particle that crossed the axis (r < 0); returns how many."""
-    n = 0
-    for i in range(x.shape[0]):
+def reflect_at_axis(x, v, phase):
+    """Reflect any fluid particle that crossed the axis (r < 0)."""
+    for i in prange(x.shape[0]):
         if x[i, 0] < 0.0 and phase[i] != BOUNDARY:
             x[i, 0] = -x[i, 0]
             v[i, 0] = -v[i, 0]
-            n += 1
-    return n

@@ -114,6 +114,15 @@ def _copy(src: Path, dst: Path) -> Path:
     return dst
 
 
+def _spreads(fractions) -> tuple[float, float]:
+    """Spread (max - min over mean) of liquid-mass fractions and of the evaporated
+    fractions 1 - f (nan when nothing evaporated)."""
+    v = np.asarray(fractions, dtype=float)
+    lost = 1.0 - v
+    return (float(v.max() - v.min()) / float(v.mean()),
+            float(lost.max() - lost.min()) / float(lost.mean()) if lost.mean() > 0 else math.nan)
+
+
 def _resolution_so_far(study, out: Path) -> list[str]:
     """The resolution curves as far as every run has come (a study that outlasts a session
     shows its progress): Fig. 8 so far and the spread at the time all runs have reached."""
@@ -129,14 +138,13 @@ def _resolution_so_far(study, out: Path) -> list[str]:
         vals.append((n, float(np.interp(t_common, h["t"], h["liquid_mass"] / h["liquid_mass"][0]))))
     paths = compare_figures([d for _, d in have], out / "study_resolution" / "comparison", [f"n = {n}" for n, _ in have])
     _copy(paths[0], out / "fig08_resolution_liquid_mass_so_far.png")
-    v = np.array([q for _, q in vals])
-    lost = 1.0 - v
+    spread, lost_spread = _spreads([q for _, q in vals])
     reached = ", ".join(f"n = {n}: {float(d.history['t'][-1]):.3g} s" for n, d in have)
     return [f"So far (runs reached {reached}), liquid mass / initial at t = {t_common:.3g} s, the time every run "
             "has reached: " + ", ".join(f"n = {n}: {q:.6f}" for n, q in vals)
-            + f"; spread {float(v.max() - v.min()) / float(v.mean()) * 100:.3g} % of the liquid mass"
-            + (f", {float(lost.max() - lost.min()) / float(lost.mean()) * 100:.3g} % of the evaporated mass"
-               if lost.mean() > 0 else "") + ". Figure: fig08_resolution_liquid_mass_so_far.png.", ""]
+            + f"; spread {spread * 100:.3g} % of the liquid mass"
+            + (f", {lost_spread * 100:.3g} % of the evaporated mass" if math.isfinite(lost_spread) else "")
+            + ". Figure: fig08_resolution_liquid_mass_so_far.png.", ""]
 
 
 def _run_at(case, path: Path, sets, end, quiet):
@@ -307,9 +315,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
     paths = compare_figures([d for _, d in study], study_dir / "comparison", [f"n = {n}" for n, _ in study])
     _copy(paths[0], out / "fig08_resolution_liquid_mass.png")
     finals = np.array([d.history["liquid_mass"][-1] / d.history["liquid_mass"][0] for _, d in study])
-    spread = float(finals.max() - finals.min()) / float(finals.mean())
-    lost = 1.0 - finals
-    lost_spread = float(lost.max() - lost.min()) / float(lost.mean())
+    spread, lost_spread = _spreads(finals)
     rep.add("resolution", [
         "## Section 4.2: resolution study", "",
         f"Resolution study (Figs. 7, 8), liquid mass / initial at t = {ev_end:g} s: "

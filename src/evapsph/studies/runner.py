@@ -138,8 +138,6 @@ def run(config: "Config | dict | str | Path | None" = None, out: "str | Path | N
         cfg.run.max_steps = int(max_steps)
     out = Path(out) if out is not None else Path("runs") / cfg.run.name
     sim = Simulation(cfg)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"output path '{out}' exists and is not a directory; choose another --out")
     lock = RunLock(out).acquire()
     try:
         return _run_locked(cfg, sim, out, resume, force, progress, end_time)
