@@ -65,6 +65,7 @@ from evapsph.physics.saturation import Saturation
 from evapsph.physics.shepard import shepard_filter
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
+from evapsph.engine.supersteps import rkl2_stages, rkl2_weights, stage_rates, stage_state
 
 
 # Most transport sub-steps one flow step may take (engine/clock.py): past it
@@ -252,7 +253,8 @@ class Simulation:
         self.mirror = None            # optional symmetry walls (see geometry.mirror_map)
         self.K = float(ev.acceleration) if self.evaporation else 1.0  # the clock's factor (its ramp: clock_factor)
         self.ramp = float(ev.acceleration_ramp) if self.evaporation and not ev.frozen else 0.0
-        self.substeps = 1             # transport sub-steps of the last step
+        self.substeps = 1             # transport passes of the last step
+        self.rkl2 = self.evaporation and ev.transport_stepping == "rkl2"
         if not self.evaporation:
             return
         self.saturation = Saturation.from_config(cfg)
@@ -282,6 +284,7 @@ class Simulation:
             self._check_substeps()
         # scratch of the sub-cycled step: mass before the step, summed scaled rates, source
         self._sub = (np.empty(n), np.empty(n), np.empty((n, 2)), np.empty(n), np.empty(n), np.empty((n, 2)))
+        self._stages = None           # RKL2's stored rates and start of step (allocated on first use)
         area = self.layout.cell_area  # the paper's V = (spacing)^2 on the square lattice
         self.m_ref = (cfg.liquid.rho * area, cfg.gas.rho * area)
         self.energy0 = self.energy_total()
@@ -423,7 +426,11 @@ class Simulation:
             nsub = math.ceil(K * dt / self.dt_transport * (1 - 1e-12))
         self.substeps = nsub
         nl = self.neighbours
-        if nsub > 1:
+        stages = rkl2_stages(K * dt / self.dt_transport) if nsub > 2 and self.rkl2 else 0
+        if 0 < stages < nsub:
+            self.substeps = stages
+            self._step_superstep(dt, stages, K)
+        elif nsub > 1:
             self._step_subcycled(dt, nsub, K)
         else:
             if not self.frozen:
@@ -482,6 +489,45 @@ class Simulation:
         self.wall_impulse += dt * wall + dt * wall_sum(ptr_sum, s.phase, 1.0)
         self.csf_impulse += dt * csf
         kick_transfer(dt, 1.0, s.v, m0, mdot_sum, ptr_sum, s.phase, self.acc, self.acc_st, *self.gravity)
+        self._kinematics()
+        self.drho += src
+        self._drift(dt)
+
+    def _step_superstep(self, dt: float, stages: int, K: float) -> None:
+        """One flow step dt whose transport (K dt) is one RKL2 super-step of ``stages``
+        passes (:mod:`evapsph.engine.supersteps`), on the positions and velocities at the
+        start of the step (the first pass uses the rates already computed). The stages
+        evolve m, M and E = m c_p T; the kick then uses the super-step's mass and carried
+        momentum as in :meth:`_step_subcycled`, and every tally is the same weighted sum
+        of the passes', so the budgets hold as with sub-steps."""
+        s, n = self.state, self.state.n
+        W = rkl2_weights(stages)
+        if self._stages is None or self._stages[0].shape[0] < stages or self._stages[0].shape[1] != n:
+            self._stages = tuple(np.zeros((stages, n)) for _ in range(3)) + tuple(np.empty(n) for _ in range(3))
+        Lm, LE, LM, m0, E0, M0 = self._stages
+        _, msum, ptr_sum, src, _, tmp2 = self._sub
+        cp = self.props.cp
+        m0[:] = s.m
+        M0[:] = s.M
+        np.multiply(s.m, cp[s.phase], out=E0)  # (m c_p) T, as energy_total sums it
+        E0 *= s.T
+        ptr_sum[:] = 0.0
+        src[:] = 0.0
+        budget = np.zeros(4)
+        for k in range(stages):
+            if k:
+                stage_state(dt, W[k], k, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
+                self.compute_transfer()
+            wk = W[stages, k]
+            budget += stage_rates(k, K, wk, s.m, s.rho, s.T, s.phase, cp, self.mdot, self.qdot, self.dT,
+                                  Lm, LE, LM, src)
+            ptr_sum += np.multiply(self.ptr, wk * K, out=tmp2)
+        stage_state(dt, W[stages], stages, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
+        self._tally(tuple(dt * budget))
+        wall, csf = force_sums(m0, self.acc, self.acc_st, s.phase)
+        self.wall_impulse += dt * wall + dt * wall_sum(ptr_sum, s.phase, 1.0)
+        self.csf_impulse += dt * csf
+        kick_transfer(dt, 1.0, s.v, m0, msum, ptr_sum, s.phase, self.acc, self.acc_st, *self.gravity)
         self._kinematics()
         self.drho += src
         self._drift(dt)

@@ -1,0 +1,128 @@
+"""Super-time-stepping of the sub-cycled transport: RKL2 (Meyer, Balsara & Aslam 2014,
+J. Comput. Phys. 257, 594-626, eqs. 17-22).
+
+Under the evaporation clock one flow step dt carries K dt of transport, which can exceed
+the transport's explicit limit dt_e (the conduction and diffusion limits of
+physics.md section 9) many times over. Forward-Euler sub-cycling then takes
+n = ceil(K dt / dt_e) transport passes. The s-stage Runge-Kutta-Legendre scheme of second
+order is stable for a super-step of up to dt_e (s^2 + s - 2)/4, so it needs only
+s ~ 2 sqrt(K dt / dt_e) passes: 7 instead of 12 at the paper's finest resolution.
+
+The scheme is the three-term recursion
+
+    Y_0 = u,   Y_1 = Y_0 + mu~_1 tau L(Y_0),
+    Y_j = mu_j Y_{j-1} + nu_j Y_{j-2} + (1 - mu_j - nu_j) Y_0 + mu~_j tau L(Y_{j-1})
+          + gamma~_j tau L(Y_0),      j = 2 .. s,      u_new = Y_s,
+
+with b_0 = b_1 = b_2 = 1/3, b_j = (j^2 + j - 2)/(2 j (j + 1)), a_j = 1 - b_j,
+w_1 = 4/(s^2 + s - 2), mu~_1 = b_1 w_1, mu_j = (2j - 1)/j b_j/b_{j-1},
+nu_j = -(j - 1)/j b_j/b_{j-2}, mu~_j = mu_j w_1, gamma~_j = -a_{j-1} mu~_j.
+
+Every stage is linear in the rates evaluated so far, Y_j = Y_0 + tau sum_k W[j, k] L(Y_k)
+(:func:`rkl2_weights`), and the solver writes the stages that way: the rates are the
+transport pass's conservative pair sums, so every budget (mass, vapour, energy, momentum)
+is the same weighted sum of the passes' tallies and closes to round-off as the single
+pass does. The stages evolve the conserved variables m, M and E = m c_p T.
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from evapsph.physics.phases import BOUNDARY, GAS
+
+
+def rkl2_span(s: int) -> float:
+    """The longest stable super-step of s stages, in explicit steps: (s^2 + s - 2)/4."""
+    return (s * s + s - 2) / 4.0
+
+
+def rkl2_stages(need: float) -> int:
+    """The fewest stages (at least 2) whose super-step spans ``need`` explicit steps."""
+    s = max(2, math.ceil(0.5 * (math.sqrt(9.0 + 16.0 * need) - 1.0) - 1e-9))
+    while rkl2_span(s) < need * (1 - 1e-12):
+        s += 1
+    while s > 2 and rkl2_span(s - 1) >= need * (1 - 1e-12):
+        s -= 1
+    return s
+
+
+@functools.lru_cache(maxsize=64)
+def rkl2_weights(s: int) -> np.ndarray:
+    """W (s + 1 rows, s columns): stage j is Y_0 + tau sum_k W[j, k] L(Y_k)."""
+    if s < 2:
+        raise ValueError("RKL2 needs at least 2 stages")
+    b = np.empty(s + 1)
+    b[:3] = 1.0 / 3.0
+    for j in range(3, s + 1):
+        b[j] = (j * j + j - 2) / (2.0 * j * (j + 1))
+    w1 = 4.0 / (s * s + s - 2)
+    W = np.zeros((s + 1, s))
+    W[1, 0] = b[1] * w1
+    for j in range(2, s + 1):
+        mu = (2 * j - 1) / j * b[j] / b[j - 1]
+        nu = -(j - 1) / j * b[j] / b[j - 2]
+        mut = mu * w1
+        gam = -(1.0 - b[j - 1]) * mut
+        W[j] = mu * W[j - 1] + nu * W[j - 2]
+        W[j, j - 1] += mut
+        W[j, 0] += gam
+    W.setflags(write=False)
+    return W
+
+
+@njit(cache=True, parallel=True)
+def stage_state(dt, w, k, m0, E0, M0, Lm, LE, LM, m, T, Y, M, phase, cp, msum):
+    """Write stage ``k``'s state: m, M, E = m c_p T from the start of the step plus dt times
+    the first k stored rates weighted by ``w``; T = E/(m c_p), Y = M/m (gas). ``msum``
+    receives sum_k w_k Lm_k, the stage's mean mass rate. Walls are Dirichlet: untouched."""
+    for i in prange(phase.size):
+        ph = phase[i]
+        if ph == BOUNDARY:
+            continue
+        sm = 0.0
+        se = 0.0
+        sM = 0.0
+        for l in range(k):
+            sm += w[l] * Lm[l, i]
+            se += w[l] * LE[l, i]
+            sM += w[l] * LM[l, i]
+        msum[i] = sm
+        mi = m0[i] + dt * sm
+        m[i] = mi
+        T[i] = (E0[i] + dt * se) / (mi * cp[ph])
+        if ph == GAS:
+            Mi = M0[i] + dt * sM
+            M[i] = Mi
+            Y[i] = Mi / mi
+
+
+@njit(cache=True)
+def stage_rates(k, f, wk, m, rho, T, phase, cp, mdot, qdot, dT, Lm, LE, LM, src):
+    """Store the k-th pass's rates times the clock's factor f (mass, vapour mass and
+    E = m c_p T: m c_p dT/dt + c_p mdot T), add its share wk of the density source, and
+    return its tallies per unit time weighted by wk: vapour absorbed by the walls, heat
+    conducted into them, evaporated mass, sum of mdot c_p T."""
+    absorbed = 0.0
+    wall_heat = 0.0
+    evaporated = 0.0
+    enthalpy = 0.0
+    for i in range(phase.size):
+        ph = phase[i]
+        md = f * mdot[i]
+        if ph == BOUNDARY:
+            absorbed += wk * md
+            wall_heat += wk * (f * qdot[i])
+            continue
+        c = cp[ph]
+        Lm[k, i] = md
+        LE[k, i] = f * (m[i] * c * dT[i]) + md * c * T[i]
+        LM[k, i] = md if ph == GAS else 0.0
+        if ph != GAS:
+            evaporated -= wk * md
+        enthalpy += wk * md * c * T[i]
+        src[i] += wk * rho[i] * md / m[i]
+    return absorbed, wall_heat, evaporated, enthalpy
