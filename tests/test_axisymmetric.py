@@ -1,6 +1,8 @@
-"""The axisymmetric (r, z) mode, first part (docs/axisymmetric.md): the geometry key and its
-errors, the mirror images at the axis, uniform states at rest up to the axis, the stability
-of the ring-weighted pressure, the sphere's curvature, and the sphere's volume and mass.
+"""The axisymmetric (r, z) mode (docs/axisymmetric.md): the geometry key and its errors, the
+mirror images at the axis, uniform states at rest up to the axis, the stability of the
+ring-weighted pressure, the sphere's curvature, the sphere's volume and mass, and the heat
+and mass transfer in ring form: the Laplacian against quadratic fields, the frozen sphere
+against the exact quasi-steady rate, and the budgets with merging and splitting.
 
 Known open (strict xfail): the static sphere's spurious speed, which the poles drive."""
 import math
@@ -22,7 +24,8 @@ COARSE = ["domain.dx=4e-5", "droplets.0.radius=3.2e-4"]  # R/dx = 8, a quarter o
     (['domain.geometry="axisymetric"'], "[domain] geometry"),
     (["droplets.0.x=1e-4"], "x = 0.0001 m: in an axisymmetric run a drop is a body of revolution"),
     (["droplets.0.x=-1e-4"], "must sit on the axis"),
-    (["evaporation.enabled=true"], "no heat and mass transfer yet"),
+    (["domain.far_field_radius=1e-3"], "[domain] far_field_radius = 0.001 m about (0, 0.0008) m leaves the"),
+    (["domain.far_field_radius=3.2e-4"], "[domain] far_field_radius = 0.00032 m does not hold [[droplets]] #1"),
     (['numerics.viscosity="full"'], "[numerics] viscosity"),
     (["numerics.gradient_correction=true"], "[numerics] gradient_correction"),
     (["droplets.0.mode=4", "droplets.0.amplitude=0.1"], "mode = 4"),
@@ -180,3 +183,87 @@ def test_static_sphere_spurious_speed():
     s = sim.state
     u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * R))
     assert np.hypot(*s.v[s.phase != BOUNDARY].T).max() < 0.05 * u_cap
+
+
+def _gas_box(geometry="axisymmetric"):
+    cfg = load_config({"run": {}}, [f'domain.geometry="{geometry}"', "domain.width=1.2e-3", "domain.height=1.2e-3",
+                                    "domain.dx=4e-5", "evaporation.enabled=true", "evaporation.frozen=true",
+                                    "evaporation.mass_transfer=false", "evaporation.merge_split=false"])
+    return Simulation(cfg)
+
+
+@pytest.mark.parametrize("field,exact,near_tol", [
+    ("r^2", 4.0, 0.06),       # (1/r) d/dr (r d(r^2)/dr) = 4
+    ("z^2", 2.0, 0.03),
+])
+def test_the_ring_laplacian_of_a_quadratic_field(field, exact, near_tol):
+    """dT/dt / alpha from the transport pass for T = r^2 or z^2 (times 1e6 K/m^2) in a gas
+    box: the axisymmetric Laplacian to round-off beyond 2.6 dx from the axis and from the
+    walls; within 6 % / 3 % in the rows next to the axis (measured 5.3 % / 2.1 %: the
+    unsigned mid radius toward a mirror image, which conservation asks for)."""
+    sim = _gas_box()
+    s = sim.state
+    r, z = s.x[:, 0], s.x[:, 1] - 0.6e-3
+    s.T[:] = 300.0 + 1e6 * (r * r if field == "r^2" else z * z)
+    sim.refresh_neighbours()
+    sim.compute_transfer()
+    cfg = sim.cfg
+    alpha = cfg.gas.k / (cfg.gas.rho * cfg.gas.cp)
+    dx = cfg.domain.dx
+    inner = (s.phase == GAS) & (r < 1.2e-3 - 3 * dx) & (np.abs(z) < 0.6e-3 - 3 * dx)
+    near = inner & (r < 2.6 * dx)
+    lap = sim.dT / alpha / 1e6
+    assert np.abs(lap[inner & ~near] - exact).max() < 1e-9 * exact
+    err = np.abs(lap[near] - exact).max() / exact
+    assert 1e-3 < err < near_tol, err  # the first rows are not exact (and the measure can see it)
+    # conservative: the conduction's pair sums cancel over the whole box, walls included
+    assert abs(sim.qdot.sum()) < 1e-12 * np.abs(sim.qdot).sum()
+
+
+@pytest.mark.parametrize("dx,err_max", [(6e-5, 0.02), (4e-5, 0.012)])
+def test_the_frozen_sphere_evaporates_at_the_exact_rate_for_its_far_field(dx, err_max):
+    """The paper's drop as a frozen sphere (T held at 353 K) in a Dirichlet sphere of 4 R,
+    at 50 ms (15 times its diffusion time): the steady rate against 4 pi rho_g D ln(1+B) /
+    (1/R - 1/R_inf) within 3 % (the issue's bound) and closer at the paper's dx than
+    coarser: measured +1.13 % at dx = 0.06 mm, +0.85 % at 0.04, +0.78 % at 0.03 (the
+    planar frozen drop against the 2D law: +1.2 / +0.8 / +0.65 %). The vapour budget
+    (liquid + gas vapour + absorbed by the far field) to 1e-12."""
+    from evapsph.verification.evaporation import frozen_sphere
+
+    check = frozen_sphere(dx, far_field=4.0, t_end=0.05)
+    assert 0.0 < check.error < err_max, check.error
+    assert check.passed
+    assert abs(check.details["budget"]) < 1e-12
+    # the far field took up what the drop gave (steady state)
+    assert check.details["absorbed_rate"] == pytest.approx(check.measured, rel=0.01)
+
+
+def test_the_far_field_is_a_sphere_of_wall_held_at_the_gas_state():
+    cfg = load_config("frozen-evaporation-axisymmetric", ["domain.dx=1e-4"])
+    sim = Simulation(cfg)
+    s = sim.state
+    c = np.array([0.0, cfg.droplets[0].y])
+    d = np.hypot(*(s.x - c).T)
+    R_inf = cfg.domain.far_field_radius
+    assert np.all(d[s.phase != BOUNDARY] <= R_inf)
+    wall = s.phase == BOUNDARY
+    assert np.all(d[wall] > R_inf) and d[wall].max() <= R_inf + sim.layout.n_layers * cfg.domain.dx + 1e-12
+    assert np.all(s.T[wall] == cfg.gas.T0) and np.all(s.Y[wall] == cfg.gas.Y0)
+
+
+def test_the_moving_sphere_keeps_ring_mass_vapour_and_energy_with_merging():
+    """A coarse evaporating sphere, moving, with merging made early (below 0.98 of the
+    areal m_ref): ring mass, vapour and energy to 1e-12 over 200 steps, merges included
+    (measured: 16). (The moving sphere itself is not stable yet: this one goes non-finite
+    near the axis at 0.3 ms, 1 ms without merging; docs/axisymmetric.md.)"""
+    sim = Simulation(load_config(CASE, COARSE + [
+        "evaporation.enabled=true", "evaporation.merge_ratio=0.98", "liquid.T0=353.0", "gas.T0=373.0",
+        "gas.Y0=0.0"]))
+    for _ in range(200):
+        sim.step()
+    assert sim.merges >= 3, sim.merges
+    assert sim.evaporated_mass > 0
+    assert abs(sim.mass_error()) < 1e-12
+    assert abs(sim.vapour_error()) < 1e-12
+    assert abs(sim.energy_total() / sim.energy0 - 1) < 1e-12
+    assert np.all(sim.state.x[sim.state.phase != BOUNDARY, 0] > 0)

@@ -58,7 +58,7 @@ def test_merge_split_conserves_mass_momentum_energy_and_count(system):
     nl = _nlist(x)
     order = split_candidates(m, phase, 1.2, max(n_light, 1))
     k = merge_and_split(x, v, rho, m, T, Y, M, phase, nl.start, nl.end, nl.nbr, 500.0, order, 0.5 * dist,
-                        dmin * dmin)
+                        dmin * dmin, False)
     assert 0 <= k <= n_light
     assert (phase == LIQUID).sum() + (phase == GAS).sum() == before["n"]        # count constant
     assert np.isclose(m[phase == LIQUID].sum(), before["mass_l"], rtol=1e-14)    # liquid stays liquid
@@ -95,7 +95,7 @@ def _count(system):
     nl = _nlist(x)
     order = split_candidates(m, phase, 1.2, 8)
     return merge_and_split(x, v, rho, m, T, Y, M, phase, nl.start, nl.end, nl.nbr, 500.0, order, 0.5 * dist,
-                           dmin * dmin)
+                           dmin * dmin, False)
 
 
 def test_heaviest_gas_splits_first():

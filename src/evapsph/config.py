@@ -44,6 +44,10 @@ class Domain(_Section):
     geometry: Literal["planar", "axisymmetric"] = _f(
         "planar", "-", "planar: x, y of a 2D (per unit depth) flow; axisymmetric: x is the radius r >= 0 and y the axis "
         "z, each particle a ring about the axis x = 0 (a symmetry line, not a wall); docs/axisymmetric.md")
+    far_field_radius: float = _f(
+        0.0, "m", "a Dirichlet far field: fluid farther than this from the first drop's centre is a wall held at the "
+        "gas's T0 and Y0 (a sphere about the axis in axisymmetric runs, a circle in planar ones), the exact outer "
+        "boundary of the quasi-steady references; 0 = the box's walls", ge=0)
     lattice: Literal["square", "hexagonal"] = _f(
         "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
@@ -251,6 +255,8 @@ class Config(_Section):
                                  f"outside the {d.width:g} x {d.height:g} m domain; move it or shrink it (SI units)")
             if 2 * a < 2 * d.dx:
                 raise ValueError(f"[[droplets]] #{n + 1} is smaller than 2 dx; refine [domain] dx or enlarge the drop")
+        if d.far_field_radius:
+            self._check_far_field(axis)
         ev = self.evaporation
         if ev.enabled and ev.frozen and not (ev.heat_transfer or ev.mass_transfer):
             raise ValueError("[evaporation] frozen = true with heat_transfer and mass_transfer both false has nothing "
@@ -261,6 +267,23 @@ class Config(_Section):
         if self.run.output_interval > self.run.end_time:
             self.run.output_interval = self.run.end_time
         return self
+
+    def _check_far_field(self, axis: bool):
+        """The far field must hold the drops and fit in the box."""
+        d, R_inf = self.domain, self.domain.far_field_radius
+        if not self.droplets:
+            raise ValueError("[domain] far_field_radius is centred on the first drop: give a [[droplets]] entry "
+                             "or set far_field_radius = 0")
+        c = self.droplets[0]
+        for n, drop in enumerate(self.droplets):
+            reach = math.hypot(drop.x - c.x, drop.y - c.y) + drop.half_extent
+            if reach + 2 * d.dx > R_inf:
+                raise ValueError(f"[domain] far_field_radius = {R_inf:g} m does not hold [[droplets]] #{n + 1} "
+                                 f"(it reaches {reach:g} m from the first drop's centre); raise it")
+        lo_x = 0.0 if axis else c.x - R_inf
+        if lo_x < 0 or c.x + R_inf > d.width or c.y - R_inf < 0 or c.y + R_inf > d.height:
+            raise ValueError(f"[domain] far_field_radius = {R_inf:g} m about ({c.x:g}, {c.y:g}) m leaves the "
+                             f"{d.width:g} x {d.height:g} m domain; enlarge [domain] width/height or lower it")
 
     def _check_axisymmetric(self):
         """What the axisymmetric mode needs: drops on the axis, the models it has."""
@@ -274,9 +297,6 @@ class Config(_Section):
             if drop.mode not in (0, 2) or (drop.mode == 2 and drop.mode_angle != 0.0):
                 raise ValueError(f"[[droplets]] #{n + 1} mode = {drop.mode}: an axisymmetric drop takes the "
                                  "axisymmetric mode 2 only (mode = 2, mode_angle = 0) or none (mode = 0)")
-        if self.evaporation.enabled:
-            raise ValueError("[evaporation] enabled: the axisymmetric mode has no heat and mass transfer yet "
-                             "(docs/axisymmetric.md); use [domain] geometry = \"planar\" or disable evaporation")
         if self.numerics.gradient_correction:
             raise ValueError("[numerics] gradient_correction is not available in the axisymmetric mode yet; "
                              "set it to false ([domain] geometry)")

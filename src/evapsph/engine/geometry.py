@@ -109,6 +109,19 @@ def mode2_velocity_axisymmetric(drop: Droplet, pts: np.ndarray) -> np.ndarray:
     return np.column_stack([A / R * (pts[:, 0] - drop.x), -2.0 * A / R * (pts[:, 1] - drop.y)])
 
 
+def _far_field(cfg: Config, nb: int, pts, phase, rho, v):
+    """``[domain] far_field_radius``: the fluid beyond R_inf from the first drop's centre
+    becomes wall (Dirichlet at the gas's T0 and Y0, as the box's walls are), and only a
+    shell of ``nb`` spacings of it is kept, so the box's walls drop out."""
+    R_inf = cfg.domain.far_field_radius
+    c = cfg.droplets[0]
+    dist = np.hypot(pts[:, 0] - c.x, pts[:, 1] - c.y)
+    phase = np.where((dist > R_inf) & (phase != LIQUID), BOUNDARY, phase)
+    rho = np.where(phase == BOUNDARY, cfg.gas.rho, rho)
+    keep = (dist <= R_inf + nb * cfg.domain.dx) | (phase == LIQUID)
+    return pts[keep], phase[keep], rho[keep], v[keep]
+
+
 def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     d = cfg.domain
     dx = d.dx
@@ -138,6 +151,9 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
         v[sel] = drop.velocity
         if drop.mode > 0 and drop.amplitude > 0:
             v[sel] += mode2_velocity_axisymmetric(drop, pts[sel]) if axis else mode_velocity(drop, pts[sel])
+    if d.far_field_radius:
+        pts, phase, rho, v = _far_field(cfg, nb, pts, phase, rho, v)
+        n = pts.shape[0]
     # fluid first, walls last: keeps the fluid block contiguous for output and loops
     order = np.argsort(phase == BOUNDARY, kind="stable")
     pts, phase, rho, v = pts[order], phase[order], rho[order], v[order]

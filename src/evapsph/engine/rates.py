@@ -255,14 +255,24 @@ def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph)
 
 @njit(cache=True, parallel=True)
 def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
-                   heat, mass, stefan_mode, h_v, vapour_enthalpy, qdot, mdot, dT, interface, ptr):
+                   heat, mass, stefan_mode, h_v, vapour_enthalpy, axis, wr, qdot, mdot, dT, interface, ptr):
     """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
     [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
     interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour) and
     ``ptr``, the momentum that the transferred mass carries in: each pair's mass
     arrives with the velocity of the particle it left (sum_j over incoming pairs of
     mdot v_j, minus mdot_out v_i), so sum m v is conserved pair by pair.
-    Wall particles get their qdot and mdot too: what the Dirichlet walls absorb."""
+    Wall particles get their qdot and mdot too: what the Dirichlet walls absorb.
+
+    ``wr`` (read only with ``axis``): the radius r in axisymmetric runs, where ``m`` is the
+    ring's mass per radian. Each pair term is then weighted by |r_i + r_j| / (2 r_i r_j)
+    (r_j signed for a mirror image), which turns the planar V_i V_j of eqs. 5, 10, 12 into
+    A_i A_j |r_i + r_j|/2 with A = m/(rho r) the meridian areas: Brookshaw's
+    (1/r) div(r k grad T) and (1/r) div(r rho D grad Y). Unsigned toward an image, so that
+    the pair (i, image of j) and the pair (j, image of i) exchange equal and opposite
+    amounts and heat and vapour are conserved to round-off (the signed mid radius would
+    make the first rows exact for quadratic fields but create heat and vapour there);
+    :mod:`evapsph.physics.axisymmetric`."""
     for i in prange(m.size):
         ph_i = phase[i]
         m_i = m[i]
@@ -289,6 +299,8 @@ def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D,
             ry = yi - x[j, 1]
             r2 = rx * rx + ry * ry
             F = 0.5 * (corr[i] + corr[j]) * gk * r2 / (r2 + eta2)
+            if axis:
+                F *= 0.5 * abs(xi + sj * wr[j]) / (xi * wr[j])  # unsigned toward an image: conservative
             if heat:
                 q += m_i * conduction_pair(m[j], rho_i, rho[j], k_pair[ph_i, ph_j], T_i, T[j], F)
             if ph_i == ph_j and ph_i != GAS:

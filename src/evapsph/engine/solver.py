@@ -35,7 +35,9 @@ end). The clock starts at 1 and rises linearly to K over ``acceleration_ramp`` o
 time (not in frozen mode): at full K from t = 0 the start's vapour burst sent a corner gas
 particle out of the box (K = 50 at dx = 0.05 mm, 11 ms). The conduction and diffusion limits
 bound K dt; past them (K > 1 only) the transport is sub-cycled within the flow step:
-n sub-steps of K dt / n, each a full transport pass on the flow step's pair list.
+n sub-steps of K dt / n, each a full transport pass on the flow step's pair list, or
+(``transport_stepping = "rkl2"``, the default, where it saves passes) one RKL2 super-step
+of s ~ 2 sqrt(n) passes (:mod:`evapsph.engine.supersteps`).
 K = 1 is the paper's model bit for bit.
 
 The pair forces are antisymmetric and the walls' share is tallied in
@@ -372,7 +374,7 @@ class Simulation:
         transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.v, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
                        self.props.cp, self.props.D, self.eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
                        ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
-                       self.qdot, self.mdot, self.dT, self.interface, self.ptr)
+                       self.axis, self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr)
 
     def choose_dt(self, dt_max: float = math.inf) -> float:
         """The flow step: the smallest limit, and at most ``dt_max`` of transport time
@@ -551,14 +553,15 @@ class Simulation:
         """Section 3.2: merge light liquid particles, split as many heavy gas particles."""
         s, ev = self.state, self.cfg.evaporation
         below = ev.merge_ratio * self.m_ref[0]
-        light = (s.phase == LIQUID) & (s.m < below)
+        gamma_m = s.m / s.x[:, 0] if self.axis else s.m  # axisymmetric: the areal mass m / r against rho dx^2
+        light = (s.phase == LIQUID) & (gamma_m < below)
         if not light.any():
             return 0
-        order = split_candidates(s.m, s.phase, self.m_ref[1], int(light.sum()))
+        order = split_candidates(gamma_m, s.phase, self.m_ref[1], int(light.sum()))
         nl = self.neighbours
         dx = self.cfg.domain.dx
         n = merge_and_split(s.x, s.v, s.rho, s.m, s.T, s.Y, s.M, s.phase, nl.start, nl.end, nl.nbr, below, order,
-                            0.5 * ev.split_distance * dx, (ev.split_min_distance * dx) ** 2)
+                            0.5 * ev.split_distance * dx, (ev.split_min_distance * dx) ** 2, self.axis)
         if n:
             self.merges += n
             self.colour[:] = s.phase == LIQUID

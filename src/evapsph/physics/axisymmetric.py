@@ -32,8 +32,21 @@ that cylindrical coordinates add (no swirl):
   normal n pointing into the liquid (a sphere: 1/R + 1/R = 2/R), the azimuthal part as a
   ratio of band averages (:func:`evapsph.engine.rates.hoop_curvature_pass`).
 
-Not yet in this mode (refused with a one-line error): heat and mass transfer, merging
-and splitting, the full viscous stress and the gradient correction.
+* conduction and vapour diffusion (eqs. 5, 6, 10, 12): rho c_p dT/dt = (1/r) div(r k grad T)
+  and the same for rho D grad Y: each pair term of the planar transport pass weighted by
+  |r_i + r_j| / (2 r_i r_j), i.e. A_i A_j times the pair's mid radius in place of V_i V_j
+  (Brookshaw's form again), unsigned toward a mirror image so that every pair exchange is
+  antisymmetric and the ring's heat, mass and vapour are conserved to round-off
+  (:func:`evapsph.engine.rates.transport_pass`). Exact for quadratic fields away from the
+  axis; within 5 % (T = r^2) and 2 % (T = z^2) of the exact Laplacian in the rows within
+  2.6 dx of it (measured, tests/test_axisymmetric.py);
+* merging and splitting (section 3.2): "light" compares the areal mass m / r with
+  merge_ratio rho dx^2, the merged ring keeps the mass, volume m / rho, momentum and
+  m c_p T of the two, a split halves the ring's mass per radian at the same density and
+  keeps its daughters off the axis (:mod:`evapsph.physics.merge_split`).
+
+Not yet in this mode (refused with a one-line error): the full viscous stress and the
+gradient correction.
 
 The axis (r < support): mirror particles. Every particle within a kernel support of the
 axis sees the mirror images of its neighbours across it, (r, z) -> (-r, z) with

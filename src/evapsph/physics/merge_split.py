@@ -46,8 +46,9 @@ def _nearest(i, start, end, nbr, x, phase, want):
 
 
 @njit(cache=True)
-def _split_site(s, start, end, nbr, x, phase, half, dmin2):
-    """Daughter positions of parent s, or (nan, ...) if one would crowd a neighbour."""
+def _split_site(s, start, end, nbr, x, phase, half, dmin2, axis):
+    """Daughter positions of parent s, or (nan, ...) if one would crowd a neighbour (or,
+    with ``axis``, stand closer to the axis than half the minimum distance)."""
     nb = _nearest(s, start, end, nbr, x, phase, -1)
     if nb < 0:
         tx, ty = 1.0, 0.0
@@ -58,6 +59,8 @@ def _split_site(s, start, end, nbr, x, phase, half, dmin2):
         tx, ty = (-ly / ln, lx / ln) if ln > 0 else (1.0, 0.0)
     ax, ay = x[s, 0] + half * tx, x[s, 1] + half * ty
     bx, by = x[s, 0] - half * tx, x[s, 1] - half * ty
+    if axis and min(ax, bx) < 2.0 * half:
+        return math.nan, math.nan, math.nan, math.nan
     for k in range(start[s], end[s]):
         j = nbr[k]
         sj = 1.0
@@ -72,15 +75,21 @@ def _split_site(s, start, end, nbr, x, phase, half, dmin2):
 
 
 @njit(cache=True)
-def merge_and_split(x, v, rho, m, T, Y, M, phase, start, end, nbr, merge_below, split_order, half, dmin2):
+def merge_and_split(x, v, rho, m, T, Y, M, phase, start, end, nbr, merge_below, split_order, half, dmin2, axis):
     """Merge every light liquid particle that finds a split partner; returns the count.
+
+    With ``axis`` (axisymmetric runs, m the ring's mass per radian) "light" compares the
+    areal mass m / r with ``merge_below``, and a split keeps its daughters off the axis;
+    the merged ring's mass, volume m / rho, momentum and m c_p T are conserved as in
+    the planar case, and the split shares the ring's mass per radian between its daughters
+    in proportion to their radii (the same density and areal mass m / r for both).
 
     ``split_order``: gas particle indices, heaviest first. Rows (start, end, nbr) are
     the current neighbour list; positions are the current ones."""
     n_done = 0
     next_split = 0
     for a in range(m.size):
-        if phase[a] != LIQUID or m[a] >= merge_below:
+        if phase[a] != LIQUID or (m[a] / x[a, 0] if axis else m[a]) >= merge_below:
             continue
         b = _nearest(a, start, end, nbr, x, phase, LIQUID)
         if b < 0:
@@ -92,7 +101,7 @@ def merge_and_split(x, v, rho, m, T, Y, M, phase, start, end, nbr, merge_below, 
             next_split += 1
             if phase[c] != GAS:
                 continue
-            ax, ay, bx, by = _split_site(c, start, end, nbr, x, phase, half, dmin2)
+            ax, ay, bx, by = _split_site(c, start, end, nbr, x, phase, half, dmin2, axis)
             if not math.isnan(ax):
                 s = c
                 break
@@ -110,10 +119,19 @@ def merge_and_split(x, v, rho, m, T, Y, M, phase, start, end, nbr, merge_below, 
         m[b] = mt
         rho[b] = mt / Vt
         # split s into s and a
-        m[s] *= 0.5
-        M[s] *= 0.5
-        m[a] = m[s]
-        M[a] = M[s]
+        if axis:
+            # rings at r_a and r_b: each takes the share of the mass per radian that gives
+            # both the same areal mass m / r (half the parent's), as a planar split does
+            ms, Ms = m[s], M[s]
+            m[s] = ms * (ax / (ax + bx))
+            M[s] = Ms * (ax / (ax + bx))
+            m[a] = ms - m[s]
+            M[a] = Ms - M[s]
+        else:
+            m[s] *= 0.5
+            M[s] *= 0.5
+            m[a] = m[s]
+            M[a] = M[s]
         rho[a] = rho[s]
         T[a] = T[s]
         Y[a] = Y[s]

@@ -139,6 +139,32 @@ def frozen_drop(dx: float = 4e-5, t_end: float = 0.05, overrides=()) -> Check:
                  details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count})
 
 
+def frozen_sphere(dx: float = 4e-5, far_field: float = 10.0, t_end: float = 0.15, overrides=()) -> Check:
+    """The frozen drop as a sphere (axisymmetric) inside a Dirichlet far field at R_inf =
+    ``far_field`` R: its steady rate against 4 pi rho_g D ln(1+B) / (1/R - 1/R_inf), with R
+    the radius of the sphere of the liquid's lattice volume."""
+    R0 = 3e-4
+    R_inf = far_field * R0
+    cfg = load_config("frozen-evaporation-axisymmetric", [
+        EXACT, f"domain.dx={dx!r}", f"domain.width={R_inf!r}", f"domain.height={2 * R_inf!r}",
+        f"domain.far_field_radius={R_inf!r}", f"droplets.0.y={R_inf!r}", *overrides])
+    sim = Simulation(cfg)
+    s = sim.state
+    liq = s.phase == LIQUID
+    volume = 2.0 * math.pi * float((s.m[liq] / s.rho[liq]).sum())  # ring volumes 2 pi A r
+    R = (3.0 * volume / (4.0 * math.pi)) ** (1.0 / 3.0)
+    gas = cfg.gas
+    Y_s = float(sim.saturation(cfg.liquid.T0))
+    ref = th.rate_sphere(R, R_inf, gas.rho, gas.D, Y_s, gas.Y0)
+    sim.advance(t_end)
+    rate = 2.0 * math.pi * float(-sim.mdot[liq].sum())
+    absorbed = 2.0 * math.pi * float(sim.mdot[s.phase == BOUNDARY].sum())
+    return Check(f"frozen sphere dx={dx * 1e3:g} mm, R_inf = {far_field:g} R: steady rate vs the exact sphere",
+                 rate, ref, 0.03, "kg/s",
+                 details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count, "particles": s.n,
+                          "budget": sim.vapour_error()})
+
+
 def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,
                 overrides=()) -> tuple[list[Check], dict]:
     """The single-evaporation case with heat transfer, moving: d^2 falls, T_l falls
