@@ -267,3 +267,37 @@ def test_the_moving_sphere_keeps_ring_mass_vapour_and_energy_with_merging():
     assert abs(sim.vapour_error()) < 1e-12
     assert abs(sim.energy_total() / sim.energy0 - 1) < 1e-12
     assert np.all(sim.state.x[sim.state.phase != BOUNDARY, 0] > 0)
+
+
+def test_a_sphere_run_writes_its_figures_mirrored_and_its_d2_as_a_sphere(tmp_path):
+    """The frozen sphere, coarse and short, through `evapsph.run`: history d^2 is the
+    sphere's (d0 of the rings' volume, 2 R within 2 % at R/dx = 5), the rate is the whole body's (kg/s), the
+    field figures show the meridian plane mirrored about the axis (r from -R_inf to R_inf)
+    and d2.png carries the sphere's law in its far field."""
+    import evapsph
+    from evapsph.io.plotting import field_image, mirrored
+    from figures import assert_figure
+
+    data = evapsph.run("frozen-evaporation-axisymmetric", tmp_path / "r", overrides=[
+        "domain.dx=6e-5", "domain.width=1.5e-3", "domain.height=3e-3", "domain.far_field_radius=1.5e-3",
+        "droplets.0.y=1.5e-3", "run.output_interval=5e-3", "output.vtk=false"], end_time=1e-2)
+    h = data.history
+    f0 = data.frame(0)
+    liq = f0["phase"] == LIQUID
+    volume = 2 * math.pi * float((f0["m"][liq] / data.config.liquid.rho).sum())  # the rings' volume
+    assert math.sqrt(h["d2"][0]) == pytest.approx(2 * (3 * volume / (4 * math.pi)) ** (1 / 3), rel=1e-12)
+    assert math.sqrt(h["d2"][0]) == pytest.approx(6e-4, rel=0.02)
+    assert h["d2"][-1] < h["d2"][0]
+    # the whole sphere's rate, against the exact one for its far field (coarse, not yet steady: 20 %)
+    from evapsph.analysis import theory as th
+    from evapsph.physics.saturation import Saturation
+
+    cfg = data.config
+    ref = th.rate_sphere(3e-4, 1.5e-3, cfg.gas.rho, cfg.gas.D, float(Saturation.from_config(cfg)(353.0)))
+    assert h["evaporation_rate"][-1] == pytest.approx(ref, rel=0.2)
+    for name in ("phase.png", "temperature.png", "vapour.png", "gas_mass.png", "d2.png"):
+        assert_figure(tmp_path / "r" / "figures" / name)
+    f = data.frame(-1)
+    img, extent = field_image(mirrored(f), f["Y"].tolist() * 2)
+    assert extent[0] == pytest.approx(-extent[1], rel=0.05) and extent[1] > 1.5
+    assert np.isfinite(img).mean() > 0.5

@@ -134,7 +134,9 @@ def _dispatch(args) -> int:
             names = sorted(p.name for p in figs.glob("*.png"))
             print(f"figures: {figs}/ ({', '.join(names)})")
             if "d2.png" in names:
-                print(f"d^2 against time with the 3D D^2 law and the 2D law: {figs / 'd2.png'}")
+                other = ("the sphere in its far field" if data.config.domain.geometry == "axisymmetric"
+                         else "the 2D law")
+                print(f"d^2 against time with the 3D D^2 law and {other}: {figs / 'd2.png'}")
         return 0
     if args.command == "validate":
         from evapsph.verification.report import validate

@@ -61,8 +61,14 @@ def transfer_row(sim, liq) -> dict[str, float]:
 
     ``d2`` is the square of the mass-equivalent diameter, d = 2 sqrt(m_l / (pi rho_l)),
     and ``evaporation_rate`` = -sum of the liquid's mdot [kg/(m s)] at this step. The
-    interface is the liquid particles with a gas neighbour."""
+    interface is the liquid particles with a gas neighbour. Axisymmetric runs: the
+    sphere's d = 2 (3 V / (4 pi))^(1/3) with V = 2 pi sum m_l / rho_l, and the rate, the
+    vapour masses and the energy for the whole body (2 pi times the sums per radian; kg/s,
+    kg, J)."""
     s = sim.state
+    axis = sim.axis
+    ring = 2.0 * math.pi if axis else 1.0
+    m_l = float(s.m[liq].sum())
     T = s.T[liq]
     iface = liq & (sim.interface == 1)
     evap = sim.evaporation
@@ -75,11 +81,12 @@ def transfer_row(sim, liq) -> dict[str, float]:
         "interface_T_min": float(s.T[iface].min()) if evap and iface.any() else nan,
         "interface_T_max": float(s.T[iface].max()) if evap and iface.any() else nan,
         "interface_Y_mean": float(s.Y[iface].mean()) if evap and iface.any() else nan,
-        "evaporation_rate": float(-sim.mdot[liq].sum()),
-        "d2": 4.0 * float(s.m[liq].sum()) / (math.pi * sim.cfg.liquid.rho),
-        "absorbed_vapour_mass": sim.absorbed_mass,
-        "gas_vapour_mass": float(s.M[s.phase == GAS].sum()),
-        "energy_total": sim.energy_total(),
+        "evaporation_rate": ring * float(-sim.mdot[liq].sum()),
+        "d2": (4.0 * (1.5 * m_l / sim.cfg.liquid.rho) ** (2.0 / 3.0) if axis
+               else 4.0 * m_l / (math.pi * sim.cfg.liquid.rho)),
+        "absorbed_vapour_mass": ring * sim.absorbed_mass,
+        "gas_vapour_mass": ring * float(s.M[s.phase == GAS].sum()),
+        "energy_total": ring * sim.energy_total(),
         "mass_error": sim.mass_error(),
         "merges": sim.merges,
     }

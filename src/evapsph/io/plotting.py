@@ -64,6 +64,24 @@ def _spacing(frame: dict, sel: np.ndarray) -> float:
     return float(np.median(d[:, 1]))
 
 
+def mirrored(frame: dict) -> dict:
+    """An axisymmetric frame as the meridian plane shows it: every particle also drawn at
+    its mirror image (-r, z) across the axis."""
+    n = frame["phase"].size
+    out = dict(frame)
+    for k, a in frame.items():
+        if isinstance(a, np.ndarray) and a.shape[:1] == (n,):
+            out[k] = np.concatenate([a, a])
+    x = out["x"].copy()
+    x[:n, 0] = -x[:n, 0]
+    out["x"] = x
+    return out
+
+
+def _is_axis(run: RunData) -> bool:
+    return run.config.domain.geometry == "axisymmetric"
+
+
 def field_image(frame: dict, values: np.ndarray, dx: float | None = None, show_walls: bool = False):
     """A particle field on a grid of spacing dx/2 over the particles' box: each pixel takes
     the value of the nearest particle within 0.8 dx (NaN farther: empty space shows).
@@ -94,11 +112,14 @@ def _time_label(t: float) -> str:
 
 
 def draw_particles(ax, frame: dict, field="phase", cmap: str = "viridis", vmin=None, vmax=None,
-                   show_walls: bool = False, dx: float | None = None):
+                   show_walls: bool = False, dx: float | None = None, axis: bool = False):
     """Draw a frame's field on ``ax`` as an image of the particles (each a cell of its
-    spacing, equal aspect, axes in mm); returns the image for a colour bar."""
+    spacing, equal aspect, axes in mm); returns the image for a colour bar. ``axis``: an
+    axisymmetric frame, drawn mirrored about the axis with r and z labels."""
     from matplotlib.colors import ListedColormap
 
+    if axis:
+        frame = mirrored(frame)
     if field == "phase":
         values = frame["phase"].astype(float)
         cmap_obj = ListedColormap([PHASE_COLOURS[GAS], PHASE_COLOURS[LIQUID], PHASE_COLOURS[BOUNDARY]])
@@ -110,16 +131,18 @@ def draw_particles(ax, frame: dict, field="phase", cmap: str = "viridis", vmin=N
     im = ax.imshow(img, origin="lower", extent=extent, cmap=cmap_obj, vmin=vmin, vmax=vmax,
                    interpolation="nearest")
     ax.set_aspect("equal")
-    ax.set_xlabel("x [mm]", fontsize=8)
-    ax.set_ylabel("y [mm]", fontsize=8)
+    ax.set_xlabel("r [mm]" if axis else "x [mm]", fontsize=8)
+    ax.set_ylabel("z [mm]" if axis else "y [mm]", fontsize=8)
     ax.tick_params(labelsize=7)
     ax.set_title(_time_label(float(frame["t"])), fontsize=9)
     return im
 
 
-def _panel_size(frame: dict, width: float = 3.0) -> tuple[float, float]:
+def _panel_size(frame: dict, width: float = 3.0, axis: bool = False) -> tuple[float, float]:
     x = frame["x"][frame["phase"] != BOUNDARY]
     span = np.ptp(x, axis=0)
+    if axis:
+        span[0] = 2 * x[:, 0].max()  # drawn mirrored about the axis
     return width, width * float(span[1] / span[0]) if span[0] > 0 else width
 
 
@@ -129,7 +152,8 @@ def snapshot_figure(run: RunData, field: str, path: Path, label: str, frames: li
     plt = _plt()
     idx = frames if frames is not None else snapshot_times(run)
     data = [run.frame(i) for i in idx]
-    w, hgt = _panel_size(data[0])
+    axis = _is_axis(run)
+    w, hgt = _panel_size(data[0], axis=axis)
     bar = 0.0 if field == "phase" else 0.9
     fig, axes = plt.subplots(1, len(data), figsize=(w * len(data) + bar + 0.4, hgt + 0.9), squeeze=False,
                              constrained_layout=True)
@@ -140,7 +164,7 @@ def snapshot_figure(run: RunData, field: str, path: Path, label: str, frames: li
         vmin, vmax = np.percentile(vals, [1, 99]) if vals.size else (None, None)
     im = None
     for ax, d in zip(axes[0], data):
-        im = draw_particles(ax, d, field, cmap=cmap, vmin=vmin, vmax=vmax, dx=run.config.domain.dx)
+        im = draw_particles(ax, d, field, cmap=cmap, vmin=vmin, vmax=vmax, dx=run.config.domain.dx, axis=axis)
     if field != "phase" and im is not None:
         fig.colorbar(im, ax=axes[0].tolist(), label=label, shrink=0.9)
     fig.suptitle(title or f"{run.config.run.name}: {label}", fontsize=10)
@@ -195,6 +219,8 @@ def run_figures(out: "str | Path") -> list[Path]:
 
 def _gas_mass_ratio(run: RunData):
     m_ref = run.config.gas.rho * run.config.domain.dx ** 2
+    if _is_axis(run):  # a ring's mass per radian: its areal mass m / r against rho dx^2
+        return lambda f: np.where(f["phase"] == GAS, f["m"] / (f["x"][:, 0] * m_ref), np.nan)
     return lambda f: np.where(f["phase"] == GAS, f["m"] / m_ref, np.nan)
 
 
@@ -213,7 +239,10 @@ def evaporation_figures(run: RunData, fig_dir: Path, frames: list[int] | None = 
 
 
 def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
-    """d^2/d0^2 of the 3D D^2 law and the 2D law at the run's extreme surface temperatures."""
+    """d^2/d0^2 of the 3D D^2 law and the 2D law at the run's extreme surface temperatures
+    (axisymmetric runs: the D^2 law and, with a far field, the sphere in its Dirichlet
+    sphere; the 2D law's R_inf is the far field's radius where there is one, else the
+    square box's conformal radius)."""
     from evapsph.analysis import theory as th
     from evapsph.physics.saturation import Saturation
 
@@ -226,13 +255,19 @@ def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
     lo = h.get("interface_T_min", h["interface_T_mean"])
     ok = np.isfinite(hi) & np.isfinite(lo)
     temps = (float(hi[ok].max()), float(lo[ok].min())) if ok.any() else (liq.T0, liq.T0)
-    R_inf = th.conformal_radius_square(min(cfg.domain.width, cfg.domain.height))
+    R_ff = cfg.domain.far_field_radius
+    R_inf = R_ff or th.conformal_radius_square(min(cfg.domain.width, cfg.domain.height))
+    axis = cfg.domain.geometry == "axisymmetric"
     lines = {}
     for T in temps:
         Y = float(sat(T))
         lines[f"3D D^2 law, T_s = {T:.1f} K (Y_s = {Y:.4f})"] = th.d2_law(t, d0, liq.rho, gas.rho, gas.D, Y, gas.Y0) / d0 ** 2
-        R = th.radius_2d(t, R0, R_inf, liq.rho, gas.rho, gas.D, Y, gas.Y0)
-        lines[f"2D law, T_s = {T:.1f} K"] = (2 * R) ** 2 / d0 ** 2
+        if axis and R_ff:
+            R = th.radius_sphere(t, R0, R_ff, liq.rho, gas.rho, gas.D, Y, gas.Y0)
+            lines[f"sphere in its far field (R_inf = {R_ff * 1e3:g} mm), T_s = {T:.1f} K"] = (2 * R) ** 2 / d0 ** 2
+        elif not axis:
+            R = th.radius_2d(t, R0, R_inf, liq.rho, gas.rho, gas.D, Y, gas.Y0)
+            lines[f"2D law, T_s = {T:.1f} K"] = (2 * R) ** 2 / d0 ** 2
     return lines
 
 
