@@ -65,16 +65,24 @@ def test_mode4_oscillation_period_default_h():
     assert abs(period.error) < 0.02, period.error
 
 
-@NOT_MET
-def test_mode2_oscillation_period_default_h():
-    """With the default h = 1.3 dx on the default square lattice the period is short by a
-    margin that does not shrink with R/dx (-10.7 / -10.5 / -10.0 % at R/dx = 10 / 15 / 20
-    over 3.2 ms; -12 % over 2.5 ms at 15). It is the elasticity of the square particle
-    lattice under the pressure (tests/test_lattice.py): on the hexagonal lattice the same
-    drop is -4.3 % at R/dx = 15 (5 ms, the report), and with the corrected pair gradient
-    (numerics.gradient_correction, tests/test_gradient_correction.py) -2.0 %."""
-    (period,) = V.oscillating_drop(15, 2.5e-3)
-    _assert(period)
+def test_mode2_period_deficit_at_the_default_h_is_the_lattices():
+    """The known deficit, kept by decision: with the default h = 1.3 dx on the default
+    square lattice the period is short by a margin that does not shrink with R/dx
+    (-10.7 / -10.5 / -10.0 % at R/dx = 10 / 15 / 20 over 3.2 ms; -12 % over 2.5 ms at 15),
+    outside the issue's 10 %. It is the elasticity of the square particle lattice under the
+    pressure (tests/test_lattice.py): at R/dx = 10 over 3 ms the period sits within 2 points
+    of the liquid lattice's prediction (measured -10.8 %, predicted -10.7 %). On the
+    hexagonal lattice the same drop is -4.3 % at R/dx = 15 (5 ms, the report), and with the
+    corrected pair gradient (numerics.gradient_correction, tests/test_gradient_correction.py)
+    -2.0 %."""
+    from evapsph.analysis.lattice import predicted_mode2_error
+    from evapsph.config import load_config
+
+    (period,) = V.oscillating_drop(10, 3e-3)
+    measured = period.measured / period.reference - 1
+    predicted = predicted_mode2_error(load_config("oscillating-droplet"), 3e-4)
+    assert measured == pytest.approx(predicted, abs=0.02), (measured, predicted)
+    assert not period.passed  # outside the issue's 10 %: the deficit the decision keeps
 
 
 def test_square_drop_rounds():

@@ -164,8 +164,18 @@ def _evaporation_groups(quick: bool) -> list:
                              "signed rate error vs 2D law [%]": np.array(
                                  [100 * (c.measured / c.reference - 1) for c in frozen])}
     moving = _guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0])
+    # the frozen sphere (axisymmetric) in a far field of 4 R (quick) or 10 R
+    far, t_sph = (4.0, 0.05) if quick else (10.0, 0.15)
+    sdxs = (6e-5, 4e-5) if quick else (6e-5, 4e-5, 3e-5)
+    sphere = [c for dx in sdxs for c in _guard(f"frozen sphere dx={dx}",
+                                               lambda d=dx: [ve.frozen_sphere(d, far, t_sph)])]
+    if sphere:
+        sphere[-1].series = {"dx [mm]": np.array(sdxs[:len(sphere)]) * 1e3,
+                             "signed rate error vs the exact sphere [%]": np.array(
+                                 [100 * (c.measured / c.reference - 1) for c in sphere])}
     return [("Heat and species transport (validation.md)", transport),
             ("Frozen drop against the 2D quasi-steady law", frozen),
+            ("Frozen sphere (axisymmetric) against the exact rate in its far field", sphere),
             ("Moving drop with heat transfer", moving)]
 
 
