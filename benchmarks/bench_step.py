@@ -2,7 +2,10 @@
 
 Two models: ``capillary`` (the square-droplet case) and ``evaporation`` (the
 single-evaporation case: the complete model with heat and mass transfer, saturation,
-merging/splitting). Each runs at the paper's resolution (dx = 0.04 mm, 60 x 60 lattice
+merging/splitting); and, for the axisymmetric mode's cost (issue 16), ``axisymmetric``
+(the static sphere, static-droplet-axisymmetric) beside ``planar-twin`` (the static drop
+in the same 0.8 x 1.6 mm box, the same lattice), at dx = 0.02 and 0.01 mm: with both in
+``--models`` the benchmark prints the ratio of their costs per particle-step. Each runs at the paper's resolution (dx = 0.04 mm, 60 x 60 lattice
 sites, the paper's n = 3721 for the drop case) and at 4x the particles (dx = 0.02 mm,
 n = 14641), and prints particle-steps per second for the whole step, counting every
 particle the step touches (fluid and wall).
@@ -43,7 +46,13 @@ LAYERS = {
     "workqueue": {"NUMBA_THREADING_LAYER": "workqueue"},
 }
 TARGETS = {"capillary": 2.5e6, "evaporation": 3.0e6}
-CASES = {"capillary": "square-droplet", "evaporation": "single-evaporation"}
+CASES = {"capillary": "square-droplet", "evaporation": "single-evaporation",
+         "axisymmetric": "static-droplet-axisymmetric", "planar-twin": "static-droplet"}
+#: further overrides of a model's case, and its two resolutions (the paper's and 4x the particles)
+MODEL_SETS = {"planar-twin": ["domain.width=8e-4", "domain.height=1.6e-3", "droplets.0.x=4e-4"]}
+RESOLUTIONS = {"axisymmetric": (2e-5, 1e-5), "planar-twin": (2e-5, 1e-5)}
+#: the axisymmetric step's cost per particle-step over the planar one's (issue 16)
+AXIS_BOUND = 1.3
 
 
 def measure(model: str, dx: float, steps: int, sets=(), repeat: int = 1) -> dict:
@@ -54,7 +63,7 @@ def measure(model: str, dx: float, steps: int, sets=(), repeat: int = 1) -> dict
     from evapsph.config import load_config
     from evapsph.engine.solver import Simulation
 
-    sim = Simulation(load_config(CASES[model], [f"domain.dx={dx!r}", *sets]))
+    sim = Simulation(load_config(CASES[model], [*MODEL_SETS.get(model, []), f"domain.dx={dx!r}", *sets]))
     for _ in range(20):  # JIT and first neighbour build
         sim.step()
     r0 = sim.neighbours.rebuilds
@@ -152,8 +161,9 @@ def main() -> int:
         rows = []
         extra = {}
         for model in models:
-            rows += [measure(model, 4e-5, args.steps, args.set, args.repeat),
-                     measure(model, 2e-5, max(args.steps // 4, 50), args.set, args.repeat)]
+            coarse, fine = RESOLUTIONS.get(model, (4e-5, 2e-5))
+            rows += [measure(model, coarse, args.steps, args.set, args.repeat),
+                     measure(model, fine, max(args.steps // 4, 50), args.set, args.repeat)]
             if args.passes:
                 extra[f"passes-{model}"] = passes(model, 4e-5, args.steps, args.set)
             if args.real > 0:
@@ -162,7 +172,7 @@ def main() -> int:
         return 0
     layers = list(LAYERS) if args.layers == "all" else args.layers.split(",")
     print(f"evapsph step benchmark, {os.cpu_count()} cores; targets at the paper's resolution: "
-          + ", ".join(f"{m} {TARGETS[m] / 1e6:.1f} M particle-steps/s" for m in models)
+          + ", ".join(f"{m} {TARGETS[m] / 1e6:.1f} M particle-steps/s" for m in models if m in TARGETS)
           + (f"; overrides: {' '.join(args.set)}" if args.set else ""))
     print(f"{'threading':12s} {'model':12s} {'dx [mm]':>8s} {'particles':>9s} {'us/step':>9s} {'M p-steps/s':>12s} "
           f"{'(min-max)':>11s} {'(fluid only)':>12s} {'rebuilds/step':>13s} {'vs paper res':>12s}")
@@ -183,7 +193,15 @@ def main() -> int:
                   f"{r['particle_steps_per_s_min'] / 1e6:5.2f}-{r['particle_steps_per_s_max'] / 1e6:5.2f} "
                   f"{r['fluid_particle_steps_per_s'] / 1e6:12.2f} "
                   f"{r['neighbour_rebuilds_per_step']:13.3f} {r['particle_steps_per_s'] / base:12.2f}")
+        if "axisymmetric" in models and "planar-twin" in models:
+            for dx in RESOLUTIONS["axisymmetric"]:
+                a, b = (next(q for q in rows if q["model"] == m and q["dx"] == dx)["particle_steps_per_s"]
+                        for m in ("axisymmetric", "planar-twin"))
+                print(f"{'':12s} -> axisymmetric at dx = {dx * 1e3:g} mm: {b / a:.2f} x the planar step's cost per "
+                      f"particle-step (bound {AXIS_BOUND:g} x): {'meets' if b / a <= AXIS_BOUND else 'misses'}")
         for model in models:
+            if model not in TARGETS:
+                continue
             base = next(q for q in rows if q["model"] == model)["particle_steps_per_s"]
             target = TARGETS[model]
             verdict = "meets" if base >= target else "misses"
