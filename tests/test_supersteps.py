@@ -5,7 +5,7 @@ import pytest
 from evapsph.config import load_config
 from evapsph.engine.solver import Simulation
 from evapsph.engine.state import LIQUID
-from evapsph.engine.supersteps import rkl2_span, rkl2_stages, rkl2_weights
+from evapsph.engine.supersteps import rkl1_span, rkl1_stages, rkl1_weights, rkl2_span, rkl2_stages, rkl2_weights
 
 
 def _amplification(W, z):
@@ -31,10 +31,25 @@ def test_rkl2_is_second_order_and_stable_over_its_span(s):
     assert np.abs(_amplification(W, z)).max() > 1.0
 
 
+@pytest.mark.parametrize("s", [2, 3, 5, 8])
+def test_rkl1_is_first_order_and_stable_over_its_span(s):
+    W = rkl1_weights(s)
+    assert W[s].sum() == pytest.approx(1.0, abs=1e-14)
+    for z in (-1e-2, -2e-2):  # first order: the error falls as z^2, not z^3
+        err = abs(_amplification(W, np.array(z)) - np.exp(z))
+        assert 0.1 * z * z < err < z * z, (s, z, err)
+    z = np.linspace(-2.0 * rkl1_span(s), 0.0, 4001)
+    assert np.abs(_amplification(W, z)).max() <= 1.0 + 1e-12
+    z = np.linspace(-2.5 * rkl1_span(s), 0.0, 4001)
+    assert np.abs(_amplification(W, z)).max() > 1.0
+
+
 @pytest.mark.parametrize("need", [1.0, 2.0, 4.4, 6.0, 12.0, 100.0])
 def test_the_fewest_stages_that_span_the_step(need):
     s = rkl2_stages(need)
     assert rkl2_span(s) >= need and (s == 2 or rkl2_span(s - 1) < need)
+    s = rkl1_stages(need)
+    assert rkl1_span(s) >= need and (s == 2 or rkl1_span(s - 1) < need)
 
 
 def test_rkl2_diffuses_a_sine_at_second_order():
@@ -113,3 +128,25 @@ def test_rkl2_is_bit_identical_to_euler_where_it_would_not_save_a_pass():
     assert 1 < a.substeps < 4
     for k in ("T", "Y", "m", "x", "v"):
         np.testing.assert_array_equal(getattr(a.state, k), getattr(b.state, k), err_msg=k)
+
+
+def test_rkl1_takes_fewer_passes_still_and_keeps_every_budget():
+    """The same drop with RKL1: ~9 explicit limits a step in 4 passes (RKL2: 6, Euler: 9),
+    the budgets to 1e-12, and the liquid within the same bounds of the Euler sub-steps at
+    60 ms as RKL2 (1 % of the evaporated mass, 0.02 K; measured 0.035 % and 0.0015 K, closer
+    than RKL2's 0.41 % and 0.018 K: both first order, like the sub-steps)."""
+    a, c = _drop("euler"), _drop("rkl1")
+    for sim in (a, c):
+        for _ in range(50):
+            sim.step()
+    need = c.dt / c.dt_transport
+    assert c.substeps == rkl1_stages(need) < rkl2_stages(need) < a.substeps
+    for sim in (a, c):
+        sim.advance(0.06)
+    la, lc = (s.state.phase == LIQUID for s in (a, c))
+    m0 = a.liquid_mass0
+    ma, mc = a.state.m[la].sum(), c.state.m[lc].sum()
+    assert abs(ma - mc) / (m0 - ma) < 1e-2
+    assert abs(a.state.T[la].mean() - c.state.T[lc].mean()) < 0.02
+    assert abs(c.mass_error()) < 1e-12 and abs(c.vapour_error()) < 1e-12
+    assert abs(c.energy_total() / c.energy0 - 1) < 1e-12

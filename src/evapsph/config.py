@@ -176,10 +176,11 @@ class Evaporation(_Section):
         0.02, "s", "the clock's start: K rises linearly from 1 to acceleration over this much transport time "
         "(at full K from t = 0 the start's vapour burst can throw a gas particle out of the box; 0 = no ramp; "
         "not in frozen mode)", ge=0, le=1e3)
-    transport_stepping: Literal["rkl2", "euler"] = _f(
+    transport_stepping: Literal["rkl2", "rkl1", "euler"] = _f(
         "rkl2", "-", "how a flow step's K dt of transport is taken when it exceeds the explicit transport limit: "
-        "one RKL2 super-step (s ~ 2 sqrt(K dt/dt_e) passes; Meyer, Balsara & Aslam 2014) or forward-Euler "
-        "sub-steps (K dt/dt_e passes); docs/user-guide.md")
+        "one RKL2 super-step (second order, s ~ 2 sqrt(K dt/dt_e) passes; Meyer, Balsara & Aslam 2014), one RKL1 "
+        "super-step (first order, s ~ sqrt(2 K dt/dt_e) passes; Meyer et al. 2012) or forward-Euler sub-steps "
+        "(K dt/dt_e passes); docs/user-guide.md")
     heat_transfer: bool = _f(True, "-", "conduction with the latent-heat sink (eq. 5); false: T stays fixed")
     mass_transfer: bool = _f(True, "-", "gas-liquid (eq. 10) and gas-gas (eq. 12) transfer")
     frozen: bool = _f(False, "-", "verification mode: particles do not move, only T, Y and mass evolve")

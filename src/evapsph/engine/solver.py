@@ -67,7 +67,7 @@ from evapsph.physics.saturation import Saturation
 from evapsph.physics.shepard import shepard_filter
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
-from evapsph.engine.supersteps import rkl2_stages, rkl2_weights, stage_rates, stage_state
+from evapsph.engine.supersteps import rkl1_stages, rkl1_weights, rkl2_stages, rkl2_weights, stage_rates, stage_state
 
 
 # Most transport sub-steps one flow step may take (engine/clock.py): past it
@@ -256,7 +256,7 @@ class Simulation:
         self.K = float(ev.acceleration) if self.evaporation else 1.0  # the clock's factor (its ramp: clock_factor)
         self.ramp = float(ev.acceleration_ramp) if self.evaporation and not ev.frozen else 0.0
         self.substeps = 1             # transport passes of the last step
-        self.rkl2 = self.evaporation and ev.transport_stepping == "rkl2"
+        self.stepping = ev.transport_stepping if self.evaporation else "euler"
         if not self.evaporation:
             return
         self.saturation = Saturation.from_config(cfg)
@@ -428,7 +428,7 @@ class Simulation:
             nsub = math.ceil(K * dt / self.dt_transport * (1 - 1e-12))
         self.substeps = nsub
         nl = self.neighbours
-        stages = rkl2_stages(K * dt / self.dt_transport) if nsub > 2 and self.rkl2 else 0
+        stages = self._super_stages(K * dt / self.dt_transport) if nsub > 2 else 0
         if 0 < stages < nsub:
             self.substeps = stages
             self._step_superstep(dt, stages, K)
@@ -495,6 +495,14 @@ class Simulation:
         self.drho += src
         self._drift(dt)
 
+    def _super_stages(self, need: float) -> int:
+        """Passes of the super-step over ``need`` explicit limits (0: Euler sub-steps)."""
+        if self.stepping == "rkl2":
+            return rkl2_stages(need)
+        if self.stepping == "rkl1":
+            return rkl1_stages(need)
+        return 0
+
     def _step_superstep(self, dt: float, stages: int, K: float) -> None:
         """One flow step dt whose transport (K dt) is one RKL2 super-step of ``stages``
         passes (:mod:`evapsph.engine.supersteps`), on the positions and velocities at the
@@ -503,7 +511,7 @@ class Simulation:
         momentum as in :meth:`_step_subcycled`, and every tally is the same weighted sum
         of the passes', so the budgets hold as with sub-steps."""
         s, n = self.state, self.state.n
-        W = rkl2_weights(stages)
+        W = rkl2_weights(stages) if self.stepping == "rkl2" else rkl1_weights(stages)
         if self._stages is None or self._stages[0].shape[0] < stages or self._stages[0].shape[1] != n:
             self._stages = tuple(np.zeros((stages, n)) for _ in range(3)) + tuple(np.empty(n) for _ in range(3))
         Lm, LE, LM, m0, E0, M0 = self._stages

@@ -23,6 +23,11 @@ Every stage is linear in the rates evaluated so far, Y_j = Y_0 + tau sum_k W[j, 
 transport pass's conservative pair sums, so every budget (mass, vapour, energy, momentum)
 is the same weighted sum of the passes' tallies and closes to round-off as the single
 pass does. The stages evolve the conserved variables m, M and E = m c_p T.
+
+RKL1 (Meyer, Balsara & Aslam 2012, MNRAS 422, 2102), first order, is the same recursion
+without the Y_0 terms (mu_j = (2j - 1)/j, nu_j = -(j - 1)/j, mu~_j = mu_j 2/(s^2 + s)),
+stable over (s^2 + s)/2 explicit steps: fewer passes still (``transport_stepping =
+"rkl1"``).
 """
 from __future__ import annotations
 
@@ -48,6 +53,38 @@ def rkl2_stages(need: float) -> int:
     while s > 2 and rkl2_span(s - 1) >= need * (1 - 1e-12):
         s -= 1
     return s
+
+
+def rkl1_span(s: int) -> float:
+    """RKL1's longest stable super-step of s stages, in explicit steps: (s^2 + s)/2."""
+    return (s * s + s) / 2.0
+
+
+def rkl1_stages(need: float) -> int:
+    """The fewest RKL1 stages (at least 2) whose super-step spans ``need`` explicit steps."""
+    s = 2
+    while rkl1_span(s) < need * (1 - 1e-12):
+        s += 1
+    return s
+
+
+@functools.lru_cache(maxsize=64)
+def rkl1_weights(s: int) -> np.ndarray:
+    """RKL1 (Meyer, Balsara & Aslam 2012, first order): Y_j = mu_j Y_{j-1} + nu_j Y_{j-2}
+    + mu~_j tau L(Y_{j-1}), mu_j = (2j - 1)/j, nu_j = -(j - 1)/j, mu~_j = mu_j 2/(s^2 + s);
+    the same weight form as :func:`rkl2_weights`."""
+    if s < 2:
+        raise ValueError("RKL1 needs at least 2 stages")
+    w1 = 2.0 / (s * s + s)
+    W = np.zeros((s + 1, s))
+    W[1, 0] = w1
+    for j in range(2, s + 1):
+        mu = (2 * j - 1) / j
+        nu = -(j - 1) / j
+        W[j] = mu * W[j - 1] + nu * W[j - 2]
+        W[j, j - 1] += mu * w1
+    W.setflags(write=False)
+    return W
 
 
 @functools.lru_cache(maxsize=64)
