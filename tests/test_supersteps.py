@@ -150,3 +150,15 @@ def test_rkl1_takes_fewer_passes_still_and_keeps_every_budget():
     assert abs(a.state.T[la].mean() - c.state.T[lc].mean()) < 0.02
     assert abs(c.mass_error()) < 1e-12 and abs(c.vapour_error()) < 1e-12
     assert abs(c.energy_total() / c.energy0 - 1) < 1e-12
+
+
+def test_the_run_log_says_how_the_transport_is_stepped(tmp_path):
+    import evapsph
+
+    sets = ["domain.dx=8e-5", "evaporation.acceleration=300", "output.figures=false", "output.vtk=false",
+            "run.max_steps=2"]
+    for stepping, words in (("rkl2", "RKL2 super-steps of 6 passes"), ("euler", "9 Euler sub-steps")):
+        evapsph.run("single-evaporation", tmp_path / stepping,
+                    overrides=sets + [f"evaporation.transport_stepping={stepping}"])
+        line = (tmp_path / stepping / "run.log").read_text()
+        assert "8.85 limits a flow step" in line and words in line, line

@@ -14,6 +14,8 @@ the last state that passed the check as a frame.
 """
 from __future__ import annotations
 
+import math
+
 import signal
 import time
 from pathlib import Path
@@ -218,6 +220,20 @@ def _write_timing(out: Path, rates: dict, resume: bool) -> None:
     atomic_write_text(path, json.dumps(total, indent=1) + "\n")
 
 
+def _passes_note(sim, K: float) -> str:
+    """How the transport of one flow step is taken at the full clock: sub-steps or a super-step."""
+    if sim.frozen or K == 1.0 or not math.isfinite(sim.dt_transport):
+        return ""
+    need = K * sim.dt_fixed / sim.dt_transport
+    if need <= 1.0:
+        return ""
+    euler = math.ceil(need * (1 - 1e-12))
+    stages = sim._super_stages(need) if euler > 2 else 0
+    if 0 < stages < euler:
+        return f" ({need:.3g} limits a flow step: {sim.stepping.upper()} super-steps of {stages} passes)"
+    return f" ({need:.3g} limits a flow step: {euler} Euler sub-steps)"
+
+
 def _announce(sim: Simulation, out: Path, progress: bool) -> None:
     """One line on the time step (which fixed limit binds; the body-force limit, set by
     the accelerations, comes on during the run; the evaporation clock) into
@@ -232,8 +248,8 @@ def _announce(sim: Simulation, out: Path, progress: bool) -> None:
         ramp = sim.cfg.evaporation.acceleration_ramp if not sim.frozen else 0.0
         line += (f"; evaporation clock K = {note.K:g} (transport time = K x flow time"
                  + (f", rising from 1 over the first {ramp:g} s" if ramp and note.K != 1 else "") + "), "
-                 f"transport limit {sim.dt_transport:.3g} s per pass"
-                 f"; Stefan Mach {note.stefan_mach:.3g}, lifetime/K = {note.lifetime_ratio:.3g} capillary times")
+                 f"transport limit {sim.dt_transport:.3g} s per pass" + _passes_note(sim, note.K)
+                 + f"; Stefan Mach {note.stefan_mach:.3g}, lifetime/K = {note.lifetime_ratio:.3g} capillary times")
     with open(out / "run.log", "a") as fh:
         fh.write(line + "\n")
         if note is not None and note.warning:
