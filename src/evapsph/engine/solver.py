@@ -487,6 +487,13 @@ class Simulation:
             ptr_sum += np.multiply(self.ptr, f, out=tmp2)
             self._tally(integrate_transfer(dt, f, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.qdot,
                                            self.dT, self.props.cp, False, src))
+        self._kick_and_drift_transferred(dt, m0, mdot_sum, ptr_sum, src)
+
+    def _kick_and_drift_transferred(self, dt, m0, mdot_sum, ptr_sum, src) -> None:
+        """The end of a step whose transport ran in several passes: the kick with the whole
+        step's transferred mass (m0 + dt mdot_sum) and the momentum it carried (ptr_sum),
+        the wall and CSF impulses, continuity and XSPH, the density source, the drift."""
+        s = self.state
         wall, csf = force_sums(m0, self.acc, self.acc_st, s.phase)
         self.wall_impulse += dt * wall + dt * wall_sum(ptr_sum, s.phase, 1.0)
         self.csf_impulse += dt * csf
@@ -534,13 +541,7 @@ class Simulation:
             ptr_sum += np.multiply(self.ptr, wk * K, out=tmp2)
         stage_state(dt, W[stages], stages, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
         self._tally(tuple(dt * budget))
-        wall, csf = force_sums(m0, self.acc, self.acc_st, s.phase)
-        self.wall_impulse += dt * wall + dt * wall_sum(ptr_sum, s.phase, 1.0)
-        self.csf_impulse += dt * csf
-        kick_transfer(dt, 1.0, s.v, m0, msum, ptr_sum, s.phase, self.acc, self.acc_st, *self.gravity)
-        self._kinematics()
-        self.drho += src
-        self._drift(dt)
+        self._kick_and_drift_transferred(dt, m0, msum, ptr_sum, src)
 
     def _kinematics(self) -> None:
         """Continuity and XSPH with the kicked velocities (eqs. 3, 21; the hoop term of
