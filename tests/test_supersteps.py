@@ -162,3 +162,23 @@ def test_the_run_log_says_how_the_transport_is_stepped(tmp_path):
                     overrides=sets + [f"evaporation.transport_stepping={stepping}"])
         line = (tmp_path / stepping / "run.log").read_text()
         assert "8.85 limits a flow step" in line and words in line, line
+
+
+def test_a_restored_superstepping_run_repeats_the_uninterrupted_one_bit_for_bit():
+    """Snapshot after 30 RKL2 steps, restore into a fresh Simulation, 30 more: the same
+    arrays as 60 steps straight (the super-step keeps no state between steps)."""
+    a = _drop("rkl2")
+    for _ in range(60):
+        a.step()
+    b = _drop("rkl2")
+    for _ in range(30):
+        b.step()
+    snap = b.snapshot()
+    c = _drop("rkl2")
+    c.restore(snap)
+    for _ in range(30):
+        c.step()
+    assert c.substeps == a.substeps > 1
+    for k in ("x", "v", "rho", "m", "T", "Y", "M"):
+        np.testing.assert_array_equal(getattr(c.state, k), getattr(a.state, k), err_msg=k)
+    assert c.t == a.t and c.energy_total() == a.energy_total()
