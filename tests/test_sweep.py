@@ -97,3 +97,24 @@ def test_a_run_directory_in_use_is_refused_and_a_sweep_waits_for_it(tmp_path):
     assert not wait_for_run(out)  # nothing runs there now
     data = run("static-droplet", out, overrides=BASE, end_time=5e-4)  # and the directory is free again
     assert data.status == "complete"
+
+
+def test_a_sweep_runs_the_free_directories_before_waiting_for_one_in_use(tmp_path):
+    """The first run of a sweep is in use by another process: the sweep does the second
+    first and then waits for the first (it does not queue everything behind it)."""
+    import subprocess
+    import sys
+
+    from evapsph.io.output import run_in_use
+
+    busy = tmp_path / "cfl-0.1"
+    busy.mkdir()
+    holder = subprocess.Popen([sys.executable, "-c", "import fcntl, sys, time; fh = open(sys.argv[1], 'a'); "
+                               "fcntl.flock(fh, fcntl.LOCK_EX); print('locked', flush=True); time.sleep(4)",
+                               str(busy / ".lock")], stdout=subprocess.PIPE, text=True)
+    assert holder.stdout.readline().strip() == "locked"
+    assert run_in_use(busy) and not run_in_use(tmp_path / "cfl-0.15")
+    sweep("static-droplet", ["numerics.cfl=0.1,0.15"], tmp_path, base=BASE, end_time=5e-4, log=lambda m: None)
+    assert holder.wait() == 0
+    assert (tmp_path / "completions.log").read_text().split() == ["cfl-0.15", "cfl-0.1"]
+    assert not run_in_use(busy)

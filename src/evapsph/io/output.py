@@ -85,9 +85,13 @@ class RunLock:
         _check_not_a_file(self.path.parent)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         fh = open(self.path, "a")
-        try:
-            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
+        for attempt in range(20):  # a probe (run_in_use) holds it for microseconds: retry for 1 s
+            try:
+                fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except OSError:
+                time.sleep(0.05)
+        else:
             fh.close()
             raise ConfigError(f"'{self.path.parent}' is in use by another evapsph run; wait for it to end "
                               "or choose another --out") from None
@@ -98,6 +102,22 @@ class RunLock:
         if self._fh is not None:
             self._fh.close()  # closing drops the lock
             self._fh = None
+
+
+def run_in_use(out: Path) -> bool:
+    """Whether another process runs in ``out`` now (its lock is held)."""
+    import fcntl
+
+    path = Path(out) / LOCK_FILE
+    if not path.exists():
+        return False
+    with open(path, "a") as fh:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            return True
+        fcntl.flock(fh, fcntl.LOCK_UN)
+        return False
 
 
 def wait_for_run(out: Path, poll: float = 5.0) -> bool:

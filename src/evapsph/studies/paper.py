@@ -165,6 +165,33 @@ def _run_at(case, path: Path, sets, end, quiet):
     return run(case, path, overrides=sets, end_time=end, progress=not quiet, force=True)
 
 
+def _start_longest(case: str, path: Path, sets: list[str], end: float, workers: int):
+    """With ``workers`` >= 2, start the paper's longest run (the finest resolution) at once
+    in its own process on cores / workers threads, and take those threads from this
+    process's runs; the resolution study finds it running (it waits for it last) or done.
+    Returns (thread, (this process's threads, NUMBA_NUM_THREADS) before) or None.""" 
+    import threading
+
+    import numba
+
+    from evapsph.io.output import run_in_use
+    from evapsph.studies.sweep import _status, run_task
+
+    if workers < 2 or _status(path) == "complete" or run_in_use(path):
+        return None
+    cores = int(os.environ.get("NUMBA_NUM_THREADS", 0)) or os.cpu_count() or 1
+    take = max(1, cores // workers)
+    task = threading.Thread(target=run_task, args=(case, sets, str(path), end), kwargs={"threads": take},
+                            name="evapsph-longest", daemon=True)
+    task.start()
+    while task.is_alive() and not run_in_use(path) and _status(path) != "complete":
+        time.sleep(0.2)  # until the run holds its directory: nothing else may start there
+    before = numba.get_num_threads(), os.environ.get("NUMBA_NUM_THREADS")
+    numba.set_num_threads(max(1, before[0] - take))
+    os.environ["NUMBA_NUM_THREADS"] = str(max(1, cores - take))  # the sweeps' bound on cores (sweep.py)
+    return task, before
+
+
 class _Report:
     """``report.md``, rewritten as each section completes: a paper run that is stopped
     leaves the sections it finished (and says which are still to come)."""
@@ -208,8 +235,10 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
 
     The order is the cost's: the capillary cases, the single drop at n = 3721 (Figs. 9-13),
     the interacting drops, then the resolution study, whose finest run is the longest;
-    ``report.md`` is rewritten after each. ``workers`` runs that many runs of a study at
-    once (each with cores / workers threads)."""
+    ``report.md`` is rewritten after each. ``workers`` runs that many runs at once (each
+    with cores / workers threads); with two or more, the longest run (the finest
+    resolution) starts at once in its own process beside everything else, and the studies
+    get the other workers."""
     from evapsph.analysis import diagnostics as dg
     from evapsph.config import load_config
     from evapsph.io.plotting import compare_figures, initial_distributions, snapshot_grid
@@ -226,6 +255,13 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
                         "this machine's, summed over a run's segments.", ""])
     ends = QUICK if quick else FULL
     cap_end = ends["capillary"]
+    ev_end = ends["evaporation"]
+    dxs = [repr(dx) for dx in RESOLUTIONS.values()]
+    study_dir = out / "study_resolution"
+    finest = min(dxs, key=float)
+    longest = _start_longest("single-evaporation", study_dir / run_name([("domain.dx", finest)]),
+                             [f"domain.dx={finest}"], ev_end, workers)
+    free = workers - 1 if longest is not None else workers  # the sweeps' workers beside it
     # --- section 4.1: capillary cases
     lines = ["## Section 4.1: surface tension", "", "| figure | case | max/min radius at end | paper |",
              "|---|---|---|---|"]
@@ -242,9 +278,6 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
               "docs/verification.md).", ""]
     rep.add("capillary", lines)
     # --- the single drop at n = 3721 (Figs. 9-13): the resolution study's run of that dx
-    ev_end = ends["evaporation"]
-    dxs = [repr(dx) for dx in RESOLUTIONS.values()]
-    study_dir = out / "study_resolution"
     dx_single = repr(RESOLUTIONS[3721])
     single = _run_at("single-evaporation", study_dir / run_name([("domain.dx", dx_single)]),
                      [f"domain.dx={dx_single}"], ev_end, quiet)
@@ -266,7 +299,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
     inter_end = ends["interacting"]
     frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
     sweep("interacting-evaporation", ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)],
-          out / "study_spacing", base=frozen, end_time=inter_end, workers=workers, log=lambda msg: None)
+          out / "study_spacing", base=frozen, end_time=inter_end, workers=free, log=lambda msg: None)
     runs = [load(out / "study_spacing" / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
     rep.walls += [(f"two drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
     failed = _not_complete([(f"C = {C}", r) for C, r in zip(SPACINGS, runs)])
@@ -303,8 +336,18 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
             "to the walls, so the box grows with C.", ""])
     # --- the resolution study (Figs. 7, 8): the finest first, it is the longest
     order = sorted(dxs, key=float)
-    sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, workers=workers,
+    sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, workers=free,
           log=lambda msg: None)
+    if longest is not None:
+        import numba
+
+        longest[0].join()
+        threads, env = longest[1]
+        numba.set_num_threads(threads)
+        if env is None:
+            os.environ.pop("NUMBA_NUM_THREADS", None)
+        else:
+            os.environ["NUMBA_NUM_THREADS"] = env
     study = [(n, load(study_dir / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
     rep.walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study if n != 3721]
     failed = _not_complete([(f"n = {n}", d) for n, d in study])

@@ -28,7 +28,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from evapsph.config import ConfigError, load_config
-from evapsph.io.output import atomic_write_text, wait_for_run
+from evapsph.io.output import atomic_write_text, run_in_use, wait_for_run
 
 SUMMARY = ("t", "step", "n_liquid", "liquid_mass", "equivalent_radius", "max_speed", "d2", "evaporation_rate",
            "absorbed_vapour_mass", "liquid_T_mean", "mass_error")
@@ -147,8 +147,14 @@ def sweep(case: str, vary: list[str], out: "str | Path", *, workers: int = 1, sc
     else:
         cores = int(os.environ.get("NUMBA_NUM_THREADS", 0)) or os.cpu_count() or 1  # the user's bound, if set
         threads = max(1, cores // max(workers, 1))
+        # runs going on elsewhere (another sweep, a user's `evapsph run`) are waited for last,
+        # so the others do not queue behind them
+        order = sorted(range(len(args)), key=lambda i: run_in_use(Path(args[i][2])))
         with ThreadPoolExecutor(max_workers=max(workers, 1)) as pool:  # each task is a subprocess
-            rows = list(pool.map(lambda a: run_task(*a, threads=threads), args))
+            done_rows = list(pool.map(lambda i: run_task(*args[i], threads=threads), order))
+        rows = [None] * len(args)
+        for i, row in zip(order, done_rows):
+            rows[i] = row
     for r, row in zip(runs, rows):
         row.update({k: v for k, v in r["values"].items()})
         log(f"{row['run']}: {row['status']}")
