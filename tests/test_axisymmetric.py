@@ -301,3 +301,19 @@ def test_a_sphere_run_writes_its_figures_mirrored_and_its_d2_as_a_sphere(tmp_pat
     img, extent = field_image(mirrored(f), f["Y"].tolist() * 2)
     assert extent[0] == pytest.approx(-extent[1], rel=0.05) and extent[1] > 1.5
     assert np.isfinite(img).mean() > 0.5
+
+
+def test_the_frozen_sphere_keeps_vapour_and_energy_over_thousands_of_steps():
+    """The frozen sphere with conduction and the latent-heat sink on (coarse, far field
+    2.5 mm): 2000 steps, the vapour and energy budgets (the far field's uptake tallied) to
+    1e-12, and the liquid cools."""
+    sim = Simulation(load_config("frozen-evaporation-axisymmetric", [
+        "domain.dx=1e-4", "domain.width=2.5e-3", "domain.height=5e-3", "domain.far_field_radius=2.5e-3",
+        "droplets.0.y=2.5e-3", "evaporation.heat_transfer=true", "evaporation.acceleration=1"]))
+    T0 = sim.state.T[sim.state.phase == LIQUID].mean()
+    for _ in range(2000):
+        sim.step()
+    assert sim.evaporated_mass > 0 and sim.wall_heat != 0
+    assert abs(sim.vapour_error()) < 1e-12
+    assert abs(sim.energy_total() / sim.energy0 - 1) < 1e-12
+    assert sim.state.T[sim.state.phase == LIQUID].mean() < T0 - 0.1
