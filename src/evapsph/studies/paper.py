@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 import os
 import shutil
+import sys
 import time
 from pathlib import Path
 
@@ -192,6 +193,24 @@ def _start_longest(case: str, path: Path, sets: list[str], end: float, workers: 
     return task, before
 
 
+def _finish_longest(longest, wait: bool = True) -> None:
+    """Give this process its threads (and NUMBA_NUM_THREADS) back, however the paper ended,
+    after waiting for the longest run started by :func:`_start_longest` if ``wait`` (not
+    on an error or a stop: that run then ends with this process, resumable)."""
+    if longest is None:
+        return
+    import numba
+
+    task, (threads, env) = longest
+    if wait:
+        task.join()
+    numba.set_num_threads(threads)
+    if env is None:
+        os.environ.pop("NUMBA_NUM_THREADS", None)
+    else:
+        os.environ["NUMBA_NUM_THREADS"] = env
+
+
 class _Report:
     """``report.md``, rewritten as each section completes: a paper run that is stopped
     leaves the sections it finished (and says which are still to come)."""
@@ -262,110 +281,103 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
     longest = _start_longest("single-evaporation", study_dir / run_name([("domain.dx", finest)]),
                              [f"domain.dx={finest}"], ev_end, workers)
     free = workers - 1 if longest is not None else workers  # the sweeps' workers beside it
-    # --- section 4.1: capillary cases
-    lines = ["## Section 4.1: surface tension", "", "| figure | case | max/min radius at end | paper |",
-             "|---|---|---|---|"]
-    for fig, case in (("fig03", "square-droplet"), ("fig04", "square-droplet-quintic"),
-                      ("fig05", "droplet-coalescence")):
-        data = _run(case, out, [], cap_end, quiet)
-        rep.walls.append((case, _wall(data)))
-        f = data.frame(-1)
-        rnd = dg.roundness(f["x"], f["phase"], f["m"], data.config.domain.dx, rho=f["rho"])
-        _copy(data.path / "figures" / "phase.png", out / f"{fig}_{case}.png")
-        lines.append(f"| {fig[3:].lstrip('0')} | {case} | {rnd:.3f} (t = {f['t'] * 1e3:.3g} ms) | round at 5 ms |")
-    lines += ["", "The water drop merged from two cannot be round at 5 ms: it rings in mode 2 with a viscous "
-              "decay time of ~45 ms (the check against theory is `capillary.merged_drop_ringing`, "
-              "docs/verification.md).", ""]
-    rep.add("capillary", lines)
-    # --- the single drop at n = 3721 (Figs. 9-13): the resolution study's run of that dx
-    dx_single = repr(RESOLUTIONS[3721])
-    single = _run_at("single-evaporation", study_dir / run_name([("domain.dx", dx_single)]),
-                     [f"domain.dx={dx_single}"], ev_end, quiet)
-    rep.walls.append(("single drop, n = 3721", _wall(single)))
-    names = {"phase.png": "fig09_single_drop.png", "temperature.png": "fig10_temperature.png",
-             "vapour.png": "fig11_vapour_mass_fraction.png", "gas_mass.png": "fig12_gas_particle_mass.png",
-             "d2.png": "fig13_d2_against_time.png"}
-    for src, dst in names.items():
-        _copy(single.path / "figures" / src, out / dst)
-    h = single.history
-    rep.add("single", ["## Section 4.2: single drop", "",
-                       f"Single drop (Figs. 9-13, K = {single.config.evaporation.acceleration:g}) at "
-                       f"t = {h['t'][-1]:g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, "
-                       f"liquid T {h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K, surface T "
-                       f"{np.nanmin(h['interface_T_min']):.2f}-{np.nanmax(h['interface_T_max']):.2f} K. Our lines "
-                       "on Fig. 13 add the 2D law, the right reference for a 2D run (see docs/theory.md).", ""]
-            + statements(single))
-    # --- interacting drops
-    inter_end = ends["interacting"]
-    frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
-    sweep("interacting-evaporation", ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)],
-          out / "study_spacing", base=frozen, end_time=inter_end, workers=free, log=lambda msg: None)
-    runs = [load(out / "study_spacing" / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
-    rep.walls += [(f"two drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
-    failed = _not_complete([(f"C = {C}", r) for C, r in zip(SPACINGS, runs)])
-    if failed:
-        rep.add("interacting", ["## Section 4.2: interacting drops", "", *failed, ""])
-    if not failed:
-        labels = [f"C = {C}" for C in SPACINGS]
-        ref = _run("interacting-evaporation", out, frozen + ["drop_row.count=1", "drop_row.spacing_ratio=10",
-                                                             "drop_row.box_spacing_ratio=10"], inter_end, quiet)
-        rep.walls.append(("single drop in the C = 10 box", _wall(ref)))
-        paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
-        _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
-        # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
-        pick = [runs[0], runs[SPACINGS.index(6)], runs[-1], ref]
-        snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "T", out / "fig14_temperature_vs_C.png", "T [K]")
-        snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "Y", out / "fig15_vapour_vs_C.png", "Y")
-        m_ref = (ref.history["liquid_mass"][0] - ref.history["liquid_mass"][-1])
-        ratios = [float((r.history["liquid_mass"][0] - r.history["liquid_mass"][-1]) / 2 / m_ref) for r in runs]
-        # the smallest C from which every larger spacing is within 2 % of the single drop
-        smallest = None
-        for C, q in reversed(list(zip(SPACINGS, ratios))):
-            if abs(q - 1) > 0.02:
-                break
-            smallest = C
-        rep.add("interacting", [
-            "## Section 4.2: interacting drops", "",
-            f"Evaporated mass per drop at t = {inter_end:g} s (K = {runs[0].config.evaporation.acceleration:g}) "
-        "over the single drop's"
-            f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
-            "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
-            "| ratio | " + " | ".join(f"{q:.4f}" for q in ratios) + " |", "",
-            f"Smallest C within 2 % of the single drop: {smallest if smallest else 'none of those run'}; "
-            f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
-            "to the walls, so the box grows with C.", ""])
-    # --- the resolution study (Figs. 7, 8): the finest first, it is the longest
-    order = sorted(dxs, key=float)
-    sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, workers=free,
-          log=lambda msg: None)
-    if longest is not None:
-        import numba
-
-        longest[0].join()
-        threads, env = longest[1]
-        numba.set_num_threads(threads)
-        if env is None:
-            os.environ.pop("NUMBA_NUM_THREADS", None)
-        else:
-            os.environ["NUMBA_NUM_THREADS"] = env
-    study = [(n, load(study_dir / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
-    rep.walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study if n != 3721]
-    failed = _not_complete([(f"n = {n}", d) for n, d in study])
-    if failed:
-        rep.add("resolution", ["## Section 4.2: resolution study", "", *failed, "", *_resolution_so_far(study, out)])
+    try:
+        # --- section 4.1: capillary cases
+        lines = ["## Section 4.1: surface tension", "", "| figure | case | max/min radius at end | paper |",
+                 "|---|---|---|---|"]
+        for fig, case in (("fig03", "square-droplet"), ("fig04", "square-droplet-quintic"),
+                          ("fig05", "droplet-coalescence")):
+            data = _run(case, out, [], cap_end, quiet)
+            rep.walls.append((case, _wall(data)))
+            f = data.frame(-1)
+            rnd = dg.roundness(f["x"], f["phase"], f["m"], data.config.domain.dx, rho=f["rho"])
+            _copy(data.path / "figures" / "phase.png", out / f"{fig}_{case}.png")
+            lines.append(f"| {fig[3:].lstrip('0')} | {case} | {rnd:.3f} (t = {f['t'] * 1e3:.3g} ms) | round at 5 ms |")
+        lines += ["", "The water drop merged from two cannot be round at 5 ms: it rings in mode 2 with a viscous "
+                  "decay time of ~45 ms (the check against theory is `capillary.merged_drop_ringing`, "
+                  "docs/verification.md).", ""]
+        rep.add("capillary", lines)
+        # --- the single drop at n = 3721 (Figs. 9-13): the resolution study's run of that dx
+        dx_single = repr(RESOLUTIONS[3721])
+        single = _run_at("single-evaporation", study_dir / run_name([("domain.dx", dx_single)]),
+                         [f"domain.dx={dx_single}"], ev_end, quiet)
+        rep.walls.append(("single drop, n = 3721", _wall(single)))
+        names = {"phase.png": "fig09_single_drop.png", "temperature.png": "fig10_temperature.png",
+                 "vapour.png": "fig11_vapour_mass_fraction.png", "gas_mass.png": "fig12_gas_particle_mass.png",
+                 "d2.png": "fig13_d2_against_time.png"}
+        for src, dst in names.items():
+            _copy(single.path / "figures" / src, out / dst)
+        h = single.history
+        rep.add("single", ["## Section 4.2: single drop", "",
+                           f"Single drop (Figs. 9-13, K = {single.config.evaporation.acceleration:g}) at "
+                           f"t = {h['t'][-1]:g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, "
+                           f"liquid T {h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K, surface T "
+                           f"{np.nanmin(h['interface_T_min']):.2f}-{np.nanmax(h['interface_T_max']):.2f} K. Our lines "
+                           "on Fig. 13 add the 2D law, the right reference for a 2D run (see docs/theory.md).", ""]
+                + statements(single))
+        # --- interacting drops
+        inter_end = ends["interacting"]
+        frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
+        sweep("interacting-evaporation", ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)],
+              out / "study_spacing", base=frozen, end_time=inter_end, workers=free, log=lambda msg: None)
+        runs = [load(out / "study_spacing" / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
+        rep.walls += [(f"two drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
+        failed = _not_complete([(f"C = {C}", r) for C, r in zip(SPACINGS, runs)])
+        if failed:
+            rep.add("interacting", ["## Section 4.2: interacting drops", "", *failed, ""])
+        if not failed:
+            labels = [f"C = {C}" for C in SPACINGS]
+            ref = _run("interacting-evaporation", out, frozen + ["drop_row.count=1", "drop_row.spacing_ratio=10",
+                                                                 "drop_row.box_spacing_ratio=10"], inter_end, quiet)
+            rep.walls.append(("single drop in the C = 10 box", _wall(ref)))
+            paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
+            _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
+            # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
+            pick = [runs[0], runs[SPACINGS.index(6)], runs[-1], ref]
+            snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "T", out / "fig14_temperature_vs_C.png", "T [K]")
+            snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "Y", out / "fig15_vapour_vs_C.png", "Y")
+            m_ref = (ref.history["liquid_mass"][0] - ref.history["liquid_mass"][-1])
+            ratios = [float((r.history["liquid_mass"][0] - r.history["liquid_mass"][-1]) / 2 / m_ref) for r in runs]
+            # the smallest C from which every larger spacing is within 2 % of the single drop
+            smallest = None
+            for C, q in reversed(list(zip(SPACINGS, ratios))):
+                if abs(q - 1) > 0.02:
+                    break
+                smallest = C
+            rep.add("interacting", [
+                "## Section 4.2: interacting drops", "",
+                f"Evaporated mass per drop at t = {inter_end:g} s (K = {runs[0].config.evaporation.acceleration:g}) "
+            "over the single drop's"
+                f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
+                "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
+                "| ratio | " + " | ".join(f"{q:.4f}" for q in ratios) + " |", "",
+                f"Smallest C within 2 % of the single drop: {smallest if smallest else 'none of those run'}; "
+                f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
+                "to the walls, so the box grows with C.", ""])
+        # --- the resolution study (Figs. 7, 8): the finest first, it is the longest
+        order = sorted(dxs, key=float)
+        sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, workers=free,
+              log=lambda msg: None)
+        study = [(n, load(study_dir / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
+        rep.walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study if n != 3721]
+        failed = _not_complete([(f"n = {n}", d) for n, d in study])
+        if failed:
+            rep.add("resolution", ["## Section 4.2: resolution study", "", *failed, "", *_resolution_so_far(study, out)])
+            return rep.path
+        initial_distributions([d for _, d in study], [f"n = {n}" for n, _ in study], out / "fig07_resolutions.png")
+        paths = compare_figures([d for _, d in study], study_dir / "comparison", [f"n = {n}" for n, _ in study])
+        _copy(paths[0], out / "fig08_resolution_liquid_mass.png")
+        finals = np.array([d.history["liquid_mass"][-1] / d.history["liquid_mass"][0] for _, d in study])
+        spread, lost_spread = _spreads(finals)
+        rep.add("resolution", [
+            "## Section 4.2: resolution study", "",
+            f"Resolution study (Figs. 7, 8), liquid mass / initial at t = {ev_end:g} s: "
+            + ", ".join(f"n = {n}: {v:.6f}" for (n, _), v in zip(study, finals))
+            + f"; spread {spread * 100:.3g} % of the liquid mass, {lost_spread * 100:.3g} % of the evaporated mass "
+            "(the paper: the curves 'almost coincide').", "",
+            "| statement | paper | evapsph |", "|---|---|---|",
+            f"| spread of the resolution curves | 'almost coincide' | {spread * 100:.3g} % of the liquid mass, "
+            f"{lost_spread * 100:.3g} % of the evaporated mass |", ""])
         return rep.path
-    initial_distributions([d for _, d in study], [f"n = {n}" for n, _ in study], out / "fig07_resolutions.png")
-    paths = compare_figures([d for _, d in study], study_dir / "comparison", [f"n = {n}" for n, _ in study])
-    _copy(paths[0], out / "fig08_resolution_liquid_mass.png")
-    finals = np.array([d.history["liquid_mass"][-1] / d.history["liquid_mass"][0] for _, d in study])
-    spread, lost_spread = _spreads(finals)
-    rep.add("resolution", [
-        "## Section 4.2: resolution study", "",
-        f"Resolution study (Figs. 7, 8), liquid mass / initial at t = {ev_end:g} s: "
-        + ", ".join(f"n = {n}: {v:.6f}" for (n, _), v in zip(study, finals))
-        + f"; spread {spread * 100:.3g} % of the liquid mass, {lost_spread * 100:.3g} % of the evaporated mass "
-        "(the paper: the curves 'almost coincide').", "",
-        "| statement | paper | evapsph |", "|---|---|---|",
-        f"| spread of the resolution curves | 'almost coincide' | {spread * 100:.3g} % of the liquid mass, "
-        f"{lost_spread * 100:.3g} % of the evaporated mass |", ""])
-    return rep.path
+    finally:
+        _finish_longest(longest, wait=sys.exc_info()[0] is None)
