@@ -73,21 +73,27 @@ def test_dask_sweep_survives_a_killed_worker(tmp_path):
     assert sorted(done) == sorted(f"cfl-{v}" for v in values.split(","))  # each completed exactly once
 
 
-def test_a_run_directory_in_use_is_refused_and_a_sweep_waits_for_it(tmp_path):
-    """Two processes never write one run: a second run there is a one-line error, and a
-    sweep (or ``paper``) that reaches a directory in use waits for the run to end."""
+def _hold_lock(run_dir, seconds):
+    """Another process holding ``run_dir``'s lock for ``seconds`` (started and holding)."""
     import subprocess
     import sys
 
+    holder = subprocess.Popen([sys.executable, "-c", "import fcntl, sys, time; fh = open(sys.argv[1], 'a'); "
+                               "fcntl.flock(fh, fcntl.LOCK_EX); print('locked', flush=True); "
+                               f"time.sleep({seconds})", str(run_dir / ".lock")], stdout=subprocess.PIPE, text=True)
+    assert holder.stdout.readline().strip() == "locked"
+    return holder
+
+
+def test_a_run_directory_in_use_is_refused_and_a_sweep_waits_for_it(tmp_path):
+    """Two processes never write one run: a second run there is a one-line error, and a
+    sweep (or ``paper``) that reaches a directory in use waits for the run to end."""
     from evapsph import run
     from evapsph.io.output import wait_for_run
 
     out = tmp_path / "cfl-0.1"
     out.mkdir()
-    holder = subprocess.Popen([sys.executable, "-c", "import fcntl, sys, time; fh = open(sys.argv[1], 'a'); "
-                               "fcntl.flock(fh, fcntl.LOCK_EX); print('locked', flush=True); time.sleep(3)",
-                               str(out / ".lock")], stdout=subprocess.PIPE, text=True)
-    assert holder.stdout.readline().strip() == "locked"
+    holder = _hold_lock(out, 3)
     with pytest.raises(ConfigError, match="in use by another evapsph run"):
         run("static-droplet", out, overrides=BASE, end_time=5e-4)
     assert not (out / "history.csv").exists()  # nothing written over the run in use
@@ -102,17 +108,11 @@ def test_a_run_directory_in_use_is_refused_and_a_sweep_waits_for_it(tmp_path):
 def test_a_sweep_runs_the_free_directories_before_waiting_for_one_in_use(tmp_path):
     """The first run of a sweep is in use by another process: the sweep does the second
     first and then waits for the first (it does not queue everything behind it)."""
-    import subprocess
-    import sys
-
     from evapsph.io.output import run_in_use
 
     busy = tmp_path / "cfl-0.1"
     busy.mkdir()
-    holder = subprocess.Popen([sys.executable, "-c", "import fcntl, sys, time; fh = open(sys.argv[1], 'a'); "
-                               "fcntl.flock(fh, fcntl.LOCK_EX); print('locked', flush=True); time.sleep(4)",
-                               str(busy / ".lock")], stdout=subprocess.PIPE, text=True)
-    assert holder.stdout.readline().strip() == "locked"
+    holder = _hold_lock(busy, 4)
     assert run_in_use(busy) and not run_in_use(tmp_path / "cfl-0.15")
     sweep("static-droplet", ["numerics.cfl=0.1,0.15"], tmp_path, base=BASE, end_time=5e-4, log=lambda m: None)
     assert holder.wait() == 0

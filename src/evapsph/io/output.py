@@ -122,24 +122,11 @@ def run_in_use(out: Path) -> bool:
 
 def wait_for_run(out: Path, poll: float = 5.0) -> bool:
     """Block while another process runs in ``out``; True if one was waited for."""
-    import fcntl
-
-    path = Path(out) / LOCK_FILE
-    if not path.exists():
+    if not run_in_use(out):
         return False
-    with open(path, "a") as fh:
-        try:
-            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            return False
-        except OSError:
-            pass
-        while True:
-            time.sleep(poll)
-            try:
-                fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                return True
-            except OSError:
-                continue
+    while run_in_use(out):
+        time.sleep(poll)
+    return True
 
 
 def _check_not_a_file(out: Path) -> None:
