@@ -286,7 +286,7 @@ class Simulation:
             self._check_substeps()
         # scratch of the sub-cycled step: mass before the step, summed scaled rates, source
         self._sub = (np.empty(n), np.empty(n), np.empty((n, 2)), np.empty(n), np.empty(n), np.empty((n, 2)))
-        self._stages = None           # RKL2's stored rates and start of step (allocated on first use)
+        self._stages = None           # the super-step's stored rates and start of step (allocated on first use)
         area = self.layout.cell_area  # the paper's V = (spacing)^2 on the square lattice
         self.m_ref = (cfg.liquid.rho * area, cfg.gas.rho * area)
         self.energy0 = self.energy_total()
@@ -423,17 +423,12 @@ class Simulation:
             self.compute_transfer()
         dt = self.choose_dt(dt_max)
         K = self.clock_factor()
-        nsub = 1
-        if self.evaporation and not self.frozen and self.K != 1.0 and K * dt > self.dt_transport:
-            nsub = math.ceil(K * dt / self.dt_transport * (1 - 1e-12))
-        self.substeps = nsub
+        how, self.substeps = self.transport_plan(K * dt)
         nl = self.neighbours
-        stages = self._super_stages(K * dt / self.dt_transport) if nsub > 2 else 0
-        if 0 < stages < nsub:
-            self.substeps = stages
-            self._step_superstep(dt, stages, K)
-        elif nsub > 1:
-            self._step_subcycled(dt, nsub, K)
+        if how in ("rkl2", "rkl1"):
+            self._step_superstep(dt, self.substeps, K)
+        elif how == "euler":
+            self._step_subcycled(dt, self.substeps, K)
         else:
             if not self.frozen:
                 wall, csf = force_sums(s.m, self.acc, self.acc_st, s.phase)
@@ -502,17 +497,24 @@ class Simulation:
         self.drho += src
         self._drift(dt)
 
-    def _super_stages(self, need: float) -> int:
-        """Passes of the super-step over ``need`` explicit limits (0: Euler sub-steps)."""
-        if self.stepping == "rkl2":
-            return rkl2_stages(need)
-        if self.stepping == "rkl1":
-            return rkl1_stages(need)
-        return 0
+    def transport_plan(self, K_dt: float) -> tuple[str, int]:
+        """How a flow step's K dt of transport is taken, and in how many passes: one pass
+        ("single") within the explicit limit; past it (K > 1, not frozen) the super-step of
+        ``transport_stepping`` ("rkl2", "rkl1") where it takes fewer passes than the
+        ceil(K dt / limit) Euler sub-steps, else those ("euler")."""
+        if not (self.evaporation and not self.frozen and self.K != 1.0 and K_dt > self.dt_transport):
+            return "single", 1
+        need = K_dt / self.dt_transport
+        nsub = math.ceil(need * (1 - 1e-12))
+        if nsub > 2 and self.stepping in ("rkl2", "rkl1"):
+            stages = rkl2_stages(need) if self.stepping == "rkl2" else rkl1_stages(need)
+            if stages < nsub:
+                return self.stepping, stages
+        return ("euler", nsub) if nsub > 1 else ("single", 1)
 
     def _step_superstep(self, dt: float, stages: int, K: float) -> None:
-        """One flow step dt whose transport (K dt) is one RKL2 super-step of ``stages``
-        passes (:mod:`evapsph.engine.supersteps`), on the positions and velocities at the
+        """One flow step dt whose transport (K dt) is one RKL2 (or RKL1) super-step of
+        ``stages`` passes (:mod:`evapsph.engine.supersteps`), on the positions and velocities at the
         start of the step (the first pass uses the rates already computed). The stages
         evolve m, M and E = m c_p T; the kick then uses the super-step's mass and carried
         momentum as in :meth:`_step_subcycled`, and every tally is the same weighted sum

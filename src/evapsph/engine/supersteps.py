@@ -32,7 +32,6 @@ stable over (s^2 + s)/2 explicit steps: fewer passes still (``transport_stepping
 from __future__ import annotations
 
 import functools
-import math
 
 import numpy as np
 from numba import njit, prange
@@ -45,14 +44,17 @@ def rkl2_span(s: int) -> float:
     return (s * s + s - 2) / 4.0
 
 
-def rkl2_stages(need: float) -> int:
-    """The fewest stages (at least 2) whose super-step spans ``need`` explicit steps."""
-    s = max(2, math.ceil(0.5 * (math.sqrt(9.0 + 16.0 * need) - 1.0) - 1e-9))
-    while rkl2_span(s) < need * (1 - 1e-12):
+def _fewest_stages(span, need: float) -> int:
+    """The fewest stages (at least 2) whose ``span`` covers ``need`` explicit steps."""
+    s = 2
+    while span(s) < need * (1 - 1e-12):
         s += 1
-    while s > 2 and rkl2_span(s - 1) >= need * (1 - 1e-12):
-        s -= 1
     return s
+
+
+def rkl2_stages(need: float) -> int:
+    """The fewest RKL2 stages (at least 2) whose super-step spans ``need`` explicit steps."""
+    return _fewest_stages(rkl2_span, need)
 
 
 def rkl1_span(s: int) -> float:
@@ -62,10 +64,7 @@ def rkl1_span(s: int) -> float:
 
 def rkl1_stages(need: float) -> int:
     """The fewest RKL1 stages (at least 2) whose super-step spans ``need`` explicit steps."""
-    s = 2
-    while rkl1_span(s) < need * (1 - 1e-12):
-        s += 1
-    return s
+    return _fewest_stages(rkl1_span, need)
 
 
 @functools.lru_cache(maxsize=64)

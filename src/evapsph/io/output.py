@@ -85,7 +85,7 @@ class RunLock:
         _check_not_a_file(self.path.parent)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         fh = open(self.path, "a")
-        for attempt in range(20):  # a probe (run_in_use) holds it for microseconds: retry for 1 s
+        for _ in range(20):  # a probe (run_in_use) holds it for microseconds: retry for 1 s
             try:
                 fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
                 break

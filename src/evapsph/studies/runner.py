@@ -224,14 +224,13 @@ def _passes_note(sim, K: float) -> str:
     """How the transport of one flow step is taken at the full clock: sub-steps or a super-step."""
     if sim.frozen or K == 1.0 or not math.isfinite(sim.dt_transport):
         return ""
+    how, passes = sim.transport_plan(K * sim.dt_fixed)
     need = K * sim.dt_fixed / sim.dt_transport
-    if need <= 1.0:
-        return ""
-    euler = math.ceil(need * (1 - 1e-12))
-    stages = sim._super_stages(need) if euler > 2 else 0
-    if 0 < stages < euler:
-        return f" ({need:.3g} limits a flow step: {sim.stepping.upper()} super-steps of {stages} passes)"
-    return f" ({need:.3g} limits a flow step: {euler} Euler sub-steps)"
+    if how == "euler":
+        return f" ({need:.3g} limits a flow step: {passes} Euler sub-steps)"
+    if how != "single":
+        return f" ({need:.3g} limits a flow step: {how.upper()} super-steps of {passes} passes)"
+    return ""
 
 
 def _announce(sim: Simulation, out: Path, progress: bool) -> None:
