@@ -175,14 +175,35 @@ def test_history_reports_the_sphere_volume_and_mass():
     assert abs(planar["equivalent_radius"] / R - 1) < 0.02
 
 
-@pytest.mark.xfail(strict=True, reason="open: the poles of the static sphere are driven out along the axis "
-                                         "(docs/axisymmetric.md); spurious speed ~1 sqrt(sigma/(rho R)) at 0.5 ms")
+@pytest.mark.xfail(strict=True, reason="open: the static sphere goes non-finite after 2 ms at a gas ring beside a pole "
+                                         "(docs/axisymmetric.md); spurious speed 0.21 sqrt(sigma/(rho R)) at 0.5 ms")
 def test_static_sphere_spurious_speed():
     sim = Simulation(load_config(CASE))
     sim.advance(5e-4)
     s = sim.state
     u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * R))
     assert np.hypot(*s.v[s.phase != BOUNDARY].T).max() < 0.05 * u_cap
+
+
+def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
+    """The hoop pressure is the pair sum at i's own pressure over the neighbours' weights
+    only, so that the ordering force of the planar scheme, -(V_i p_i / rho_i) sum_j grad W,
+    stays (docs/axisymmetric.md). With the hoop over both members' weights that force
+    cancelled and the static sphere's first rings drifted to the axis (R/dx = 8: the
+    smallest r from 0.5 dx to 0.30 dx by 0.6 ms, 0.18 dx by 1.8 ms, spurious speeds up to
+    1.5 sqrt(sigma/(rho R)) in the first ms; measured 2026-12-17). Now: r stays above 0.40 dx
+    and the speed below 0.3 sqrt(sigma/(rho R)) over 1.5 ms."""
+    sim = _box(drops=True)
+    s = sim.state
+    fluid = s.phase != BOUNDARY
+    u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * 3.2e-4))
+    r_min, u_max = 1.0, 0.0
+    for k in range(1, 16):
+        sim.advance(k * 1e-4)
+        r_min = min(r_min, s.x[fluid, 0].min() / 4e-5)
+        u_max = max(u_max, np.hypot(*s.v[fluid].T).max() / u_cap)
+    assert r_min > 0.38
+    assert u_max < 0.3
 
 
 def _gas_box(geometry="axisymmetric"):

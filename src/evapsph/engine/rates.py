@@ -145,8 +145,9 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
     the pressure p r of each member, the viscosity times the pair's mid radius
     (r_i + r_j) / 2 (signed for a mirror image: no flux across the axis), the artificial
     stress times the unsigned mean radius (a repulsion, toward an image too). With ``axis`` the pass adds
-    the hoop pressure, the pair sum at i's own pressure (so that a uniform pressure
-    exerts no force), and writes its pressure-free weight sum to ``hoop`` (the
+    the hoop pressure, the neighbours' half of the pair sum at i's own pressure (so that a
+    uniform pressure exerts no force on a lattice and the ordering force stays), and writes
+    its pressure-free weight sum to ``hoop`` (the
     continuity's hoop term, :func:`evapsph.physics.axisymmetric.hoop_density_rate`)."""
     use_as = as_eps > 0.0 or as_eps2 > 0.0
     for i in prange(rho.size):
@@ -203,7 +204,7 @@ def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, 
             fx += ax
             fy += ay
             if axis:
-                c = (Vi2 * w_i + Vj2 * w_j) * gk
+                c = Vj2 * w_j * gk
                 hx += c * qx
                 hy += c * qy
                 fx += p_i * c * qx  # i's own pressure: the cross-phase shift's jump force stays

@@ -13,10 +13,17 @@ that cylindrical coordinates add (no swirl):
 
 * momentum, pressure (eq. 4): -(1/rho) grad p = -(1/(rho r)) grad(p r) + (p / (rho r)) e_r.
   The pair sum takes p_i r_i and p_j r_j in place of eq. 4's pressures and divides by the
-  ring mass; the hoop pressure p/(rho r) e_r is added as the same pair sum at i's own
-  pressure, p_i sum_j (V_i^2 r_i + V_j^2 r_j) grad_i W_ij / m_i, which is p_i A_i e_r / m_i
-  in the continuum and makes a uniform pressure exert no force on any lattice, up to the
-  axis (engine.rates.force_pass);
+  ring mass; the hoop pressure p/(rho r) e_r is added as the neighbours' half of that pair
+  sum at i's own pressure, p_i sum_j V_j^2 r_j grad_i W_ij / m_i, which is p_i A_i e_r / m_i
+  in the continuum (sum_j V_j r_j grad_i W_ij = grad r). The pressure force is then
+  -V_i^2 r_i p_i sum_j grad_i W_ij - sum_j V_j^2 r_j (p_j - p_i) grad_i W_ij: the first
+  term is the planar scheme's ordering force (zero on a lattice, and up to the axis with
+  the mirror images), so a uniform pressure exerts no force on the lattice and a ring
+  displaced from its place is pushed back, toward the axis as elsewhere; the second is a
+  difference-form gradient (engine.rates.force_pass). (The hoop over both members'
+  weights, p_i sum_j (V_i^2 r_i + V_j^2 r_j) grad_i W_ij, also balances a uniform
+  pressure, on any arrangement, but cancels the ordering force: the rings next to the
+  axis then drifted onto it, docs/axisymmetric.md);
 * momentum, viscosity (eq. 4, the Laplacian form mu lap v): the pair term weighted by the
   pair's mid radius (r_i + r_j)/2 and divided by the ring mass is Brookshaw's estimate of
   (mu / (rho r)) div(r grad v) = (mu/rho)(lap_m v + (1/r) d_r v); the vector Laplacian
