@@ -39,6 +39,7 @@ import os
 import subprocess
 import sys
 import time
+from types import SimpleNamespace
 
 LAYERS = {
     "omp-spin": {"NUMBA_THREADING_LAYER": "omp", "GOMP_SPINCOUNT": "100000"},
@@ -108,8 +109,11 @@ def passes(model: str, dx: float, steps: int, sets=()) -> dict:
     for _ in range(20):
         sim.step()
     saved = {}
+    sim.passes = SimpleNamespace(**vars(sim.passes))  # this run's copy of the geometry's pair passes
     for name in PASSES:
-        if hasattr(solver, name):
+        if hasattr(sim.passes, name):
+            setattr(sim.passes, name, timed(name, getattr(sim.passes, name)))
+        elif hasattr(solver, name):
             saved[name] = getattr(solver, name)
             setattr(solver, name, timed(name, saved[name]))
         elif hasattr(sim, name):

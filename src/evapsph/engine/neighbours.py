@@ -64,6 +64,16 @@ def bin_particles(x, origin_x, origin_y, cell, ncx, ncy):
 
 
 @njit(cache=True, inline="always")
+def entry(code, axis):
+    """A neighbour entry as (j, s): :func:`image` in axisymmetric runs, (code, 1.0) in
+    planar ones. ``axis`` is a compile-time constant where the passes are built
+    (engine.rates.passes), so the planar loops carry no decode and no sign."""
+    if axis:
+        return image(code)
+    return code, 1.0
+
+
+@njit(cache=True, inline="always")
 def image(code):
     """Decode a neighbour entry: (j, s) with s = 1.0 for particle j itself and s = -1.0
     for its mirror image across the axis x = 0 (entry -(j + 1); axisymmetric runs only).
@@ -119,59 +129,65 @@ def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, en
     return counts.max()
 
 
-@njit(cache=True, parallel=True)
-def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
-                   V, field, w0, normalise, smoothed, eta2, lap_corr, grad_corr):
-    """W_ij and g_ij = W'/r for every listed pair at the current positions (zero beyond
-    the support), and, while W_ij is at hand, the kernel sum of a particle field (the
-    smoothed colour of eq. 13): smoothed_i = sum_j V_j f_j W_ij (self included),
-    divided by sum_j V_j W_ij if ``normalise``. If ``lap_corr`` has an entry per
-    particle, it also gets the Laplacian normalisation of the transport pass,
-    c_i = -2 / sum_j V_j r_ij^2 F_ij, F_ij = g r^2 / (r^2 + eta2): 1 in the continuum,
-    1.037 on the h/dx = 1.3 lattice, where the Cleary Laplacian with F_ij reads 3.6 % low
-    (2.6 % without eta, validation.md; both measured in the tests). If ``grad_corr`` has a
-    row per particle, it gets the gradient correction L_i = -M_i^{-1} of
-    :mod:`evapsph.physics.gradient_correction`, M_i = sum_j V_j r_ij (x) grad_i W_ij."""
-    r2max = support * support
-    want = lap_corr.size == x.shape[0]
-    want_L = grad_corr.shape[0] == x.shape[0]
-    for i in prange(x.shape[0]):
-        xi = x[i, 0]
-        yi = x[i, 1]
-        sf = V[i] * field[i] * w0
-        sv = V[i] * w0
-        mom = 0.0
-        mxx = 0.0
-        mxy = 0.0
-        myy = 0.0
-        for k in range(start[i], end[i]):
-            j, sj = image(nbr[k])
-            dx = xi - sj * x[j, 0]
-            dy = yi - x[j, 1]
-            r2 = dx * dx + dy * dy
-            if r2 < r2max:
-                r = math.sqrt(r2)
-                wij, dwij = w_and_dwdr(kernel_id, r, h, norm)
-                w[k] = wij
-                g[k] = dwij / r if r > 0.0 else 0.0
-                sf += V[j] * field[j] * wij
-                sv += V[j] * wij
-                if want:
-                    gk = g[k]
-                    mom += V[j] * r2 * (gk * r2 / (r2 + eta2))
-                if want_L:
-                    c = V[j] * g[k]
-                    mxx += c * dx * dx
-                    mxy += c * dx * dy
-                    myy += c * dy * dy
-            else:
-                w[k] = 0.0
-                g[k] = 0.0
-        smoothed[i] = sf / sv if normalise else sf
-        if want:
-            lap_corr[i] = -2.0 / mom if mom < 0.0 else 1.0
-        if want_L:
-            grad_corr[i, 0], grad_corr[i, 1], grad_corr[i, 2] = correction_matrix(mxx, mxy, myy)
+def _refresh_kernel(AXIS):
+    @njit(cache=True, parallel=True)
+    def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
+                       V, field, w0, normalise, smoothed, eta2, lap_corr, grad_corr):
+        """W_ij and g_ij = W'/r for every listed pair at the current positions (zero beyond
+        the support), and, while W_ij is at hand, the kernel sum of a particle field (the
+        smoothed colour of eq. 13): smoothed_i = sum_j V_j f_j W_ij (self included),
+        divided by sum_j V_j W_ij if ``normalise``. If ``lap_corr`` has an entry per
+        particle, it also gets the Laplacian normalisation of the transport pass,
+        c_i = -2 / sum_j V_j r_ij^2 F_ij, F_ij = g r^2 / (r^2 + eta2): 1 in the continuum,
+        1.037 on the h/dx = 1.3 lattice, where the Cleary Laplacian with F_ij reads 3.6 % low
+        (2.6 % without eta, validation.md; both measured in the tests). If ``grad_corr`` has a
+        row per particle, it gets the gradient correction L_i = -M_i^{-1} of
+        :mod:`evapsph.physics.gradient_correction`, M_i = sum_j V_j r_ij (x) grad_i W_ij."""
+        r2max = support * support
+        want = lap_corr.size == x.shape[0]
+        want_L = grad_corr.shape[0] == x.shape[0]
+        for i in prange(x.shape[0]):
+            xi = x[i, 0]
+            yi = x[i, 1]
+            sf = V[i] * field[i] * w0
+            sv = V[i] * w0
+            mom = 0.0
+            mxx = 0.0
+            mxy = 0.0
+            myy = 0.0
+            for k in range(start[i], end[i]):
+                j, sj = entry(nbr[k], AXIS)
+                dx = xi - sj * x[j, 0]
+                dy = yi - x[j, 1]
+                r2 = dx * dx + dy * dy
+                if r2 < r2max:
+                    r = math.sqrt(r2)
+                    wij, dwij = w_and_dwdr(kernel_id, r, h, norm)
+                    w[k] = wij
+                    g[k] = dwij / r if r > 0.0 else 0.0
+                    sf += V[j] * field[j] * wij
+                    sv += V[j] * wij
+                    if want:
+                        gk = g[k]
+                        mom += V[j] * r2 * (gk * r2 / (r2 + eta2))
+                    if want_L:
+                        c = V[j] * g[k]
+                        mxx += c * dx * dx
+                        mxy += c * dx * dy
+                        myy += c * dy * dy
+                else:
+                    w[k] = 0.0
+                    g[k] = 0.0
+            smoothed[i] = sf / sv if normalise else sf
+            if want:
+                lap_corr[i] = -2.0 / mom if mom < 0.0 else 1.0
+            if want_L:
+                grad_corr[i, 0], grad_corr[i, 1], grad_corr[i, 2] = correction_matrix(mxx, mxy, myy)
+    return refresh_kernel
+
+
+#: planar and axisymmetric variants (AXIS a compile-time constant: engine.rates.passes)
+REFRESH_KERNEL = (_refresh_kernel(False), _refresh_kernel(True))
 
 
 @njit(cache=True)
@@ -253,10 +269,10 @@ class NeighbourList:
 
     def update(self, x, V, field, normalise, smoothed, eta2=0.0, lap_corr=None, grad_corr=None):
         """Kernel values at positions x (rebuilding the rows if needed); fills ``smoothed``
-        and, if given, ``lap_corr`` and ``grad_corr`` (see :func:`refresh_kernel`)."""
+        and, if given, ``lap_corr`` and ``grad_corr`` (see :func:`_refresh_kernel`)."""
         if self.needs_rebuild(x):
             self.rebuild(x)
-        refresh_kernel(x, self.start, self.end, self.nbr, self.kernel_id, self.h, self.norm, self.radius,
+        REFRESH_KERNEL[self.axis](x, self.start, self.end, self.nbr, self.kernel_id, self.h, self.norm, self.radius,
                        self.w, self.g, V, field, self.w0, normalise, smoothed, eta2,
                        lap_corr if lap_corr is not None else _NONE,
                        grad_corr if grad_corr is not None else _NONE_ROWS)

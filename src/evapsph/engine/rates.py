@@ -29,7 +29,9 @@ import math
 
 from numba import njit, prange
 
-from evapsph.engine.neighbours import image
+from types import SimpleNamespace
+
+from evapsph.engine.neighbours import entry, image
 from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
 from evapsph.physics.continuity import density_rate_pair
 from evapsph.physics.energy import conduction_pair, latent_rate
@@ -41,314 +43,326 @@ from evapsph.physics.surface_tension import csf_acceleration, curvature_pair, no
 from evapsph.physics.xsph import xsph_pair
 
 
-@njit(cache=True, parallel=True)
-def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, L, normal, unit_normal, cgrad):
-    """Eq. (14): colour gradient n_i and the thresholded unit normal; ``cgrad``: eq. (14)
-    on the raw colour instead of c_bar (the force distribution of ``csf_gradient = "colour"``),
-    with the corrected gradient if ``kgc`` (:mod:`evapsph.physics.gradient_correction`)."""
-    for i in prange(V.size):
-        nx = 0.0
-        ny = 0.0
-        gx = 0.0
-        gy = 0.0
-        ci = cbar[i]
-        c0 = colour[i]
-        xi = x[i, 0]
-        yi = x[i, 1]
-        wall_i = phase[i] == BOUNDARY
-        lxx = L[i, 0]
-        lxy = L[i, 1]
-        lyy = L[i, 2]
-        for k in range(start[i], end[i]):
-            j, sj = image(nbr[k])
-            rx = xi - sj * x[j, 0]
-            ry = yi - x[j, 1]
-            a, b = normal_pair(V[j], ci, cbar[j], g[k], rx, ry)
-            nx += a
-            ny += b
-            if kgc:
-                rx, ry = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rx, ry)
-            a, b = normal_pair(V[j], c0, colour[j], g[k], rx, ry)
-            gx += a
-            gy += b
-        normal[i, 0] = nx
-        normal[i, 1] = ny
-        cgrad[i, 0] = gx
-        cgrad[i, 1] = gy
-        mag = math.sqrt(nx * nx + ny * ny)
-        if mag > threshold:
-            unit_normal[i, 0] = nx / mag
-            unit_normal[i, 1] = ny / mag
-        else:
-            unit_normal[i, 0] = 0.0
-            unit_normal[i, 1] = 0.0
-
-
-@njit(cache=True, parallel=True)
-def curvature_pass(start, end, nbr, g, x, V, phase, unit_normal, corrected, kappa):
-    """Eq. (15), with the reproducing normalisation if ``corrected``; zero off the band."""
-    for i in prange(V.size):
-        nix = unit_normal[i, 0]
-        niy = unit_normal[i, 1]
-        if phase[i] == BOUNDARY or (nix == 0.0 and niy == 0.0):
-            kappa[i] = 0.0
-            continue
-        xi = x[i, 0]
-        yi = x[i, 1]
-        kap = 0.0
-        mom = 0.0
-        for k in range(start[i], end[i]):
-            j, sj = image(nbr[k])
-            njx = sj * unit_normal[j, 0]
-            njy = unit_normal[j, 1]
-            if corrected and njx == 0.0 and njy == 0.0:
-                continue
-            dk, dm = curvature_pair(V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], nix, niy, njx, njy)
-            kap += dk
-            mom += dm
-        if corrected:
-            kap = 2.0 * kap / mom if mom > 0.0 else 0.0
-        kappa[i] = kap
-
-
-@njit(cache=True, parallel=True)
-def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0, out):
-    """|n|-weighted kernel average of kappa over the band (zero off the band)."""
-    for i in prange(V.size):
-        if unit_normal[i, 0] == 0.0 and unit_normal[i, 1] == 0.0:
-            out[i] = 0.0
-            continue
-        wi = V[i] * math.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2) * w0
-        ks = wi * kappa[i]
-        kw = wi
-        for k in range(start[i], end[i]):
-            j = image(nbr[k])[0]
-            if unit_normal[j, 0] != 0.0 or unit_normal[j, 1] != 0.0:
-                wgt = V[j] * math.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2) * w[k]
-                ks += wgt * kappa[j]
-                kw += wgt
-        out[i] = ks / kw
-
-
-@njit(cache=True, parallel=True)
-def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
-               full_stress, kgc, L, cross_shift, limited,
-               as_eps, as_eps2, as_n, as_p0, inv_w_dx,
-               csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad, axis, wr, hoop,
-               acc, acc_st):
-    """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration
-    (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
-    pair pressure with the corrected gradient if ``kgc``.
-
-    ``wr`` (read only with ``axis``): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
-    pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
-    the pressure p r of each member, the viscosity times the pair's mid radius
-    (r_i + r_j) / 2 (signed for a mirror image: no flux across the axis), the artificial
-    stress times the unsigned mean radius (a repulsion, toward an image too). With ``axis`` the pass adds
-    the hoop pressure, the neighbours' half of the pair sum at i's own pressure (so that a
-    uniform pressure exerts no force on a lattice and the ordering force stays), and writes
-    its pressure-free weight sum to ``hoop`` (the
-    continuity's hoop term, :func:`evapsph.physics.axisymmetric.hoop_density_rate`)."""
-    use_as = as_eps > 0.0 or as_eps2 > 0.0
-    for i in prange(rho.size):
-        rho_i = rho[i]
-        p_i = p[i]
-        ph_i = phase[i]
-        Vi2 = V[i] * V[i]
-        S_i = stress_coefficient(p_i - as_p0, as_eps, as_eps2)
-        vix = v[i, 0]
-        viy = v[i, 1]
-        xi = x[i, 0]
-        yi = x[i, 1]
-        nix = unit_normal[i, 0]
-        niy = unit_normal[i, 1]
-        do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0)
-        wall_i = ph_i == BOUNDARY
-        lxx = L[i, 0]
-        lxy = L[i, 1]
-        lyy = L[i, 2]
-        fx = 0.0
-        fy = 0.0
-        hx = 0.0
-        hy = 0.0
-        w_i = wr[i] if axis else 1.0
-        w_j = 1.0
-        w_ij = 1.0
-        w_as = 1.0
-        for k in range(start[i], end[i]):
-            j, sj = image(nbr[k])
-            if axis:  # the ring weights (planar: all 1, so the products below are exact)
-                w_j = sj * wr[j]
-                w_ij = 0.5 * (w_i + w_j)
-                w_as = 0.5 * (w_i + wr[j])  # unsigned: the repulsion of a ring's far side stays one
-            rho_j = rho[j]
-            gk = g[k]
-            rxk = xi - sj * x[j, 0]
-            ryk = yi - x[j, 1]
-            Vj2 = V[j] * V[j]
-            p_a = p_i
-            p_b = p[j]
-            if cross_shift and phase[j] != ph_i and ph_i != BOUNDARY and phase[j] != BOUNDARY:
-                # gas-liquid pair: the liquid's pressure less its Laplace jump (momentum.py)
-                if ph_i == LIQUID:
-                    p_a = cross_phase_liquid_pressure(p_a, sigma * kappa[i], p_b, limited)
-                else:
-                    p_b = cross_phase_liquid_pressure(p_b, sigma * kappa[j], p_a, limited)
-            qx = rxk
-            qy = ryk
-            if kgc:
-                qx, qy = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rxk, ryk)
-            ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a * w_i, p_b * w_j, mu_pair[ph_i, phase[j]] * w_ij,
-                                           gk, rxk, ryk, qx, qy, vix - sj * v[j, 0], viy - v[j, 1], eta2,
-                                           density_weighted, full_stress)
-            fx += ax
-            fy += ay
-            if axis:
-                c = Vj2 * w_j * gk
-                hx += c * qx
-                hy += c * qy
-                fx += p_i * c * qx  # i's own pressure: the cross-phase shift's jump force stays
-                fy += p_i * c * qy
-            if use_as and phase[j] == ph_i:
-                sx, sy = artificial_stress_pair(Vi2, Vj2, rho_i, rho_j, S_i,
-                                                stress_coefficient(p[j] - as_p0, as_eps, as_eps2),
-                                                w[k], inv_w_dx, as_n, gk, rxk, ryk)
-                fx += sx * w_as
-                fy += sy * w_as
-        acc[i, 0] = fx / m[i]
-        acc[i, 1] = fy / m[i]
-        if axis:
-            hoop[i, 0] = hx
-            hoop[i, 1] = hy
-        if do_csf:
-            kap = kappa[i]
-            acc_st[i, 0], acc_st[i, 1] = csf_acceleration(sigma, kap, csf_grad[i, 0], csf_grad[i, 1],
-                                                          rho_liquid, rho_gas)
-        else:
-            acc_st[i, 0] = 0.0
-            acc_st[i, 1] = 0.0
-
-
-@njit(cache=True, parallel=True)
-def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph):
-    """Density rate (eq. 3) and the XSPH position-velocity correction (eq. 21)."""
-    for i in prange(rho.size):
-        rho_i = rho[i]
-        vix = v[i, 0]
-        viy = v[i, 1]
-        xi = x[i, 0]
-        yi = x[i, 1]
-        dr = 0.0
-        xx = 0.0
-        xy = 0.0
-        for k in range(start[i], end[i]):
-            j, sj = image(nbr[k])
-            uijx = vix - sj * v[j, 0]
-            uijy = viy - v[j, 1]
-            dr += density_rate_pair(rho_i, V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], uijx, uijy)
-            cx, cy = xsph_pair(xsph_eps, m[j], rho_i, rho[j], w[k], uijx, uijy)
-            xx += cx
-            xy += cy
-        drho[i] = dr
-        xsph[i, 0] = xx
-        xsph[i, 1] = xy
-
-
-@njit(cache=True, parallel=True)
-def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
-                   heat, mass, stefan_mode, h_v, vapour_enthalpy, axis, wr, qdot, mdot, dT, interface, ptr):
-    """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
-    [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
-    interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour) and
-    ``ptr``, the momentum that the transferred mass carries in: each pair's mass
-    arrives with the velocity of the particle it left (sum_j over incoming pairs of
-    mdot v_j, minus mdot_out v_i), so sum m v is conserved pair by pair.
-    Wall particles get their qdot and mdot too: what the Dirichlet walls absorb.
-
-    ``wr`` (read only with ``axis``): the radius r in axisymmetric runs, where ``m`` is the
-    ring's mass per radian. Each pair term is then weighted by |r_i + r_j| / (2 r_i r_j)
-    (r_j signed for a mirror image), which turns the planar V_i V_j of eqs. 5, 10, 12 into
-    A_i A_j |r_i + r_j|/2 with A = m/(rho r) the meridian areas: Brookshaw's
-    (1/r) div(r k grad T) and (1/r) div(r rho D grad Y). Unsigned toward an image, so that
-    the pair (i, image of j) and the pair (j, image of i) exchange equal and opposite
-    amounts and heat and vapour are conserved to round-off (the signed mid radius would
-    make the first rows exact for quadratic fields but create heat and vapour there);
-    :mod:`evapsph.physics.axisymmetric`."""
-    for i in prange(m.size):
-        ph_i = phase[i]
-        m_i = m[i]
-        rho_i = rho[i]
-        T_i = T[i]
-        Y_i = Y[i]
-        xi = x[i, 0]
-        yi = x[i, 1]
-        q = 0.0
-        md = 0.0
-        hs = 0.0
-        vix = v[i, 0]
-        viy = v[i, 1]
-        px = 0.0
-        py = 0.0
-        flag = 0
-        for k in range(start[i], end[i]):
-            gk = g[k]
-            if gk == 0.0:
-                continue
-            j, sj = image(nbr[k])
-            ph_j = phase[j]
-            rx = xi - sj * x[j, 0]
-            ry = yi - x[j, 1]
-            r2 = rx * rx + ry * ry
-            F = 0.5 * (corr[i] + corr[j]) * gk * r2 / (r2 + eta2)
-            if axis:
-                F *= 0.5 * abs(xi + sj * wr[j]) / (xi * wr[j])  # unsigned toward an image: conservative
-            if heat:
-                q += m_i * conduction_pair(m[j], rho_i, rho[j], k_pair[ph_i, ph_j], T_i, T[j], F)
-            if ph_i == ph_j and ph_i != GAS:
-                continue
-            if ph_i == LIQUID or ph_j == LIQUID:
-                if ph_i == BOUNDARY or ph_j == BOUNDARY:
-                    continue
-                flag = 1 if ph_i == LIQUID else 2
-                if not mass:
-                    continue
-                # gas-liquid (eq. 10): rho D of the pair and Y* from the gas side
-                if ph_i == GAS:
-                    ys = stefan_Y(stefan_mode, Y_i, Y[j])
-                    rd = 2.0 * reservoir * D[GAS] * rho_i
-                else:
-                    ys = stefan_Y(stefan_mode, Y[j], Y_i)
-                    rd = 2.0 * reservoir * D[GAS] * rho[j]
-            elif mass:
-                # gas-gas and gas-wall (eq. 12, pair-mean Stefan factor)
-                ys = 0.5 * (Y_i + Y[j])
-                rd = D[ph_i] * rho_i + D[ph_j] * rho[j]
-                if ph_i == BOUNDARY or ph_j == BOUNDARY:
-                    rd *= reservoir
+def _normals_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, L, normal, unit_normal, cgrad):
+        """Eq. (14): colour gradient n_i and the thresholded unit normal; ``cgrad``: eq. (14)
+        on the raw colour instead of c_bar (the force distribution of ``csf_gradient = "colour"``),
+        with the corrected gradient if ``kgc`` (:mod:`evapsph.physics.gradient_correction`)."""
+        for i in prange(V.size):
+            nx = 0.0
+            ny = 0.0
+            gx = 0.0
+            gy = 0.0
+            ci = cbar[i]
+            c0 = colour[i]
+            xi = x[i, 0]
+            yi = x[i, 1]
+            wall_i = phase[i] == BOUNDARY
+            lxx = L[i, 0]
+            lxy = L[i, 1]
+            lyy = L[i, 2]
+            for k in range(start[i], end[i]):
+                j, sj = entry(nbr[k], AXIS)
+                rx = xi - sj * x[j, 0]
+                ry = yi - x[j, 1]
+                a, b = normal_pair(V[j], ci, cbar[j], g[k], rx, ry)
+                nx += a
+                ny += b
+                if kgc:
+                    rx, ry = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rx, ry)
+                a, b = normal_pair(V[j], c0, colour[j], g[k], rx, ry)
+                gx += a
+                gy += b
+            normal[i, 0] = nx
+            normal[i, 1] = ny
+            cgrad[i, 0] = gx
+            cgrad[i, 1] = gy
+            mag = math.sqrt(nx * nx + ny * ny)
+            if mag > threshold:
+                unit_normal[i, 0] = nx / mag
+                unit_normal[i, 1] = ny / mag
             else:
+                unit_normal[i, 0] = 0.0
+                unit_normal[i, 1] = 0.0
+    return normals_pass
+
+
+def _curvature_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def curvature_pass(start, end, nbr, g, x, V, phase, unit_normal, corrected, kappa):
+        """Eq. (15), with the reproducing normalisation if ``corrected``; zero off the band."""
+        for i in prange(V.size):
+            nix = unit_normal[i, 0]
+            niy = unit_normal[i, 1]
+            if phase[i] == BOUNDARY or (nix == 0.0 and niy == 0.0):
+                kappa[i] = 0.0
                 continue
-            dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
-            md += dm
-            if vapour_enthalpy and ph_i == GAS and ph_j == LIQUID:
-                hs += dm * (T[j] - T_i)
-            # the transferred mass carries the velocity of the particle it leaves
-            if dm > 0.0:
-                px += dm * sj * v[j, 0]
-                py += dm * v[j, 1]
+            xi = x[i, 0]
+            yi = x[i, 1]
+            kap = 0.0
+            mom = 0.0
+            for k in range(start[i], end[i]):
+                j, sj = entry(nbr[k], AXIS)
+                njx = sj * unit_normal[j, 0]
+                njy = unit_normal[j, 1]
+                if corrected and njx == 0.0 and njy == 0.0:
+                    continue
+                dk, dm = curvature_pair(V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], nix, niy, njx, njy)
+                kap += dk
+                mom += dm
+            if corrected:
+                kap = 2.0 * kap / mom if mom > 0.0 else 0.0
+            kappa[i] = kap
+    return curvature_pass
+
+
+def _smooth_curvature_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0, out):
+        """|n|-weighted kernel average of kappa over the band (zero off the band)."""
+        for i in prange(V.size):
+            if unit_normal[i, 0] == 0.0 and unit_normal[i, 1] == 0.0:
+                out[i] = 0.0
+                continue
+            wi = V[i] * math.sqrt(normal[i, 0] ** 2 + normal[i, 1] ** 2) * w0
+            ks = wi * kappa[i]
+            kw = wi
+            for k in range(start[i], end[i]):
+                j = entry(nbr[k], AXIS)[0]
+                if unit_normal[j, 0] != 0.0 or unit_normal[j, 1] != 0.0:
+                    wgt = V[j] * math.sqrt(normal[j, 0] ** 2 + normal[j, 1] ** 2) * w[k]
+                    ks += wgt * kappa[j]
+                    kw += wgt
+            out[i] = ks / kw
+    return smooth_curvature_pass
+
+
+def _force_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
+                   full_stress, kgc, L, cross_shift, limited,
+                   as_eps, as_eps2, as_n, as_p0, inv_w_dx,
+                   csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad, wr, hoop,
+                   acc, acc_st):
+        """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration
+        (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
+        pair pressure with the corrected gradient if ``kgc``.
+
+        ``wr`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
+        pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
+        the pressure p r of each member, the viscosity times the pair's mid radius
+        (r_i + r_j) / 2 (signed for a mirror image: no flux across the axis), the artificial
+        stress times the unsigned mean radius (a repulsion, toward an image too). The axisymmetric variant adds
+        the hoop pressure, the neighbours' half of the pair sum at i's own pressure (so that a
+        uniform pressure exerts no force on a lattice and the ordering force stays), and writes
+        its pressure-free weight sum to ``hoop`` (the
+        continuity's hoop term, :func:`evapsph.physics.axisymmetric.hoop_density_rate`)."""
+        use_as = as_eps > 0.0 or as_eps2 > 0.0
+        for i in prange(rho.size):
+            rho_i = rho[i]
+            p_i = p[i]
+            ph_i = phase[i]
+            Vi2 = V[i] * V[i]
+            S_i = stress_coefficient(p_i - as_p0, as_eps, as_eps2)
+            vix = v[i, 0]
+            viy = v[i, 1]
+            xi = x[i, 0]
+            yi = x[i, 1]
+            nix = unit_normal[i, 0]
+            niy = unit_normal[i, 1]
+            do_csf = csf and ph_i != BOUNDARY and (nix != 0.0 or niy != 0.0)
+            wall_i = ph_i == BOUNDARY
+            lxx = L[i, 0]
+            lxy = L[i, 1]
+            lyy = L[i, 2]
+            fx = 0.0
+            fy = 0.0
+            hx = 0.0
+            hy = 0.0
+            w_i = wr[i] if AXIS else 1.0
+            w_j = 1.0
+            w_ij = 1.0
+            w_as = 1.0
+            for k in range(start[i], end[i]):
+                j, sj = entry(nbr[k], AXIS)
+                if AXIS:  # the ring weights (planar: all 1, so the products below are exact)
+                    w_j = sj * wr[j]
+                    w_ij = 0.5 * (w_i + w_j)
+                    w_as = 0.5 * (w_i + wr[j])  # unsigned: the repulsion of a ring's far side stays one
+                rho_j = rho[j]
+                gk = g[k]
+                rxk = xi - sj * x[j, 0]
+                ryk = yi - x[j, 1]
+                Vj2 = V[j] * V[j]
+                p_a = p_i
+                p_b = p[j]
+                if cross_shift and phase[j] != ph_i and ph_i != BOUNDARY and phase[j] != BOUNDARY:
+                    # gas-liquid pair: the liquid's pressure less its Laplace jump (momentum.py)
+                    if ph_i == LIQUID:
+                        p_a = cross_phase_liquid_pressure(p_a, sigma * kappa[i], p_b, limited)
+                    else:
+                        p_b = cross_phase_liquid_pressure(p_b, sigma * kappa[j], p_a, limited)
+                qx = rxk
+                qy = ryk
+                if kgc:
+                    qx, qy = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rxk, ryk)
+                ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a * w_i, p_b * w_j, mu_pair[ph_i, phase[j]] * w_ij,
+                                               gk, rxk, ryk, qx, qy, vix - sj * v[j, 0], viy - v[j, 1], eta2,
+                                               density_weighted, full_stress)
+                fx += ax
+                fy += ay
+                if AXIS:
+                    c = Vj2 * w_j * gk
+                    hx += c * qx
+                    hy += c * qy
+                    fx += p_i * c * qx  # i's own pressure: the cross-phase shift's jump force stays
+                    fy += p_i * c * qy
+                if use_as and phase[j] == ph_i:
+                    sx, sy = artificial_stress_pair(Vi2, Vj2, rho_i, rho_j, S_i,
+                                                    stress_coefficient(p[j] - as_p0, as_eps, as_eps2),
+                                                    w[k], inv_w_dx, as_n, gk, rxk, ryk)
+                    fx += sx * w_as
+                    fy += sy * w_as
+            acc[i, 0] = fx / m[i]
+            acc[i, 1] = fy / m[i]
+            if AXIS:
+                hoop[i, 0] = hx
+                hoop[i, 1] = hy
+            if do_csf:
+                kap = kappa[i]
+                acc_st[i, 0], acc_st[i, 1] = csf_acceleration(sigma, kap, csf_grad[i, 0], csf_grad[i, 1],
+                                                              rho_liquid, rho_gas)
             else:
-                px += dm * vix
-                py += dm * viy
-        qdot[i] = q
-        mdot[i] = md
-        ptr[i, 0] = px
-        ptr[i, 1] = py
-        interface[i] = flag
-        d = q / (m_i * cp[ph_i])
-        if ph_i == LIQUID:
-            d += latent_rate(h_v, md, m_i, cp[ph_i])
-        elif ph_i == GAS:
-            d += hs / m_i
-        dT[i] = d if heat else 0.0
+                acc_st[i, 0] = 0.0
+                acc_st[i, 1] = 0.0
+    return force_pass
+
+
+def _kinematic_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph):
+        """Density rate (eq. 3) and the XSPH position-velocity correction (eq. 21)."""
+        for i in prange(rho.size):
+            rho_i = rho[i]
+            vix = v[i, 0]
+            viy = v[i, 1]
+            xi = x[i, 0]
+            yi = x[i, 1]
+            dr = 0.0
+            xx = 0.0
+            xy = 0.0
+            for k in range(start[i], end[i]):
+                j, sj = entry(nbr[k], AXIS)
+                uijx = vix - sj * v[j, 0]
+                uijy = viy - v[j, 1]
+                dr += density_rate_pair(rho_i, V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], uijx, uijy)
+                cx, cy = xsph_pair(xsph_eps, m[j], rho_i, rho[j], w[k], uijx, uijy)
+                xx += cx
+                xy += cy
+            drho[i] = dr
+            xsph[i, 0] = xx
+            xsph[i, 1] = xy
+    return kinematic_pass
+
+
+def _transport_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
+                       heat, mass, stefan_mode, h_v, vapour_enthalpy, wr, qdot, mdot, dT, interface, ptr):
+        """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
+        [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
+        interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour) and
+        ``ptr``, the momentum that the transferred mass carries in: each pair's mass
+        arrives with the velocity of the particle it left (sum_j over incoming pairs of
+        mdot v_j, minus mdot_out v_i), so sum m v is conserved pair by pair.
+        Wall particles get their qdot and mdot too: what the Dirichlet walls absorb.
+
+        ``wr`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the
+        ring's mass per radian. Each pair term is then weighted by |r_i + r_j| / (2 r_i r_j)
+        (r_j signed for a mirror image), which turns the planar V_i V_j of eqs. 5, 10, 12 into
+        A_i A_j |r_i + r_j|/2 with A = m/(rho r) the meridian areas: Brookshaw's
+        (1/r) div(r k grad T) and (1/r) div(r rho D grad Y). Unsigned toward an image, so that
+        the pair (i, image of j) and the pair (j, image of i) exchange equal and opposite
+        amounts and heat and vapour are conserved to round-off (the signed mid radius would
+        make the first rows exact for quadratic fields but create heat and vapour there);
+        :mod:`evapsph.physics.axisymmetric`."""
+        for i in prange(m.size):
+            ph_i = phase[i]
+            m_i = m[i]
+            rho_i = rho[i]
+            T_i = T[i]
+            Y_i = Y[i]
+            xi = x[i, 0]
+            yi = x[i, 1]
+            q = 0.0
+            md = 0.0
+            hs = 0.0
+            vix = v[i, 0]
+            viy = v[i, 1]
+            px = 0.0
+            py = 0.0
+            flag = 0
+            for k in range(start[i], end[i]):
+                gk = g[k]
+                if gk == 0.0:
+                    continue
+                j, sj = entry(nbr[k], AXIS)
+                ph_j = phase[j]
+                rx = xi - sj * x[j, 0]
+                ry = yi - x[j, 1]
+                r2 = rx * rx + ry * ry
+                F = 0.5 * (corr[i] + corr[j]) * gk * r2 / (r2 + eta2)
+                if AXIS:
+                    F *= 0.5 * abs(xi + sj * wr[j]) / (xi * wr[j])  # unsigned toward an image: conservative
+                if heat:
+                    q += m_i * conduction_pair(m[j], rho_i, rho[j], k_pair[ph_i, ph_j], T_i, T[j], F)
+                if ph_i == ph_j and ph_i != GAS:
+                    continue
+                if ph_i == LIQUID or ph_j == LIQUID:
+                    if ph_i == BOUNDARY or ph_j == BOUNDARY:
+                        continue
+                    flag = 1 if ph_i == LIQUID else 2
+                    if not mass:
+                        continue
+                    # gas-liquid (eq. 10): rho D of the pair and Y* from the gas side
+                    if ph_i == GAS:
+                        ys = stefan_Y(stefan_mode, Y_i, Y[j])
+                        rd = 2.0 * reservoir * D[GAS] * rho_i
+                    else:
+                        ys = stefan_Y(stefan_mode, Y[j], Y_i)
+                        rd = 2.0 * reservoir * D[GAS] * rho[j]
+                elif mass:
+                    # gas-gas and gas-wall (eq. 12, pair-mean Stefan factor)
+                    ys = 0.5 * (Y_i + Y[j])
+                    rd = D[ph_i] * rho_i + D[ph_j] * rho[j]
+                    if ph_i == BOUNDARY or ph_j == BOUNDARY:
+                        rd *= reservoir
+                else:
+                    continue
+                dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
+                md += dm
+                if vapour_enthalpy and ph_i == GAS and ph_j == LIQUID:
+                    hs += dm * (T[j] - T_i)
+                # the transferred mass carries the velocity of the particle it leaves
+                if dm > 0.0:
+                    px += dm * sj * v[j, 0]
+                    py += dm * v[j, 1]
+                else:
+                    px += dm * vix
+                    py += dm * viy
+            qdot[i] = q
+            mdot[i] = md
+            ptr[i, 0] = px
+            ptr[i, 1] = py
+            interface[i] = flag
+            d = q / (m_i * cp[ph_i])
+            if ph_i == LIQUID:
+                d += latent_rate(h_v, md, m_i, cp[ph_i])
+            elif ph_i == GAS:
+                d += hs / m_i
+            dT[i] = d if heat else 0.0
+    return transport_pass
 
 
 @njit(cache=True, parallel=True)
@@ -374,3 +388,20 @@ def hoop_curvature_pass(start, end, nbr, w, x, V, normal, unit_normal, w0, kappa
         if den > 0.0:
             kappa[i] -= num / den
 
+
+
+
+#: each pair pass compiled twice: AXIS is a compile-time constant of its closure, so the
+#: planar variant reads its neighbour entries as particles and multiplies by no ring
+#: weight (measured: the axisymmetric branches cost the planar kinematic pass 18 %,
+#: benchmarks/README.md), and the axisymmetric one decodes the mirror images
+_FACTORIES = (_normals_pass, _curvature_pass, _smooth_curvature_pass, _force_pass, _kinematic_pass, _transport_pass)
+PLANAR = SimpleNamespace(**{f.__name__[1:]: f(False) for f in _FACTORIES})
+AXISYMMETRIC = SimpleNamespace(**{f.__name__[1:]: f(True) for f in _FACTORIES}, hoop_curvature_pass=hoop_curvature_pass)
+
+
+def passes(axisymmetric: bool) -> SimpleNamespace:
+    """The pair passes for a geometry: ``normals_pass``, ``curvature_pass``,
+    ``smooth_curvature_pass``, ``force_pass``, ``kinematic_pass``, ``transport_pass``
+    (and, axisymmetric, ``hoop_curvature_pass``)."""
+    return AXISYMMETRIC if axisymmetric else PLANAR

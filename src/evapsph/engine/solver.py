@@ -60,8 +60,7 @@ from evapsph.physics.momentum import pair_table
 from evapsph.physics.energy import conductivity_table
 from evapsph.physics.mass_transfer import STEFAN_Y
 from evapsph.physics.merge_split import merge_and_split, split_candidates
-from evapsph.engine.rates import (curvature_pass, force_pass, kinematic_pass, normals_pass, smooth_curvature_pass,
-                                  transport_pass, hoop_curvature_pass)
+from evapsph.engine.rates import passes
 from evapsph.physics.axisymmetric import hoop_density_rate, hoop_viscous, reflect_at_axis
 from evapsph.physics.saturation import Saturation
 from evapsph.physics.shepard import shepard_filter
@@ -195,6 +194,7 @@ class Simulation:
         self.w0 = kernels.w_and_dwdr(self.kernel_id, 0.0, self.h, self.norm)[0]
         self.w_dx = kernels.w_and_dwdr(self.kernel_id, cfg.domain.dx, self.h, self.norm)[0]
         self.axis = cfg.domain.geometry == "axisymmetric"
+        self.passes = passes(self.axis)  # the pair passes compiled for this geometry
         self.neighbours = NeighbourList(layout.lo, layout.hi, self.support, self.kernel_id, self.h, self.norm,
                                         cfg.domain.dx, axis=self.axis)
         n = particles.n
@@ -312,17 +312,17 @@ class Simulation:
         self.refresh_neighbours()
         csf = self.csf_on
         if csf:
-            normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar, self.colour,
-                         num.normal_threshold / self.h, s.phase, self.kgc, self.L,
-                         self.normal, self.unit_normal, self.colour_gradient)
-            curvature_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, s.phase, self.unit_normal,
-                           num.curvature == "corrected", self.kappa_raw)
+            self.passes.normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar, self.colour,
+                                     num.normal_threshold / self.h, s.phase, self.kgc, self.L,
+                                     self.normal, self.unit_normal, self.colour_gradient)
+            self.passes.curvature_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, s.phase, self.unit_normal,
+                                       num.curvature == "corrected", self.kappa_raw)
             if self.axis:
-                hoop_curvature_pass(nl.start, nl.end, nl.nbr, nl.w, s.x, self.V, self.normal, self.unit_normal,
-                                    self.w0, self.kappa_raw)
+                self.passes.hoop_curvature_pass(nl.start, nl.end, nl.nbr, nl.w, s.x, self.V, self.normal, self.unit_normal,
+                                                self.w0, self.kappa_raw)
             if num.curvature_smoothing:
-                smooth_curvature_pass(nl.start, nl.end, nl.nbr, nl.w, self.V, self.normal, self.unit_normal,
-                                      self.kappa_raw, self.w0, self.kappa)
+                self.passes.smooth_curvature_pass(nl.start, nl.end, nl.nbr, nl.w, self.V, self.normal, self.unit_normal,
+                                                  self.kappa_raw, self.w0, self.kappa)
             else:
                 self.kappa[:] = self.kappa_raw
         self.compute_forces()
@@ -333,14 +333,14 @@ class Simulation:
         s, nl, num, cfg = self.state, self.neighbours, self.cfg.numerics, self.cfg
         csf = self.csf_on
         p0 = num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0
-        force_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V, s.p,
-                   s.phase, self.mu_pair, self.eta2, num.pressure_average == "density",
-                   num.viscosity == "full", self.kgc, self.L, csf and num.cross_phase_pressure != "plain", num.cross_phase_pressure == "balanced",
-                   num.artificial_stress_eps, num.artificial_stress_eps2, num.artificial_stress_n, p0, 1.0 / self.w_dx,
-                   csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
-                   self.unit_normal, self.kappa,
-                   self.colour_gradient if num.csf_gradient == "colour" else self.normal,
-                   self.axis, self.wr, self.hoop, self.acc, self.acc_st)
+        self.passes.force_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, s.m, self.V, s.p,
+                               s.phase, self.mu_pair, self.eta2, num.pressure_average == "density",
+                               num.viscosity == "full", self.kgc, self.L, csf and num.cross_phase_pressure != "plain", num.cross_phase_pressure == "balanced",
+                               num.artificial_stress_eps, num.artificial_stress_eps2, num.artificial_stress_n, p0, 1.0 / self.w_dx,
+                               csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
+                               self.unit_normal, self.kappa,
+                               self.colour_gradient if num.csf_gradient == "colour" else self.normal,
+                               self.wr, self.hoop, self.acc, self.acc_st)
         if self.axis:
             hoop_viscous(s.x, s.v, s.rho, s.phase, self.props.mu, self.acc)
 
@@ -371,10 +371,10 @@ class Simulation:
             phase = s.phase.copy()
             phase[w] = s.phase[src]
         nl = self.neighbours
-        transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.v, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
-                       self.props.cp, self.props.D, self.eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
-                       ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
-                       self.axis, self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr)
+        self.passes.transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.v, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
+                                   self.props.cp, self.props.D, self.eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
+                                   ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
+                                   self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr)
 
     def choose_dt(self, dt_max: float = math.inf) -> float:
         """The flow step: the smallest limit, and at most ``dt_max`` of transport time
@@ -549,8 +549,8 @@ class Simulation:
         """Continuity and XSPH with the kicked velocities (eqs. 3, 21; the hoop term of
         continuity in axisymmetric runs)."""
         s, nl = self.state, self.neighbours
-        kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, self.mu, self.V,
-                       self.cfg.numerics.xsph_eps, self.drho, self.xsph)
+        self.passes.kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, self.mu, self.V,
+                                   self.cfg.numerics.xsph_eps, self.drho, self.xsph)
         if self.axis:
             hoop_density_rate(s.x, s.v, s.rho, self.V, s.phase, self.hoop, self.drho)
 
