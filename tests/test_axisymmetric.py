@@ -192,7 +192,9 @@ def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
     cancelled and the static sphere's first rings drifted to the axis (R/dx = 8: the
     smallest r from 0.5 dx to 0.30 dx by 0.6 ms, 0.18 dx by 1.8 ms, spurious speeds up to
     1.5 sqrt(sigma/(rho R)) in the first ms; measured 2026-12-17). Now: r stays above 0.40 dx
-    and the speed below 0.3 sqrt(sigma/(rho R)) over 1.5 ms."""
+    and the largest speed over 1.5 ms was 0.25 sqrt(sigma/(rho R)), 0.31 with continuity's
+    conjugate image term (the next test); the bound, 0.35, fails the old form fourfold.
+    The issue's bound for a static sphere, 0.05, is the strict xfail below."""
     sim = _box(drops=True)
     s = sim.state
     fluid = s.phase != BOUNDARY
@@ -203,7 +205,36 @@ def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
         r_min = min(r_min, s.x[fluid, 0].min() / 4e-5)
         u_max = max(u_max, np.hypot(*s.v[fluid].T).max() / u_cap)
     assert r_min > 0.38
-    assert u_max < 0.3
+    assert u_max < 0.35
+
+
+def test_the_pressure_force_and_continuity_are_conjugate_up_to_the_axis():
+    """The pressure's power and the internal energy's rate cancel to round-off,
+    sum_i m_i u_i . a_i + sum_i m_i p_i / rho_i^2 d rho_i/dt = 0, for random velocities and
+    pressures on the gas box, the rows beside the axis and their mirror images included
+    (walls at p = 0 and at rest, no viscosity, no artificial stress). That is why continuity
+    takes u_i + u_j' toward an image (the conjugate of the pressure's signed ring weight):
+    with u_i - u_j' the imbalance was 1.6e-3 of the power (measured), all of it beside the axis."""
+    d = read_toml(_case_path(CASE))
+    d["domain"]["dx"] = 4e-5
+    d["droplets"] = []
+    d.setdefault("gas", {})["mu"] = 0.0
+    d.setdefault("numerics", {}).update(xsph_eps=0.0, artificial_stress_eps=0.0, artificial_stress_eps2=0.0)
+    sim = Simulation(from_dict(d))
+    s = sim.state
+    f = s.phase != BOUNDARY
+    rng = np.random.default_rng(5)
+    s.v[f] = rng.standard_normal((int(f.sum()), 2))
+    s.v[~f] = 0.0
+    sim.refresh_neighbours()
+    s.p[:] = 0.0
+    s.p[f] = 100.0 + 50.0 * rng.standard_normal(int(f.sum()))
+    sim.compute_forces()
+    sim._kinematics()
+    work = s.m[f] * (s.v[f] * sim.acc[f]).sum(axis=1)
+    internal = s.m[f] * s.p[f] / s.rho[f] ** 2 * sim.drho[f]
+    assert abs(work.sum() + internal.sum()) < 1e-12 * np.abs(work).sum()
+    assert (s.x[f, 0] < sim.support).sum() > 20  # the axis rows are in the sum
 
 
 def _gas_box(geometry="axisymmetric"):

@@ -256,7 +256,13 @@ def _kinematic_pass(AXIS):
                 j, sj = entry(nbr[k], AXIS)
                 uijx = vix - sj * v[j, 0]
                 uijy = viy - v[j, 1]
-                dr += density_rate_pair(rho_i, V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], uijx, uijy)
+                if AXIS and sj < 0.0:
+                    # toward a mirror image: u_i + u_j' (u_j' = (-u_j, v_j)), the conjugate of the
+                    # ring-weighted pressure's signed weight (physics.axisymmetric)
+                    dr += density_rate_pair(rho_i, V[j], g[k], xi + x[j, 0], yi - x[j, 1],
+                                            vix - v[j, 0], viy + v[j, 1])
+                else:
+                    dr += density_rate_pair(rho_i, V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], uijx, uijy)
                 cx, cy = xsph_pair(xsph_eps, m[j], rho_i, rho[j], w[k], uijx, uijy)
                 xx += cx
                 xy += cy

@@ -33,7 +33,14 @@ that cylindrical coordinates add (no swirl):
 * continuity (eq. 3): div v = div_m v + u_r / r, so d rho/dt += -rho u_r / r, written as
   -rho_i (u_i . H_i) / (A_i r_i) with H_i the weight sum of the hoop pressure above
   (A_i e_r in the continuum): the discrete conjugate of the hoop force, so that the
-  pressure's work and the internal energy balance pair by pair (:func:`hoop_density_rate`);
+  pressure's work and the internal energy balance pair by pair (:func:`hoop_density_rate`).
+  The meridian divergence takes, toward a mirror image j', the sum u_i + u_j' in place of
+  the difference (engine.rates, the kinematic pass): the pressure pair gives the image the
+  signed weight -r_j, and the conjugate of that weight is the sum, so the pressure's
+  power and the internal energy's rate cancel to round-off up to the axis (with the
+  difference they did not: 1.6e-3 of the power, beside the axis; tests/test_axisymmetric.py).
+  The price is the first rows' divergence of a radial flow: the images then read u_r as an
+  even field, so div_m u is underestimated within a kernel of the axis;
 * CSF (eqs. 15, 16): the mean curvature of a surface of revolution is the meridian
   curvature plus the azimuthal one, kappa = -div n = kappa_m - n_r / r with the unit
   normal n pointing into the liquid (a sphere: 1/R + 1/R = 2/R), the azimuthal part as a
