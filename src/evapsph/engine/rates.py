@@ -63,6 +63,8 @@ def _normals_pass(AXIS):
             lxy = L[i, 1]
             lyy = L[i, 2]
             for k in range(start[i], end[i]):
+                if g[k] == 0.0:  # listed but beyond the support (the Verlet skin)
+                    continue
                 j, sj = entry(nbr[k], AXIS)
                 rx = xi - sj * x[j, 0]
                 ry = yi - x[j, 1]
@@ -103,6 +105,8 @@ def _curvature_pass(AXIS):
             kap = 0.0
             mom = 0.0
             for k in range(start[i], end[i]):
+                if g[k] == 0.0:  # listed but beyond the support (the Verlet skin)
+                    continue
                 j, sj = entry(nbr[k], AXIS)
                 njx = sj * unit_normal[j, 0]
                 njy = unit_normal[j, 1]
@@ -185,6 +189,8 @@ def _force_pass(AXIS):
             w_ij = 1.0
             w_as = 1.0
             for k in range(start[i], end[i]):
+                if g[k] == 0.0:  # listed but beyond the support (the Verlet skin)
+                    continue
                 j, sj = entry(nbr[k], AXIS)
                 if AXIS:  # the ring weights (planar: all 1, so the products below are exact)
                     w_j = sj * wr[j]
@@ -253,6 +259,8 @@ def _kinematic_pass(AXIS):
             xx = 0.0
             xy = 0.0
             for k in range(start[i], end[i]):
+                if g[k] == 0.0 and w[k] == 0.0:  # listed but beyond the support (the Verlet skin)
+                    continue
                 j, sj = entry(nbr[k], AXIS)
                 uijx = vix - sj * v[j, 0]
                 uijy = viy - v[j, 1]
