@@ -4,7 +4,7 @@ ring-weighted pressure, the sphere's curvature, the sphere's volume and mass, an
 and mass transfer in ring form: the Laplacian against quadratic fields, the frozen sphere
 against the exact quasi-steady rate, and the budgets with merging and splitting.
 
-Known open (strict xfail): the static sphere's spurious speed, which the poles drive."""
+Known open (strict xfail): the static sphere's spurious speed to 3 ms (a gas ring beside a pole)."""
 import math
 
 import numpy as np
@@ -175,14 +175,38 @@ def test_history_reports_the_sphere_volume_and_mass():
     assert abs(planar["equivalent_radius"] / R - 1) < 0.02
 
 
-@pytest.mark.xfail(strict=True, reason="open: the static sphere goes non-finite after 2 ms at a gas ring beside a pole "
-                                         "(docs/axisymmetric.md); spurious speed 0.21 sqrt(sigma/(rho R)) at 0.5 ms")
-def test_static_sphere_spurious_speed():
+def _laplace_ratio(sim):
+    """Mean pressure of the liquid within R/2 of the centre less that of the gas beyond 1.5 R,
+    over 2 sigma / R."""
+    s = sim.state
+    d = np.hypot(s.x[:, 0], s.x[:, 1] - sim.cfg.droplets[0].y)
+    inner = (s.phase == LIQUID) & (d < 0.5 * R)
+    far = (s.phase == GAS) & (d > 1.5 * R)
+    return (s.p[inner].mean() - s.p[far].mean()) / (2 * sim.cfg.liquid.sigma / R)
+
+
+def test_static_sphere_laplace_jump():
+    """R/dx = 15 at 2 ms: the jump is 2 sigma/R within 5 % (measured -1.6 %; it approaches
+    from below, 0.92 at 1 ms, 0.96 at 1.5 ms). Before the CSF's colour gradient took the
+    balanced pair pressure's ring weight it settled at +16 % (docs/axisymmetric.md)."""
     sim = Simulation(load_config(CASE))
-    sim.advance(5e-4)
+    sim.advance(2e-3)
+    assert abs(_laplace_ratio(sim) - 1) < 0.05
+
+
+@pytest.mark.xfail(strict=True, reason="open: the static sphere goes non-finite near 2.7 ms, from a gas ring on the "
+                                         "axis beside a pole (docs/axisymmetric.md)")
+def test_static_sphere_spurious_speed():
+    """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: 0.04-0.11
+    to 2.25 ms, then growing; non-finite near 2.7 ms)."""
+    sim = Simulation(load_config(CASE))
     s = sim.state
     u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * R))
-    assert np.hypot(*s.v[s.phase != BOUNDARY].T).max() < 0.05 * u_cap
+    worst = 0.0
+    for k in range(4, 13):
+        sim.advance(k * 2.5e-4)
+        worst = max(worst, np.hypot(*s.v[s.phase != BOUNDARY].T).max() / u_cap)
+    assert worst < 0.05
 
 
 def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
@@ -304,12 +328,12 @@ def test_the_far_field_is_a_sphere_of_wall_held_at_the_gas_state():
 
 
 def test_the_moving_sphere_keeps_ring_mass_vapour_and_energy_with_merging():
-    """A coarse evaporating sphere, moving, with merging made early (below 0.98 of the
+    """A coarse evaporating sphere, moving, with merging made early (below 0.99 of the
     areal m_ref): ring mass, vapour and energy to 1e-12 over 200 steps, merges included
-    (measured: 16). (The moving sphere itself is not stable yet: this one goes non-finite
-    near the axis at 0.3 ms, 1 ms without merging; docs/axisymmetric.md.)"""
+    (measured: 4). (The moving sphere itself is not stable yet, docs/axisymmetric.md: with
+    this early merging this one is non-finite by 400 steps.)"""
     sim = Simulation(load_config(CASE, COARSE + [
-        "evaporation.enabled=true", "evaporation.merge_ratio=0.98", "liquid.T0=353.0", "gas.T0=373.0",
+        "evaporation.enabled=true", "evaporation.merge_ratio=0.99", "liquid.T0=353.0", "gas.T0=373.0",
         "gas.Y0=0.0"]))
     for _ in range(200):
         sim.step()

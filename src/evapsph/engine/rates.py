@@ -48,7 +48,8 @@ def _normals_pass(AXIS):
     def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, L, normal, unit_normal, cgrad):
         """Eq. (14): colour gradient n_i and the thresholded unit normal; ``cgrad``: eq. (14)
         on the raw colour instead of c_bar (the force distribution of ``csf_gradient = "colour"``),
-        with the corrected gradient if ``kgc`` (:mod:`evapsph.physics.gradient_correction`)."""
+        with the corrected gradient if ``kgc`` (:mod:`evapsph.physics.gradient_correction`);
+        axisymmetric: each pair of ``cgrad`` weighted by (r_i + r_j) / (2 r_i)."""
         for i in prange(V.size):
             nx = 0.0
             ny = 0.0
@@ -74,6 +75,13 @@ def _normals_pass(AXIS):
                 if kgc:
                     rx, ry = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rx, ry)
                 a, b = normal_pair(V[j], c0, colour[j], g[k], rx, ry)
+                if AXIS:
+                    # the CSF's colour gradient with the ring weight (r_i + r_j) / (2 r_i) (r_j signed
+                    # for an image) that the balanced gas-liquid pair pressure carries, so that the two
+                    # cancel particle by particle as in planar runs (physics.axisymmetric)
+                    cw = 1.0 - 0.5 * rx / xi
+                    a *= cw
+                    b *= cw
                 gx += a
                 gy += b
             normal[i, 0] = nx

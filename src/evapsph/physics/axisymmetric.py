@@ -41,7 +41,13 @@ that cylindrical coordinates add (no swirl):
   difference they did not: 1.6e-3 of the power, beside the axis; tests/test_axisymmetric.py).
   The price is the first rows' divergence of a radial flow: the images then read u_r as an
   even field, so div_m u is underestimated within a kernel of the axis;
-* CSF (eqs. 15, 16): the mean curvature of a surface of revolution is the meridian
+* CSF force (eq. 16) with the raw-colour gradient (``csf_gradient = "colour"``): each pair
+  weighted by (r_i + r_j) / (2 r_i) (r_j signed for an image), the weight with which the
+  balanced gas-liquid pair pressure (momentum.py) pushes a liquid band particle out, so the
+  two cancel particle by particle for a sphere at rest, as in planar runs (without it they
+  cancel to O(h / r) only, which set the sphere's jump 16 % high at R/dx = 15 and
+  under-pulled the poles; the weighted gradient is the same gradient to first order);
+* CSF curvature (eqs. 15, 16): the mean curvature of a surface of revolution is the meridian
   curvature plus the azimuthal one, kappa = -div n = kappa_m - n_r / r with the unit
   normal n pointing into the liquid (a sphere: 1/R + 1/R = 2/R), the azimuthal part as a
   ratio of band averages (:func:`evapsph.engine.rates.hoop_curvature_pass`).
