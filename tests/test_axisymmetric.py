@@ -185,20 +185,10 @@ def _laplace_ratio(sim):
     return (s.p[inner].mean() - s.p[far].mean()) / (2 * sim.cfg.liquid.sigma / R)
 
 
-def test_static_sphere_laplace_jump():
-    """R/dx = 15 at 2 ms: the jump is 2 sigma/R within 5 % (measured -1.6 %; it approaches
-    from below, 0.92 at 1 ms, 0.96 at 1.5 ms). Before the CSF's colour gradient took the
-    balanced pair pressure's ring weight it settled at +16 % (docs/axisymmetric.md)."""
-    sim = Simulation(load_config(CASE))
-    sim.advance(2e-3)
-    assert abs(_laplace_ratio(sim) - 1) < 0.05
-
-
-@pytest.mark.xfail(strict=True, reason="open: the static sphere goes non-finite near 2.7 ms, from a gas ring on the "
-                                         "axis beside a pole (docs/axisymmetric.md)")
-def test_static_sphere_spurious_speed():
-    """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: 0.04-0.11
-    to 2.25 ms, then growing; non-finite near 2.7 ms)."""
+@pytest.fixture(scope="module")
+def static_sphere_run():
+    """The static sphere (R/dx = 15, the case, Shepard every 40 steps) to 3 ms: the jump at
+    3 ms and the largest speed from 1 ms on, sampled every 0.25 ms."""
     sim = Simulation(load_config(CASE))
     s = sim.state
     u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * R))
@@ -206,7 +196,22 @@ def test_static_sphere_spurious_speed():
     for k in range(4, 13):
         sim.advance(k * 2.5e-4)
         worst = max(worst, np.hypot(*s.v[s.phase != BOUNDARY].T).max() / u_cap)
-    assert worst < 0.05
+    return {"jump": _laplace_ratio(sim), "speed": worst}
+
+
+def test_static_sphere_laplace_jump(static_sphere_run):
+    """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured -0.5 %; it approaches
+    from below: 0.89 at 1 ms, 0.97 at 2 ms). Before the CSF's colour gradient took the
+    balanced pair pressure's ring weight it settled at +16 % (docs/axisymmetric.md)."""
+    assert abs(static_sphere_run["jump"] - 1) < 0.05
+
+
+@pytest.mark.xfail(strict=True, reason="open: the static sphere's spurious speed, 0.04-0.08 sqrt(sigma/(rho R)) "
+                                         "from 1 to 5 ms, mostly in the gas beside the poles (docs/axisymmetric.md)")
+def test_static_sphere_spurious_speed(static_sphere_run):
+    """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: up to 0.08;
+    the liquid's 0.02-0.08)."""
+    assert static_sphere_run["speed"] < 0.05
 
 
 def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
