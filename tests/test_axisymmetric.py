@@ -398,3 +398,29 @@ def test_the_frozen_sphere_keeps_vapour_and_energy_over_thousands_of_steps():
     assert abs(sim.vapour_error()) < 1e-12
     assert abs(sim.energy_total() / sim.energy0 - 1) < 1e-12
     assert sim.state.T[sim.state.phase == LIQUID].mean() < T0 - 0.1
+
+
+@pytest.fixture(scope="module")
+def oscillating_sphere_check():
+    from evapsph.verification.capillary import oscillating_sphere
+
+    (check,) = oscillating_sphere(3e-3)
+    return check
+
+
+def test_the_sphere_oscillates_at_lambs_period(oscillating_sphere_check):
+    """Mode 2 of a sphere at R/dx = 15 (0.05 m/s at the surface, 3 ms): the period within
+    10 % of Lamb's 1.353 ms (measured: -9.45 % by the crossings and -9.1 % by the fit over
+    3 ms; -8.4 % and -9.3 % over 4 ms; the planar drop's lattice deficit at this h is
+    -10.8 %, docs/verification.md)."""
+    c = oscillating_sphere_check
+    assert np.isfinite(c.measured) and abs(c.error) < 0.10, (c.measured, c.reference)
+
+
+@pytest.mark.xfail(strict=True, reason="open: the sphere's mode-2 amplitude does not decay (fitted rate -4 1/s over "
+                                         "3 ms, -28 over 4 ms) where Lamb's viscous decay is +56 1/s (docs/axisymmetric.md)")
+def test_the_sphere_oscillation_decays(oscillating_sphere_check):
+    """The fitted decay rate at least Lamb's viscous 5 nu / R^2 less 50 % (the scheme adds
+    numerical damping; the planar drop's is about 95 1/s, docs/verification.md)."""
+    d = oscillating_sphere_check.details
+    assert d["fit_decay_rate"] > 0.5 * d["lamb_decay_rate"], d

@@ -92,6 +92,36 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
                   details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"], "nonaffine_d2": d2})]
 
 
+
+def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) -> list[Check]:
+    """The sphere of ``oscillating-droplet-axisymmetric`` (R/dx = 15) started with the
+    potential flow of its axisymmetric mode 2: its period from the zero crossings of the
+    ring-mass moment sum m (z^2 - r^2 / 2) against Lamb's (theory.lamb_period_sphere); the
+    damped-sine fit's period and decay rate, and Lamb's viscous decay rate 5 nu / R^2, go
+    in ``details``."""
+    from evapsph.analysis.theory import lamb_decay_rate_sphere, lamb_period_sphere
+
+    cfg = load_config("oscillating-droplet-axisymmetric",
+                      [f"droplets.0.amplitude={amplitude!r}"] + [f"{k}={v}" for k, v in over.items()])
+    sim = Simulation(cfg)
+    d = cfg.droplets[0]
+
+    def moment(s):
+        liq = s.state.phase == LIQUID
+        z = s.state.x[liq, 1] - d.y
+        r = s.state.x[liq, 0]
+        return s.t, float((s.state.m[liq] * (z * z - 0.5 * r * r)).sum())
+
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 200, moment))
+    t, sig = rows[:, 0], rows[:, 1]
+    ref = lamb_period_sphere(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, d.radius)
+    fit = damped_sine_fit(t, sig)
+    lamb_rate = lamb_decay_rate_sphere(2, cfg.liquid.mu / cfg.liquid.rho, d.radius)
+    return [Check(f"sphere mode-2 oscillation R/dx={d.radius / cfg.domain.dx:.3g}: period (Lamb)",
+                  oscillation_period(t, sig), ref, 0.10, "s", series={"t": t, "m (z^2 - r^2/2)": sig},
+                  details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"],
+                           "lamb_decay_rate": lamb_rate})]
+
 def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0.025, 0.05, 0.1, 0.2),
                     variants: dict | None = None, radius: float = 3e-4) -> list[dict]:
     """Mode-2 period error against the starting amplitude (m/s at the surface) for each
