@@ -220,9 +220,11 @@ def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
     stays (docs/axisymmetric.md). With the hoop over both members' weights that force
     cancelled and the static sphere's first rings drifted to the axis (R/dx = 8: the
     smallest r from 0.5 dx to 0.30 dx by 0.6 ms, 0.18 dx by 1.8 ms, spurious speeds up to
-    1.5 sqrt(sigma/(rho R)) in the first ms; measured 2026-12-17). Now: r stays above 0.40 dx
-    and the largest speed over 1.5 ms was 0.25 sqrt(sigma/(rho R)), 0.31 with continuity's
-    conjugate image term (the next test); the bound, 0.35, fails the old form fourfold.
+    1.5 sqrt(sigma/(rho R)) in the first ms; measured 2026-12-17). With it r stayed above
+    0.40 dx; the largest speed over 1.5 ms was 0.25 sqrt(sigma/(rho R)), 0.31 after
+    continuity's conjugate image term (the next test), and is 0.25 with the CSF's ring
+    weight and the case's Shepard interval (smallest r 0.46 dx). The bound, 0.35, fails
+    the old form fourfold.
     The issue's bound for a static sphere, 0.05, is the strict xfail below."""
     sim = _box(drops=True)
     s = sim.state
@@ -335,7 +337,7 @@ def test_the_far_field_is_a_sphere_of_wall_held_at_the_gas_state():
 def test_the_moving_sphere_keeps_ring_mass_vapour_and_energy_with_merging():
     """A coarse evaporating sphere, moving, with merging made early (below 0.99 of the
     areal m_ref): ring mass, vapour and energy to 1e-12 over 200 steps, merges included
-    (measured: 4). (The moving sphere itself is not stable yet, docs/axisymmetric.md: with
+    (measured: 10). (The moving sphere itself is not stable yet, docs/axisymmetric.md: with
     this early merging this one is non-finite by 400 steps.)"""
     sim = Simulation(load_config(CASE, COARSE + [
         "evaporation.enabled=true", "evaporation.merge_ratio=0.99", "liquid.T0=353.0", "gas.T0=373.0",

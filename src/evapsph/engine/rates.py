@@ -1,5 +1,7 @@
 """The fused pair loops: each gather pass over the neighbour list evaluates the pair
-functions of several models for every particle i (physics.md section 10).
+functions of several models for every particle i (physics.md section 10). Each pass is
+built twice from one source, for planar and for axisymmetric runs; :func:`passes` gives a
+geometry's set (the passes below by name).
 
 1. :func:`normals_pass`  -- colour gradient and unit normal, eq. (14)
    (the smoothed colour of eq. 13 is summed during the neighbour build);
@@ -26,10 +28,9 @@ is what the momentum audit needs.
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 from numba import njit, prange
-
-from types import SimpleNamespace
 
 from evapsph.engine.neighbours import entry, image
 from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
@@ -272,13 +273,11 @@ def _kinematic_pass(AXIS):
                 j, sj = entry(nbr[k], AXIS)
                 uijx = vix - sj * v[j, 0]
                 uijy = viy - v[j, 1]
-                if AXIS and sj < 0.0:
-                    # toward a mirror image: u_i + u_j' (u_j' = (-u_j, v_j)), the conjugate of the
-                    # ring-weighted pressure's signed weight (physics.axisymmetric)
-                    dr += density_rate_pair(rho_i, V[j], g[k], xi + x[j, 0], yi - x[j, 1],
-                                            vix - v[j, 0], viy + v[j, 1])
-                else:
-                    dr += density_rate_pair(rho_i, V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1], uijx, uijy)
+                # continuity takes u_i - (u_j, s v_j): toward a mirror image (s = -1) that is
+                # u_i + u_j' (u_j' = (-u_j, v_j)), the conjugate of the ring-weighted pressure's
+                # signed weight (physics.axisymmetric); for a particle, u_ij
+                dr += density_rate_pair(rho_i, V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1],
+                                        vix - v[j, 0], viy - sj * v[j, 1])
                 cx, cy = xsph_pair(xsph_eps, m[j], rho_i, rho[j], w[k], uijx, uijy)
                 xx += cx
                 xy += cy
@@ -409,8 +408,6 @@ def hoop_curvature_pass(start, end, nbr, w, x, V, normal, unit_normal, w0, kappa
                 den += wgt * sj * x[j, 0]
         if den > 0.0:
             kappa[i] -= num / den
-
-
 
 
 #: each pair pass compiled twice: AXIS is a compile-time constant of its closure, so the

@@ -77,8 +77,10 @@ and a mirror reproduces an even field exactly, so a uniform block stays uniform 
 axis with no correction table and no tuning; every gradient of an even field vanishes on
 the axis by construction; and the pair sums stay the planar ones, so the axis adds no new
 kernel code. The hoop terms divide by r: the lattice's first rings start at r = dx / 2, and
-a ring that would cross the axis is reflected (the axis is a symmetry line). Nothing yet
-keeps a ring from drifting close to the axis (docs/axisymmetric.md, the open problem).
+a ring that would cross the axis is reflected (the axis is a symmetry line); the ordering
+force of the pair pressure (above) keeps the first rings near their places in a sphere at
+rest. In an evaporating sphere that moves they still drift toward the axis
+(docs/axisymmetric.md, the open problem).
 """
 from __future__ import annotations
 

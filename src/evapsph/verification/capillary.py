@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from evapsph.analysis import diagnostics as dg
+from evapsph.analysis.theory import lamb_decay_rate_sphere, lamb_period_sphere
 from evapsph.config import load_config
 from evapsph.engine.solver import Simulation, SimulationUnstable
 from evapsph.physics.phases import LIQUID
@@ -99,8 +100,6 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     ring-mass moment sum m (z^2 - r^2 / 2) against Lamb's (theory.lamb_period_sphere); the
     damped-sine fit's period and decay rate, and Lamb's viscous decay rate 5 nu / R^2, go
     in ``details``."""
-    from evapsph.analysis.theory import lamb_decay_rate_sphere, lamb_period_sphere
-
     cfg = load_config("oscillating-droplet-axisymmetric",
                       [f"droplets.0.amplitude={amplitude!r}"] + [f"{k}={v}" for k, v in over.items()])
     sim = Simulation(cfg)
