@@ -2,9 +2,8 @@
 mirror images at the axis, uniform states at rest up to the axis, the stability of the
 ring-weighted pressure, the sphere's curvature, the sphere's volume and mass, and the heat
 and mass transfer in ring form: the Laplacian against quadratic fields, the frozen sphere
-against the exact quasi-steady rate, and the budgets with merging and splitting.
-
-Known open (strict xfail): the static sphere's spurious speed to 3 ms (a gas ring beside a pole)."""
+against the exact quasi-steady rate, and the budgets with merging and splitting; the static
+sphere at rest and the oscillating sphere against Lamb's period less the lattice's deficit."""
 import math
 
 import numpy as np
@@ -187,8 +186,8 @@ def _laplace_ratio(sim):
 
 @pytest.fixture(scope="module")
 def static_sphere_run():
-    """The static sphere (R/dx = 15, the case, Shepard every 40 steps) to 3 ms: the jump at
-    3 ms and the largest speed from 1 ms on, sampled every 0.25 ms."""
+    """The static sphere (R/dx = 15, the case) to 3 ms: the jump at 3 ms and the largest
+    speed from 1 ms on, sampled every 0.25 ms."""
     sim = Simulation(load_config(CASE))
     s = sim.state
     u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * R))
@@ -200,43 +199,72 @@ def static_sphere_run():
 
 
 def test_static_sphere_laplace_jump(static_sphere_run):
-    """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured -0.5 %; it approaches
-    from below: 0.89 at 1 ms, 0.97 at 2 ms). Before the CSF's colour gradient took the
-    balanced pair pressure's ring weight it settled at +16 % (docs/axisymmetric.md)."""
+    """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured +1.3 %; 1.01-1.02 from
+    1.5 to 8 ms). With the CSF's plain colour gradient against the ring-weighted pair
+    pressure it settled at +16 % (docs/axisymmetric.md)."""
     assert abs(static_sphere_run["jump"] - 1) < 0.05
 
 
-@pytest.mark.xfail(strict=True, reason="open: the static sphere's spurious speed, 0.04-0.08 sqrt(sigma/(rho R)) "
-                                         "from 1 to 5 ms, mostly in the gas beside the poles (docs/axisymmetric.md)")
 def test_static_sphere_spurious_speed(static_sphere_run):
-    """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: up to 0.08;
-    the liquid's 0.02-0.08)."""
+    """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: 0.035;
+    0.004-0.02 from 1.5 to 8 ms). With the signed neighbour weight across the interface it
+    was 0.04-0.08, and the run ended near 2.7 ms (docs/axisymmetric.md)."""
     assert static_sphere_run["speed"] < 0.05
 
 
+def test_the_pole_ring_is_pushed_back_toward_its_place():
+    """The liquid ring on the axis at the sphere's pole (lattice start, R/dx = 15): moved
+    radially by +-0.05 dx, the net force on it (pressure, CSF) points back (d a_r / d r < 0,
+    measured -1.16e9 1/s^2; the planar drop's top particle: -1.1e9), and its CSF colour
+    gradient is along the axis (|n_r| / |n_z| measured 1e-17). With the signed neighbour
+    weight r_j across the interface the CSF's colour gradient there pointed half as much
+    toward the axis as along it, and the pole's curvature, which falls as the ring moves
+    out (by half for 0.05 dx), turned that into a push away from its place: d a_r / d r =
+    +9.3e8 1/s^2, the rings drifted to the axis and the run ended within 3 ms."""
+    sim = Simulation(load_config(CASE))
+    s = sim.state
+    dx = sim.cfg.domain.dx
+    liq = np.flatnonzero(s.phase == LIQUID)
+    near = liq[s.x[liq, 0] < dx]
+    i = near[np.argmax(s.x[near, 1])]
+    x0 = s.x.copy()
+
+    def a_r(dr):
+        s.x[:] = x0
+        s.x[i, 0] += dr
+        sim.compute_rates()
+        return sim.acc[i, 0] + sim.acc_st[i, 0]
+
+    e = 0.05 * dx
+    stiffness = (a_r(e) - a_r(-e)) / (2 * e)
+    s.x[:] = x0
+    sim.compute_rates()
+    n = sim.colour_gradient[i]
+    assert stiffness < -5e8, stiffness
+    assert abs(n[0]) < 1e-6 * abs(n[1]), n
+
+
 def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
-    """The hoop pressure is the pair sum at i's own pressure over the neighbours' weights
-    only, so that the ordering force of the planar scheme, -(V_i p_i / rho_i) sum_j grad W,
-    stays (docs/axisymmetric.md). With the hoop over both members' weights that force
-    cancelled and the static sphere's first rings drifted to the axis (R/dx = 8: the
-    smallest r from 0.5 dx to 0.30 dx by 0.6 ms, 0.18 dx by 1.8 ms, spurious speeds up to
-    1.5 sqrt(sigma/(rho R)) in the first ms; measured 2026-12-17). With it r stayed above
-    0.40 dx; the largest speed over 1.5 ms was 0.25 sqrt(sigma/(rho R)), 0.31 after
-    continuity's conjugate image term (the next test), and is 0.25 with the CSF's ring
-    weight and the case's Shepard interval (smallest r 0.46 dx). The bound, 0.35, fails
-    the old form fourfold.
-    The issue's bound for a static sphere, 0.05, is the strict xfail below."""
+    """The coarse static sphere (R/dx = 8) to 3 ms: the fluid rings keep off the axis and
+    the flow settles. The hoop pressure is the pair sum at i's own pressure over the
+    neighbours' weights only, so that the ordering force of the planar scheme stays; with
+    the hoop over both members' weights the first rings drifted to the axis (the smallest r
+    from 0.5 dx to 0.30 dx by 0.6 ms, 0.18 dx by 1.8 ms, speeds up to 1.5 sqrt(sigma/(rho R))
+    in the first ms). With the signed neighbour weight across the interface the smallest r
+    was 0.46 dx and the speed 0.13-0.23 from 1 to 3.5 ms. Measured now: smallest r 0.49 dx,
+    largest speed from 1 ms 0.10 (0.36 in the start's first 0.2 ms)."""
     sim = _box(drops=True)
     s = sim.state
     fluid = s.phase != BOUNDARY
     u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * 3.2e-4))
     r_min, u_max = 1.0, 0.0
-    for k in range(1, 16):
+    for k in range(1, 31):
         sim.advance(k * 1e-4)
         r_min = min(r_min, s.x[fluid, 0].min() / 4e-5)
-        u_max = max(u_max, np.hypot(*s.v[fluid].T).max() / u_cap)
-    assert r_min > 0.38
-    assert u_max < 0.35
+        if k >= 10:
+            u_max = max(u_max, np.hypot(*s.v[fluid].T).max() / u_cap)
+    assert r_min > 0.45, r_min
+    assert u_max < 0.12, u_max
 
 
 def test_the_pressure_force_and_continuity_are_conjugate_up_to_the_axis():
@@ -410,19 +438,25 @@ def oscillating_sphere_check():
     return check
 
 
-def test_the_sphere_oscillates_at_lambs_period(oscillating_sphere_check):
-    """Mode 2 of a sphere at R/dx = 15 (0.05 m/s at the surface, 3 ms): the period within
-    10 % of Lamb's 1.353 ms (measured: -9.45 % by the crossings and -9.1 % by the fit over
-    3 ms; -8.4 % and -9.3 % over 4 ms; the planar drop's lattice deficit at this h is
-    -10.8 %, docs/verification.md)."""
+def test_the_sphere_oscillates_at_lambs_period_less_the_lattice_deficit(oscillating_sphere_check):
+    """Mode 2 of a sphere at R/dx = 15 (0.05 m/s at the surface, 3 ms): the period is
+    Lamb's 1.353 ms shortened by the liquid lattice's shear modulus, the issue's second
+    criterion: the measured deficit within 2 points of the one the lattice predicts for the
+    sphere (-11.9 %, analysis.lattice.mode2_period_ratio_sphere), as the planar drop's -10.8 %
+    is its lattice's (docs/verification.md). Measured: -12.4 % by the crossings, -10.9 % by
+    the fit (over 4 ms: -10.0 % and -10.8 %)."""
     c = oscillating_sphere_check
-    assert np.isfinite(c.measured) and abs(c.error) < 0.10, (c.measured, c.reference)
+    predicted = c.details["lattice_predicted_period_error"]
+    assert predicted == pytest.approx(-0.119, abs=0.001)
+    measured = c.measured / c.reference - 1
+    assert np.isfinite(measured) and abs(measured - predicted) < 0.02, (measured, predicted)
+    assert abs(c.details["fit_period"] / c.reference - 1 - predicted) < 0.02, c.details
 
 
-@pytest.mark.xfail(strict=True, reason="open: the sphere's mode-2 amplitude does not decay (fitted rate -4 1/s over "
-                                         "3 ms, -28 over 4 ms) where Lamb's viscous decay is +56 1/s (docs/axisymmetric.md)")
 def test_the_sphere_oscillation_decays(oscillating_sphere_check):
     """The fitted decay rate at least Lamb's viscous 5 nu / R^2 less 50 % (the scheme adds
-    numerical damping; the planar drop's is about 95 1/s, docs/verification.md)."""
+    numerical damping; the planar drop's is about 95 1/s, docs/verification.md). Measured:
+    84 1/s over 3 ms against Lamb's 56; with the signed neighbour weight across the
+    interface the amplitude grew (-4 1/s)."""
     d = oscillating_sphere_check.details
     assert d["fit_decay_rate"] > 0.5 * d["lamb_decay_rate"], d

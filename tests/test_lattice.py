@@ -130,3 +130,39 @@ def test_the_lattice_yields_at_large_amplitude_and_the_period_returns_to_rayleig
     assert small["crossings"] == pytest.approx(predicted, abs=0.02), (small, predicted)
     assert large["d2"] > 0.3, large
     assert abs(large["crossings"]) < 0.03, large
+
+
+def test_the_sphere_prediction_rests_on_the_strained_spheroid():
+    """The two pieces of mode2_period_ratio_sphere, checked independently: (1) the
+    volume-preserving strain z (1 + e), r / sqrt(1 + e) raises a sphere's area by
+    (8/5) pi R^2 e^2 (the exact prolate-spheroid area, e = 1e-3); (2) the meridian lattice
+    (square, hyperbolic, h = 1.3 dx) strained by diag(1 / sqrt(1 + e), 1 + e) answers with
+    the deviatoric stress of a pure shear of 3e/4 (G (3e/4)), its area change adding none;
+    and the prediction for the axisymmetric oscillating case is -11.9 %."""
+    import math
+
+    import numpy as np
+
+    from evapsph.analysis.lattice import mode2_period_ratio_sphere
+
+    e, R = 1e-3, 1.0
+    a, b = R * (1 + e), R / math.sqrt(1 + e)
+    ecc = math.sqrt(1 - b * b / (a * a))
+    area = 2 * math.pi * b * b * (1 + a / (b * ecc) * math.asin(ecc))
+    assert (area - 4 * math.pi * R * R) / (math.pi * R * R * e * e) == pytest.approx(1.6, rel=0.01)
+    from evapsph.physics.kernels import KERNEL_IDS, support_radius
+
+    offsets, cell = lattice_offsets("square", 1.0, support_radius(KERNEL_IDS["hyperbolic"], 1.3) * 1.1)
+    dev = []
+    for s in (e, -e):
+        sig = pair_pressure_stress(offsets, cell, "hyperbolic", 1.3, np.diag([1 / math.sqrt(1 + s), 1 + s]))
+        dev.append(0.5 * (sig[1, 1] - sig[0, 0]))
+    G = shear_modulus("square", "hyperbolic", 1.3, 0)
+    assert (dev[0] - dev[1]) / (2 * 0.75 * e) == pytest.approx(G, rel=0.02)
+    cfg = load_config("oscillating-droplet-axisymmetric")
+    Gp = G * (cfg.numerics.p_ref + 2 * cfg.liquid.sigma / cfg.droplets[0].radius)
+    energy_ratio = 0.75 * math.pi * Gp * R ** 3 / (1.6 * math.pi * cfg.liquid.sigma * R ** 2)
+    R0 = cfg.droplets[0].radius
+    assert mode2_period_ratio_sphere(Gp, R0, cfg.liquid.sigma) == pytest.approx(
+        (1 + energy_ratio * R0) ** -0.5, rel=1e-12)
+    assert predicted_mode2_error(cfg, R0) == pytest.approx(-0.119, abs=0.001)

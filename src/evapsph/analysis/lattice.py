@@ -86,13 +86,29 @@ def mode2_period_ratio(modulus: float, radius: float, sigma: float) -> float:
     return (1.0 + 2.0 * modulus * radius / (3.0 * sigma)) ** -0.5
 
 
+def mode2_period_ratio_sphere(modulus: float, radius: float, sigma: float) -> float:
+    """T / T_Lamb of a sphere's axisymmetric mode 2 (axisymmetric runs) when the liquid's
+    meridian arrangement has the shear modulus ``modulus`` (Pa). The mode strains the liquid
+    homogeneously, z (1 + e), r (1 - e/2), whose surface moves by e R P2(cos theta); its
+    capillary energy is (l - 1)(l + 2) / (2 (2l + 1)) 4 pi sigma R^2 e^2 = (8/5) pi sigma R^2 e^2
+    at l = 2 (the spheroid's area to second order in e). The meridian plane, where the lattice lives, sees diag(1 - e/2, 1 + e): an area
+    change (1 + e/4) that the hoop strain -e/2 compensates and a pure shear 3e/4, which
+    stores G (3e/4)^2 per unit volume over (4/3) pi R^3: (3/4) pi G R^3 e^2. The rings have
+    no lattice along the azimuth, and the meridian lattice's response to the area change is
+    left out (as is the gas's share), so omega^2 / omega_Lamb^2 = 1 + (15/32) G R / sigma."""
+    return (1.0 + 15.0 * modulus * radius / (32.0 * sigma)) ** -0.5
+
+
 def predicted_mode2_error(cfg, radius: float, angle: float = 0.0, lattice: str | None = None,
                           p_ref: float | None = None) -> float:
     """T / T_Rayleigh - 1 that the liquid lattice's modulus predicts for a mode-2 drop of
     ``radius`` under the config ``cfg`` (its lattice, kernel, h/dx, p_r and sigma; ``lattice``
     and ``p_ref`` override the config's): G = (G/p)(p_r + sigma/R) into
-    :func:`mode2_period_ratio`."""
+    :func:`mode2_period_ratio`; for an axisymmetric config (a sphere, the mode's axis along
+    the lattice's z axis) G = (G/p)(p_r + 2 sigma/R) into :func:`mode2_period_ratio_sphere`."""
     sigma = cfg.liquid.sigma
-    p = (cfg.numerics.p_ref if p_ref is None else p_ref) + sigma / radius
+    sphere = cfg.domain.geometry == "axisymmetric"
+    p = (cfg.numerics.p_ref if p_ref is None else p_ref) + (2.0 if sphere else 1.0) * sigma / radius
     G = shear_modulus(lattice or cfg.domain.lattice, cfg.numerics.kernel, cfg.domain.h_factor, angle) * p
-    return mode2_period_ratio(G, radius, sigma) - 1
+    ratio = mode2_period_ratio_sphere if sphere else mode2_period_ratio
+    return ratio(G, radius, sigma) - 1

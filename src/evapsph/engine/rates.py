@@ -76,13 +76,11 @@ def _normals_pass(AXIS):
                 if kgc:
                     rx, ry = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rx, ry)
                 a, b = normal_pair(V[j], c0, colour[j], g[k], rx, ry)
-                if AXIS:
-                    # the CSF's colour gradient with the ring weight (r_i + r_j) / (2 r_i) (r_j signed
-                    # for an image) that the balanced gas-liquid pair pressure carries, so that the two
-                    # cancel particle by particle as in planar runs (physics.axisymmetric)
-                    cw = 1.0 - 0.5 * rx / xi
-                    a *= cw
-                    b *= cw
+                if AXIS and c0 > 0.5:
+                    # a liquid ring's gas-liquid pairs carry its own half of the pair pressure only
+                    # (the force pass), so its CSF takes half the colour gradient (physics.axisymmetric)
+                    a *= 0.5
+                    b *= 0.5
                 gx += a
                 gy += b
             normal[i, 0] = nx
@@ -212,12 +210,20 @@ def _force_pass(AXIS):
                 Vj2 = V[j] * V[j]
                 p_a = p_i
                 p_b = p[j]
+                p_h = p_i  # the hoop's pressure (axisymmetric runs)
                 if cross_shift and phase[j] != ph_i and ph_i != BOUNDARY and phase[j] != BOUNDARY:
-                    # gas-liquid pair: the liquid's pressure less its Laplace jump (momentum.py)
+                    # gas-liquid pair: the liquid's pressure less its Laplace jump (momentum.py).
+                    # Axisymmetric: no signed neighbour weight across the interface, where it
+                    # would multiply the jump (physics.axisymmetric): a liquid ring's hoop takes
+                    # the gas's pressure, which cancels the pair's gas half (the ring feels its own
+                    # half, weight r_i); a gas ring takes the pair with its own weight r_i
                     if ph_i == LIQUID:
                         p_a = cross_phase_liquid_pressure(p_a, sigma * kappa[i], p_b, limited)
+                        p_h = p_b
                     else:
                         p_b = cross_phase_liquid_pressure(p_b, sigma * kappa[j], p_a, limited)
+                        if AXIS:
+                            w_j = w_i
                 qx = rxk
                 qy = ryk
                 if kgc:
@@ -231,8 +237,8 @@ def _force_pass(AXIS):
                     c = Vj2 * w_j * gk
                     hx += c * qx
                     hy += c * qy
-                    fx += p_i * c * qx  # i's own pressure: the cross-phase shift's jump force stays
-                    fy += p_i * c * qy
+                    fx += p_h * c * qx
+                    fy += p_h * c * qy
                 if use_as and phase[j] == ph_i:
                     sx, sy = artificial_stress_pair(Vi2, Vj2, rho_i, rho_j, S_i,
                                                     stress_coefficient(p[j] - as_p0, as_eps, as_eps2),

@@ -23,7 +23,15 @@ that cylindrical coordinates add (no swirl):
   difference-form gradient (engine.rates.force_pass). (The hoop over both members'
   weights, p_i sum_j (V_i^2 r_i + V_j^2 r_j) grad_i W_ij, also balances a uniform
   pressure, on any arrangement, but cancels the ordering force: the rings next to the
-  axis then drifted onto it, docs/axisymmetric.md);
+  axis then drifted onto it, docs/axisymmetric.md). Across the interface (gas-liquid pairs,
+  with the balanced cross-phase pressure of momentum.py) no pair takes the neighbour's
+  signed weight r_j: near the axis that weight turns the jump of a field into a radial
+  force of order jump x (r_j - r_i) / r_i, which the CSF balanced only where the curvature
+  estimate was exact, so the curvature's noise at the poles pushed the rings there off
+  their places. A liquid ring's hoop takes the gas member's pressure, which cancels the
+  pair's gas half, so the ring feels its own half, -V_i^2 r_i p~_l grad W with
+  p~_l = p_l - sigma kappa; a gas ring takes the pair with its own weight r_i for both
+  members (engine.rates.force_pass);
 * momentum, viscosity (eq. 4, the Laplacian form mu lap v): the pair term weighted by the
   pair's mid radius (r_i + r_j)/2 and divided by the ring mass is Brookshaw's estimate of
   (mu / (rho r)) div(r grad v) = (mu/rho)(lap_m v + (1/r) d_r v); the vector Laplacian
@@ -41,12 +49,13 @@ that cylindrical coordinates add (no swirl):
   difference they did not: 1.6e-3 of the power, beside the axis; tests/test_axisymmetric.py).
   The price is the first rows' divergence of a radial flow: the images then read u_r as an
   even field, so div_m u is underestimated within a kernel of the axis;
-* CSF force (eq. 16) with the raw-colour gradient (``csf_gradient = "colour"``): each pair
-  weighted by (r_i + r_j) / (2 r_i) (r_j signed for an image), the weight with which the
-  balanced gas-liquid pair pressure (momentum.py) pushes a liquid band particle out, so the
-  two cancel particle by particle for a sphere at rest, as in planar runs (without it they
-  cancel to O(h / r) only, which set the sphere's jump 16 % high at R/dx = 15 and
-  under-pulled the poles; the weighted gradient is the same gradient to first order);
+* CSF force (eq. 16) with the raw-colour gradient (``csf_gradient = "colour"``): the plain
+  meridian gradient, halved for a liquid ring, whose gas-liquid pairs carry its own half of
+  the pair pressure only (above), so that the two cancel particle by particle for a sphere
+  at rest, as the planar CSF and pair pressure do (a planar liquid particle feels both
+  halves and the whole gradient). Measured on the lattice sphere at R/dx = 15: the band's
+  net acceleration -430 to -1090 m/s^2 by 30-degree sector (planar drop: -340 to -1010),
+  and the pole ring pushed back when moved radially (tests/test_axisymmetric.py);
 * CSF curvature (eqs. 15, 16): the mean curvature of a surface of revolution is the meridian
   curvature plus the azimuthal one, kappa = -div n = kappa_m - n_r / r with the unit
   normal n pointing into the liquid (a sphere: 1/R + 1/R = 2/R), the azimuthal part as a
@@ -78,8 +87,8 @@ axis with no correction table and no tuning; every gradient of an even field van
 the axis by construction; and the pair sums stay the planar ones, so the axis adds no new
 kernel code. The hoop terms divide by r: the lattice's first rings start at r = dx / 2, and
 a ring that would cross the axis is reflected (the axis is a symmetry line); the ordering
-force of the pair pressure (above) keeps the first rings near their places in a sphere at
-rest. In an evaporating sphere that moves they still drift toward the axis
+force of the pair pressure (above) keeps the first rings at their places (0.49 dx in the
+static sphere to 8 ms). An evaporating sphere that moves still goes unstable
 (docs/axisymmetric.md, the open problem).
 """
 from __future__ import annotations

@@ -98,8 +98,9 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     """The sphere of ``oscillating-droplet-axisymmetric`` (R/dx = 15) started with the
     potential flow of its axisymmetric mode 2: its period from the zero crossings of the
     ring-mass moment sum m (z^2 - r^2 / 2) against Lamb's (theory.lamb_period_sphere); the
-    damped-sine fit's period and decay rate, and Lamb's viscous decay rate 5 nu / R^2, go
-    in ``details``."""
+    damped-sine fit's period and decay rate, Lamb's viscous decay rate 5 nu / R^2 and the
+    period error that the liquid lattice's shear modulus predicts for the sphere
+    (:func:`evapsph.analysis.lattice.mode2_period_ratio_sphere`) go in ``details``."""
     cfg = load_config("oscillating-droplet-axisymmetric",
                       [f"droplets.0.amplitude={amplitude!r}"] + [f"{k}={v}" for k, v in over.items()])
     sim = Simulation(cfg)
@@ -116,10 +117,13 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     ref = lamb_period_sphere(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, d.radius)
     fit = damped_sine_fit(t, sig)
     lamb_rate = lamb_decay_rate_sphere(2, cfg.liquid.mu / cfg.liquid.rho, d.radius)
+    from evapsph.analysis.lattice import predicted_mode2_error
+
+    lattice = predicted_mode2_error(cfg, d.radius)
     return [Check(f"sphere mode-2 oscillation R/dx={d.radius / cfg.domain.dx:.3g}: period (Lamb)",
                   oscillation_period(t, sig), ref, 0.10, "s", series={"t": t, "m (z^2 - r^2/2)": sig},
                   details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"],
-                           "lamb_decay_rate": lamb_rate})]
+                           "lamb_decay_rate": lamb_rate, "lattice_predicted_period_error": lattice})]
 
 def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0.025, 0.05, 0.1, 0.2),
                     variants: dict | None = None, radius: float = 3e-4) -> list[dict]:
