@@ -174,28 +174,14 @@ def test_history_reports_the_sphere_volume_and_mass():
     assert abs(planar["equivalent_radius"] / R - 1) < 0.02
 
 
-def _laplace_ratio(sim):
-    """Mean pressure of the liquid within R/2 of the centre less that of the gas beyond 1.5 R,
-    over 2 sigma / R."""
-    s = sim.state
-    d = np.hypot(s.x[:, 0], s.x[:, 1] - sim.cfg.droplets[0].y)
-    inner = (s.phase == LIQUID) & (d < 0.5 * R)
-    far = (s.phase == GAS) & (d > 1.5 * R)
-    return (s.p[inner].mean() - s.p[far].mean()) / (2 * sim.cfg.liquid.sigma / R)
-
-
 @pytest.fixture(scope="module")
 def static_sphere_run():
     """The static sphere (R/dx = 15, the case) to 3 ms: the jump at 3 ms and the largest
-    speed from 1 ms on, sampled every 0.25 ms."""
-    sim = Simulation(load_config(CASE))
-    s = sim.state
-    u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * R))
-    worst = 0.0
-    for k in range(4, 13):
-        sim.advance(k * 2.5e-4)
-        worst = max(worst, np.hypot(*s.v[s.phase != BOUNDARY].T).max() / u_cap)
-    return {"jump": _laplace_ratio(sim), "speed": worst}
+    speed from 1 ms on, sampled every 0.25 ms (verification.capillary.static_sphere)."""
+    from evapsph.verification.capillary import static_sphere
+
+    jump, speed = static_sphere(3e-3)
+    return {"jump": jump.measured / jump.reference, "speed": speed.measured}
 
 
 def test_static_sphere_laplace_jump(static_sphere_run):
@@ -446,11 +432,12 @@ def test_the_sphere_oscillates_at_lambs_period_less_the_lattice_deficit(oscillat
     is its lattice's (docs/verification.md). Measured: -12.4 % by the crossings, -10.9 % by
     the fit (over 4 ms: -10.0 % and -10.8 %)."""
     c = oscillating_sphere_check
-    predicted = c.details["lattice_predicted_period_error"]
+    lamb, predicted = c.details["lamb_period"], c.details["lattice_predicted_period_error"]
     assert predicted == pytest.approx(-0.119, abs=0.001)
-    measured = c.measured / c.reference - 1
+    measured = c.measured / lamb - 1
     assert np.isfinite(measured) and abs(measured - predicted) < 0.02, (measured, predicted)
-    assert abs(c.details["fit_period"] / c.reference - 1 - predicted) < 0.02, c.details
+    assert c.passed
+    assert abs(c.details["fit_period"] / lamb - 1 - predicted) < 0.02, c.details
 
 
 def test_the_sphere_oscillation_decays(oscillating_sphere_check):

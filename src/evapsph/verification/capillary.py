@@ -94,13 +94,39 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
 
 
 
+def static_sphere(end_time: float = 3e-3, **over) -> list[Check]:
+    """The sphere of ``static-droplet-axisymmetric`` (R/dx = 15) at rest: its Laplace jump
+    2 sigma / R at ``end_time`` (the liquid within R/2 of the centre less the gas beyond
+    1.5 R, particle means) and the largest speed from 1 ms on, sampled every 0.25 ms,
+    against the issue's 0.05 sqrt(sigma / (rho R))."""
+    cfg = load_config("static-droplet-axisymmetric", [f"{k}={v}" for k, v in over.items()])
+    sim = Simulation(cfg)
+    d = cfg.droplets[0]
+    u_cap = math.sqrt(cfg.liquid.sigma / (cfg.liquid.rho * d.radius))
+
+    def sample(s):
+        st = s.state
+        return (s.t, dg.pressure_jump(st.x, st.phase, st.p, (0.0, d.y), d.radius, 0.5 * d.radius),
+                float(np.hypot(*st.v[st.phase != 2].T).max()) / u_cap)
+
+    rows = np.array(_advance_sampling(sim, end_time, 2.5e-4, sample))
+    t, jump, speed = rows.T
+    series = {"t": t, "jump / (2 sigma/R)": jump / (2 * cfg.liquid.sigma / d.radius), "max speed / u_cap": speed}
+    name = f"static sphere R/dx={d.radius / cfg.domain.dx:.3g}"
+    return [Check(f"{name}: Laplace jump", float(jump[-1]), 2 * cfg.liquid.sigma / d.radius, 0.05, "Pa",
+                  series=series),
+            Check(f"{name}: max speed from 1 ms / sqrt(sigma/(rho R))", float(speed[t >= 1e-3 - 1e-12].max()),
+                  0.0, 0.05, "", kind="max", details={"u_cap": u_cap}, series=series)]
+
+
 def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) -> list[Check]:
     """The sphere of ``oscillating-droplet-axisymmetric`` (R/dx = 15) started with the
     potential flow of its axisymmetric mode 2: its period from the zero crossings of the
-    ring-mass moment sum m (z^2 - r^2 / 2) against Lamb's (theory.lamb_period_sphere); the
-    damped-sine fit's period and decay rate, Lamb's viscous decay rate 5 nu / R^2 and the
-    period error that the liquid lattice's shear modulus predicts for the sphere
-    (:func:`evapsph.analysis.lattice.mode2_period_ratio_sphere`) go in ``details``."""
+    ring-mass moment sum m (z^2 - r^2 / 2) against Lamb's (theory.lamb_period_sphere)
+    shortened by the deficit that the liquid lattice's shear modulus predicts for the sphere
+    (:func:`evapsph.analysis.lattice.mode2_period_ratio_sphere`), within 2 points of Lamb's
+    (issue 16's second criterion); Lamb's period, the predicted error, the damped-sine fit's
+    period and decay rate and Lamb's viscous decay rate 5 nu / R^2 go in ``details``."""
     cfg = load_config("oscillating-droplet-axisymmetric",
                       [f"droplets.0.amplitude={amplitude!r}"] + [f"{k}={v}" for k, v in over.items()])
     sim = Simulation(cfg)
@@ -120,9 +146,10 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     from evapsph.analysis.lattice import predicted_mode2_error
 
     lattice = predicted_mode2_error(cfg, d.radius)
-    return [Check(f"sphere mode-2 oscillation R/dx={d.radius / cfg.domain.dx:.3g}: period (Lamb)",
-                  oscillation_period(t, sig), ref, 0.10, "s", series={"t": t, "m (z^2 - r^2/2)": sig},
-                  details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"],
+    return [Check(f"sphere mode-2 oscillation R/dx={d.radius / cfg.domain.dx:.3g}: period (Lamb less the lattice's deficit)",
+                  oscillation_period(t, sig), ref * (1 + lattice), 0.02 / (1 + lattice), "s",
+                  series={"t": t, "m (z^2 - r^2/2)": sig},
+                  details={"lamb_period": ref, "fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"],
                            "lamb_decay_rate": lamb_rate, "lattice_predicted_period_error": lattice})]
 
 def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0.025, 0.05, 0.1, 0.2),

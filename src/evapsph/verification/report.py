@@ -60,6 +60,11 @@ def validate(out: Path, quick: bool = False) -> Path:
     # (the roundness at 5 ms above is what the paper states, not what physics does)
     groups.append(("Merged drop ringing (Fig. 5 to 20 ms)",
                    _guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
+    from evapsph.verification.capillary import oscillating_sphere, static_sphere
+
+    groups.append(("Sphere capillarity (axisymmetric)",
+                   _guard("static sphere", static_sphere, 3e-3 if quick else 5e-3)
+                   + _guard("oscillating sphere", oscillating_sphere, 3e-3 if quick else 4e-3)))
     groups += _evaporation_groups(quick)
     elapsed = time.perf_counter() - t0
     lines = ["# evapsph validation report", "",
