@@ -447,3 +447,30 @@ def test_the_sphere_oscillation_decays(oscillating_sphere_check):
     interface the amplitude grew (-4 1/s)."""
     d = oscillating_sphere_check.details
     assert d["fit_decay_rate"] > 0.5 * d["lamb_decay_rate"], d
+
+
+def test_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere():
+    """`single-evaporation-axisymmetric` coarsened (dx = 0.06 mm, far field 4 R, K = 100)
+    moving with heat transfer to 0.3 s: the liquid cools monotonically (353 -> 327.9 K),
+    d^2 falls monotonically, and from 0.2 s on the evaporation rate is the exact
+    quasi-steady rate of a sphere in its far field, 4 pi rho_g D ln(1 + B) / (1/R - 1/R_inf),
+    at its own interface Y within 5 % (measured -1.2 to -2.3 %; at the case's resolution,
+    dx = 0.04 mm in 10 R: -2.3 to -4.7 % from 0.1 to 0.3 s)."""
+    from evapsph.analysis.theory import rate_sphere
+
+    cfg = load_config("single-evaporation-axisymmetric",
+                      ["domain.dx=6e-5", "domain.width=1.62e-3", "domain.height=3.24e-3", "droplets.0.y=1.62e-3",
+                       "domain.far_field_radius=1.2e-3"])
+    sim = Simulation(cfg)
+    rows = []
+    for k in range(1, 13):
+        sim.advance(k * 0.025)
+        rows.append(history_row(sim))
+    T = np.array([r["liquid_T_mean"] for r in rows])
+    d2 = np.array([r["d2"] for r in rows])
+    assert np.all(np.diff(T) < 0) and T[-1] < 330.0, T
+    assert np.all(np.diff(d2) < 0), d2
+    for r in rows[7:]:
+        exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
+                            r["interface_Y_mean"])
+        assert abs(r["evaporation_rate"] / exact - 1) < 0.05, (r["t"], r["evaporation_rate"], exact)
