@@ -55,7 +55,9 @@ that cylindrical coordinates add (no swirl):
   at rest, as the planar CSF and pair pressure do (a planar liquid particle feels both
   halves and the whole gradient). Measured on the lattice sphere at R/dx = 15: the band's
   net acceleration -430 to -1090 m/s^2 by 30-degree sector (planar drop: -340 to -1010),
-  and the pole ring pushed back when moved radially (tests/test_axisymmetric.py);
+  and the pole ring pushed back when moved radially (tests/test_axisymmetric.py). The
+  balance needs both defaults: with ``csf_gradient = "smoothed"`` or
+  ``cross_phase_pressure = "plain"`` the band is not balanced in ring form;
 * CSF curvature (eqs. 15, 16): the mean curvature of a surface of revolution is the meridian
   curvature plus the azimuthal one, kappa = -div n = kappa_m - n_r / r with the unit
   normal n pointing into the liquid (a sphere: 1/R + 1/R = 2/R), the azimuthal part as a
