@@ -185,15 +185,15 @@ def static_sphere_run():
 
 
 def test_static_sphere_laplace_jump(static_sphere_run):
-    """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured +1.3 %; 1.01-1.02 from
-    1.5 to 8 ms). With the CSF's plain colour gradient against the ring-weighted pair
+    """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured +1.3 %; 1.006-1.02 from
+    1.6 to 8 ms). With the CSF's plain colour gradient against the ring-weighted pair
     pressure it settled at +16 % (docs/axisymmetric.md)."""
     assert abs(static_sphere_run["jump"] - 1) < 0.05
 
 
 def test_static_sphere_spurious_speed(static_sphere_run):
     """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: 0.035;
-    0.004-0.02 from 1.5 to 8 ms). With the signed neighbour weight across the interface it
+    0.004-0.02 from 1.6 to 8 ms). With the signed neighbour weight across the interface it
     was 0.04-0.08, and the run ended near 2.7 ms (docs/axisymmetric.md)."""
     assert static_sphere_run["speed"] < 0.05
 
@@ -201,8 +201,8 @@ def test_static_sphere_spurious_speed(static_sphere_run):
 def test_the_pole_ring_is_pushed_back_toward_its_place():
     """The liquid ring on the axis at the sphere's pole (lattice start, R/dx = 15): moved
     radially by +-0.05 dx, the net force on it (pressure, CSF) points back (d a_r / d r < 0,
-    measured -1.16e9 1/s^2; the planar drop's top particle: -1.1e9), and its CSF colour
-    gradient is along the axis (|n_r| / |n_z| measured 1e-17). With the signed neighbour
+    measured -1.18e9 1/s^2; the planar drop's top particle: -1.1e9), and its CSF colour
+    gradient is along the axis (|n_r| / |n_z| measured 1.4e-17). With the signed neighbour
     weight r_j across the interface the CSF's colour gradient there pointed half as much
     toward the axis as along it, and the pole's curvature, which falls as the ring moves
     out (by half for 0.05 dx), turned that into a push away from its place: d a_r / d r =
@@ -430,7 +430,7 @@ def test_the_sphere_oscillates_at_lambs_period_less_the_lattice_deficit(oscillat
     criterion: the measured deficit within 2 points of the one the lattice predicts for the
     sphere (-11.9 %, analysis.lattice.mode2_period_ratio_sphere), as the planar drop's -10.8 %
     is its lattice's (docs/verification.md). Measured: -12.4 % by the crossings, -10.9 % by
-    the fit (over 4 ms: -10.0 % and -10.8 %)."""
+    the fit (over 4 ms: -9.9 % and -10.8 %)."""
     c = oscillating_sphere_check
     lamb, predicted = c.details["lamb_period"], c.details["lattice_predicted_period_error"]
     assert predicted == pytest.approx(-0.119, abs=0.001)

@@ -91,8 +91,9 @@ def mode2_period_ratio_sphere(modulus: float, radius: float, sigma: float) -> fl
     meridian arrangement has the shear modulus ``modulus`` (Pa). The mode strains the liquid
     homogeneously, z (1 + e), r (1 - e/2), whose surface moves by e R P2(cos theta); its
     capillary energy is (l - 1)(l + 2) / (2 (2l + 1)) 4 pi sigma R^2 e^2 = (8/5) pi sigma R^2 e^2
-    at l = 2 (the spheroid's area to second order in e). The meridian plane, where the lattice lives, sees diag(1 - e/2, 1 + e): an area
-    change (1 + e/4) that the hoop strain -e/2 compensates and a pure shear 3e/4, which
+    at l = 2 (the spheroid's area to second order in e). The meridian plane, where the
+    lattice lives, sees diag(1 - e/2, 1 + e): an area change (1 + e/4) that the hoop strain
+    -e/2 compensates and a pure shear 3e/4, which
     stores G (3e/4)^2 per unit volume over (4/3) pi R^3: (3/4) pi G R^3 e^2. The rings have
     no lattice along the azimuth, and the meridian lattice's response to the area change is
     left out (as is the gas's share), so omega^2 / omega_Lamb^2 = 1 + (15/32) G R / sigma."""

@@ -50,7 +50,7 @@ def _normals_pass(AXIS):
         """Eq. (14): colour gradient n_i and the thresholded unit normal; ``cgrad``: eq. (14)
         on the raw colour instead of c_bar (the force distribution of ``csf_gradient = "colour"``),
         with the corrected gradient if ``kgc`` (:mod:`evapsph.physics.gradient_correction`);
-        axisymmetric: each pair of ``cgrad`` weighted by (r_i + r_j) / (2 r_i)."""
+        axisymmetric: ``cgrad`` halved for a liquid ring (its share of the gas-liquid pair pressure)."""
         for i in prange(V.size):
             nx = 0.0
             ny = 0.0

@@ -54,7 +54,7 @@ that cylindrical coordinates add (no swirl):
   the pair pressure only (above), so that the two cancel particle by particle for a sphere
   at rest, as the planar CSF and pair pressure do (a planar liquid particle feels both
   halves and the whole gradient). Measured on the lattice sphere at R/dx = 15: the band's
-  net acceleration -430 to -1090 m/s^2 by 30-degree sector (planar drop: -340 to -1010),
+  net acceleration -607 to -687 m/s^2 by 30-degree sector (planar drop: -344 to -1010),
   and the pole ring pushed back when moved radially (tests/test_axisymmetric.py). The
   balance needs both defaults: with ``csf_gradient = "smoothed"`` or
   ``cross_phase_pressure = "plain"`` the band is not balanced in ring form;

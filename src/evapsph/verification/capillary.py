@@ -14,10 +14,11 @@ import math
 import numpy as np
 
 from evapsph.analysis import diagnostics as dg
+from evapsph.analysis.lattice import predicted_mode2_error
 from evapsph.analysis.theory import lamb_decay_rate_sphere, lamb_period_sphere
 from evapsph.config import load_config
 from evapsph.engine.solver import Simulation, SimulationUnstable
-from evapsph.physics.phases import LIQUID
+from evapsph.physics.phases import BOUNDARY, LIQUID
 from evapsph.verification.checks import (Check, _advance_sampling, _variant, damped_sine_fit,  # noqa: F401
     decay_rate, oscillation_period, rayleigh_period)
 
@@ -37,7 +38,7 @@ def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3
     def sample(s):
         st = s.state
         return (s.t, dg.pressure_jump(st.x, st.phase, st.p, centre, radius, 2 * s.support),
-                float(np.hypot(*st.v[st.phase != 2].T).max()))
+                float(np.hypot(*st.v[st.phase != BOUNDARY].T).max()))
 
     rows = np.array(_advance_sampling(sim, end_time, end_time / 50, sample))
     t, jump, vmax = rows.T
@@ -93,7 +94,6 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
                   details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"], "nonaffine_d2": d2})]
 
 
-
 def static_sphere(end_time: float = 3e-3, **over) -> list[Check]:
     """The sphere of ``static-droplet-axisymmetric`` (R/dx = 15) at rest: its Laplace jump
     2 sigma / R at ``end_time`` (the liquid within R/2 of the centre less the gas beyond
@@ -107,7 +107,7 @@ def static_sphere(end_time: float = 3e-3, **over) -> list[Check]:
     def sample(s):
         st = s.state
         return (s.t, dg.pressure_jump(st.x, st.phase, st.p, (0.0, d.y), d.radius, 0.5 * d.radius),
-                float(np.hypot(*st.v[st.phase != 2].T).max()) / u_cap)
+                float(np.hypot(*st.v[st.phase != BOUNDARY].T).max()) / u_cap)
 
     rows = np.array(_advance_sampling(sim, end_time, 2.5e-4, sample))
     t, jump, speed = rows.T
@@ -143,8 +143,6 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     ref = lamb_period_sphere(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, d.radius)
     fit = damped_sine_fit(t, sig)
     lamb_rate = lamb_decay_rate_sphere(2, cfg.liquid.mu / cfg.liquid.rho, d.radius)
-    from evapsph.analysis.lattice import predicted_mode2_error
-
     lattice = predicted_mode2_error(cfg, d.radius)
     return [Check(f"sphere mode-2 oscillation R/dx={d.radius / cfg.domain.dx:.3g}: period (Lamb less the lattice's deficit)",
                   oscillation_period(t, sig), ref * (1 + lattice), 0.02 / (1 + lattice), "s",
@@ -282,8 +280,6 @@ def merged_drop_ringing(end_time: float = 2e-2, dx: float | None = None, t_fit: 
     name = f"merged drop ringing to {end_time * 1e3:g} ms" + _variant(cfg, kernel=False)
     if cfg.numerics.viscosity != "laplacian":
         name += f", viscosity={cfg.numerics.viscosity}"
-    from evapsph.analysis.lattice import predicted_mode2_error
-
     details = {"lattice_predicted_period_error": predicted_mode2_error(cfg, R_m), "fit": fit,
                "roundness_at_5ms": float(np.interp(5e-3, t, rnd)), "roundness_at_end": float(rnd[-1]),
                "paper": "round after a slight oscillation (its Fig. 5, at 5 ms)"}

@@ -9,7 +9,8 @@ import numpy as np
 from evapsph.config import load_config
 from evapsph.io.output import atomic_write_text, save_figure
 from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalescence, merged_drop_ringing,
-                                            oscillating_drop, square_drop, static_drop, viscous_decay)
+                                            oscillating_drop, oscillating_sphere, square_drop, static_drop,
+                                            static_sphere, viscous_decay)
 from evapsph.verification.checks import Check, _guard
 
 
@@ -60,8 +61,6 @@ def validate(out: Path, quick: bool = False) -> Path:
     # (the roundness at 5 ms above is what the paper states, not what physics does)
     groups.append(("Merged drop ringing (Fig. 5 to 20 ms)",
                    _guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
-    from evapsph.verification.capillary import oscillating_sphere, static_sphere
-
     groups.append(("Sphere capillarity (axisymmetric)",
                    _guard("static sphere", static_sphere, 3e-3 if quick else 5e-3)
                    + _guard("oscillating sphere", oscillating_sphere, 3e-3 if quick else 4e-3)))
