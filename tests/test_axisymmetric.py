@@ -36,12 +36,18 @@ def test_bad_axisymmetric_input_is_one_line_naming_the_key(overrides, needle):
     assert needle in str(err.value) and "\n" not in str(err.value)
 
 
-def test_a_drop_row_is_refused_in_the_axisymmetric_mode():
-    d = read_toml(_case_path("interacting-evaporation"))
-    d.setdefault("domain", {})["geometry"] = "axisymmetric"
-    d["evaporation"] = {**d.get("evaporation", {}), "enabled": False}
-    with pytest.raises(ConfigError, match=r"\[drop_row\] lays drops along x"):
-        from_dict(d)
+def test_a_drop_row_lies_on_the_axis_in_the_axisymmetric_mode():
+    cfg = load_config("interacting-evaporation-axisymmetric", ["drop_row.spacing_ratio=3"])
+    R, margin, dx = 2.0e-4, 2.0e-3, cfg.domain.dx
+    a, b = cfg.droplets
+    assert a.x == b.x == 0.0
+    assert b.y - a.y == pytest.approx(3 * 2 * R, rel=1e-12)
+    assert 0.5 * (a.y + b.y) == pytest.approx(0.5 * cfg.domain.height, rel=1e-12)
+    assert cfg.domain.width == pytest.approx(round((margin + R) / dx) * dx, rel=1e-12)
+    assert cfg.domain.height == pytest.approx(2 * (margin + R) + 3 * 2 * R, rel=1e-12)
+    one = load_config("interacting-evaporation-axisymmetric", ["drop_row.count=1", "drop_row.box_spacing_ratio=10"])
+    assert len(one.droplets) == 1 and one.droplets[0].y == pytest.approx(0.5 * one.domain.height, rel=1e-12)
+    assert one.domain.height == pytest.approx(2 * (margin + R) + 10 * 2 * R, rel=1e-12)
 
 
 def _case_path(name):
@@ -474,3 +480,36 @@ def test_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere():
         exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
                             r["interface_Y_mean"])
         assert abs(r["evaporation_rate"] / exact - 1) < 0.05, (r["t"], r["evaporation_rate"], exact)
+
+
+def test_two_spheres_evaporate_as_the_capacity_of_their_cylinder_predicts():
+    """Two spheres on the axis at C = 2 in a closed cylinder, frozen transport at 353 K: each
+    one's steady rate over the single sphere's in the same cylinder against the ratio of
+    capacities from an independent finite-volume Laplace solve (ln(1 - Y) is harmonic with
+    Stefan flow). Measured 0.9240 against 0.9252 (walls at the box's edge) and 0.9226 (half
+    a dx beyond it); unbounded, the two spheres would give 0.8026 (Kelvin's images)."""
+    from laplace_fd import capacity
+
+    from evapsph.analysis.theory import two_sphere_rate_ratio
+
+    base = ["evaporation.frozen=true", "evaporation.heat_transfer=false", "drop_row.margin=6e-4"]
+    rates = {}
+    for tag, sets in (("pair", ["drop_row.spacing_ratio=2"]),
+                      ("one", ["drop_row.count=1", "drop_row.box_spacing_ratio=2"])):
+        sim = Simulation(load_config("interacting-evaporation-axisymmetric", base + sets))
+        s = sim.state
+        zc = 0.5 * sim.cfg.domain.height
+        sim.advance(0.04)
+        m1, t1 = s.m[s.phase == LIQUID].sum(), sim.t
+        top1 = s.m[(s.phase == LIQUID) & (s.x[:, 1] > zc)].sum()
+        sim.advance(0.05)
+        L = s.phase == LIQUID
+        rates[tag] = (m1 - s.m[L].sum()) / (sim.t - t1) / len(sim.cfg.droplets)
+        if tag == "pair":  # the two spheres evaporate alike
+            assert (top1 - s.m[L & (s.x[:, 1] > zc)].sum()) / (m1 - s.m[L].sum()) == pytest.approx(0.5, abs=1e-9)
+    W, H = sim.cfg.domain.width, sim.cfg.domain.height
+    R = sim.cfg.droplets[0].radius
+    fd = capacity(W, H, [0.5 * H - 2 * R, 0.5 * H + 2 * R], R, R / 40) / 2 / capacity(W, H, [0.5 * H], R, R / 40)
+    ratio = rates["pair"] / rates["one"]
+    assert ratio == pytest.approx(fd, abs=0.01)
+    assert ratio > two_sphere_rate_ratio(2.0) + 0.1  # the cylinder, not free space, sets it

@@ -54,3 +54,20 @@ def test_sphere_radius_and_lifetime_integrate_the_rate_in_a_finite_far_field():
     assert th.radius_sphere(0.9999 * life, R0, R_inf, RHO_L, RHO_G, D, Y_S) < 0.05 * R0
     free = th.lifetime_sphere(R0, math.inf, RHO_L, RHO_G, D, Y_S)
     assert life == pytest.approx(free * (1 - 2 * R0 / (3 * R_inf)), rel=1e-14) and life < free
+
+
+@pytest.mark.parametrize("C", [1.05, 1.5, 2.0, 3.0, 6.0, 10.0])
+def test_two_sphere_rate_ratio_matches_the_bispherical_series(C):
+    """Kelvin's images against the independent bispherical-coordinate solution for two
+    equal spheres at one potential: rate ratio = sinh(b) sum_n (-1)^(n+1) / sinh(n b),
+    cosh(b) = C."""
+    b = math.acosh(C)
+    series = math.sinh(b) * sum((-1) ** (n + 1) / math.sinh(n * b) for n in range(1, 4000) if n * b < 700)
+    assert th.two_sphere_rate_ratio(C) == pytest.approx(series, rel=1e-10)
+
+
+def test_two_touching_spheres_evaporate_at_ln2_each_and_far_ones_as_one():
+    assert th.two_sphere_rate_ratio(1.0) == pytest.approx(math.log(2.0), abs=1e-4)
+    assert th.two_sphere_rate_ratio(1e3) == pytest.approx(1.0 - 1.0 / 2e3, abs=1e-6)
+    with pytest.raises(ValueError, match="overlap"):
+        th.two_sphere_rate_ratio(0.9)

@@ -111,8 +111,10 @@ class Droplet(_Section):
 
 
 class DropRow(_Section):
-    """A row of equal drops along x in a box sized from them (the paper's Fig. 6(b)).
-    When given, it sets [domain] width and height and the [[droplets]]."""
+    """A row of equal drops along x in a box sized from them (the paper's Fig. 6(b)); in an
+    axisymmetric run, along the axis z (spheres on the axis, the box's width then the
+    radius from the axis to the wall). When given, it sets [domain] width and height and
+    the [[droplets]]."""
     count: int = _f(2, "-", "number of drops in the row (1: the single-drop reference)", ge=1, le=50)
     radius: float = _f(2.0e-4, "m", "drop radius", gt=0)
     spacing_ratio: float = _f(2.0, "-", "C = L/d: centre distance over diameter", ge=1.0)
@@ -288,9 +290,6 @@ class Config(_Section):
 
     def _check_axisymmetric(self):
         """What the axisymmetric mode needs: drops on the axis, the models it has."""
-        if self.drop_row is not None:
-            raise ValueError("[drop_row] lays drops along x, off the axis of an axisymmetric run; use [[droplets]] "
-                             "with x = 0 ([domain] geometry)")
         for n, drop in enumerate(self.droplets):
             if drop.x != 0.0:
                 raise ValueError(f"[[droplets]] #{n + 1} x = {drop.x:g} m: in an axisymmetric run a drop is a body of "
@@ -316,14 +315,20 @@ class Config(_Section):
         L = row.spacing_ratio * 2 * R
         C_box = row.box_spacing_ratio if row.box_spacing_ratio is not None else row.spacing_ratio
         # the box holds the row at C_box; a single drop sits at its centre
-        width = 2 * (row.margin + R) + max(n - 1, 1) * C_box * 2 * R
-        height = 2 * (row.margin + R)
+        length = 2 * (row.margin + R) + max(n - 1, 1) * C_box * 2 * R
         dx = self.domain.dx
-        width, height = round(width / dx) * dx, round(height / dx) * dx
+        length = round(length / dx) * dx
+        if self.domain.geometry == "axisymmetric":
+            # spheres on the axis z; the box's width is the radius from the axis to its wall
+            width, height = round((row.margin + R) / dx) * dx, length
+            z0 = 0.5 * height - 0.5 * (n - 1) * L
+            drops = [Droplet(x=0.0, y=z0 + k * L, radius=R) for k in range(n)]
+        else:
+            width, height = length, round(2 * (row.margin + R) / dx) * dx
+            x0 = 0.5 * width - 0.5 * (n - 1) * L
+            drops = [Droplet(x=x0 + k * L, y=0.5 * height, radius=R) for k in range(n)]
         object.__setattr__(self.domain, "width", width)
         object.__setattr__(self.domain, "height", height)
-        x0 = 0.5 * width - 0.5 * (n - 1) * L
-        drops = [Droplet(x=x0 + k * L, y=0.5 * height, radius=R) for k in range(n)]
         object.__setattr__(self, "droplets", drops)
 
     # --- derived quantities -------------------------------------------------------

@@ -122,6 +122,27 @@ def rate_sphere(R, R_inf, rho_g, D, Y_s, Y_inf=0.0) -> float:
     return 4.0 * math.pi * rho_g * D * math.log1p(spalding(Y_s, Y_inf)) / (1.0 / R - 1.0 / R_inf)
 
 
+def two_sphere_rate_ratio(C: float, terms: int = 10000, tol: float = 1e-15) -> float:
+    """Quasi-steady evaporation rate of each of two equal spheres whose centres are
+    L = 2 C R apart (C = L/d, as the paper's spacing), over an isolated sphere's, in
+    unbounded gas. With Stefan flow the vapour flux is rho D grad ln(1 - Y), so ln(1 - Y)
+    obeys Laplace's equation for any arrangement and the ratio is that of capacitances:
+    the two spheres held at one potential, by Kelvin's images (each sphere's image of the
+    other's charges, q' = -q R / s at R^2 / s from its centre). C = 1 (touching) gives
+    ln 2; large C gives 1 - 1/(2C) + ..."""
+    if C < 1.0:
+        raise ValueError(f"spacing ratio C = {C:g} < 1: the spheres overlap")
+    L = 2.0 * C  # in units of R
+    q, d, total = 1.0, 0.0, 1.0  # the charge at the centre, then its images (distance d from the centre)
+    for _ in range(terms):
+        s = L - d  # distance of the other sphere's image (mirror of this one) from this centre
+        q, d = -q / s, 1.0 / s
+        total += q
+        if abs(q) < tol * abs(total):
+            break
+    return total
+
+
 def lifetime_sphere(R0, R_inf, rho_l, rho_g, D, Y_s, Y_inf=0.0) -> float:
     """t = rho_l R0^2 (1/2 - R0 / (3 R_inf)) / (rho_g D ln(1+B)): the integral of
     rho_l 4 pi R^2 dR/dt = -rate_sphere(R); R_inf = inf gives the D^2 law's lifetime."""
