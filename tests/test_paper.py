@@ -6,7 +6,8 @@ FIGS = ["fig03_square-droplet.png", "fig04_square-droplet-quintic.png", "fig05_d
         "fig07_resolutions.png", "fig08_resolution_liquid_mass.png", "fig09_single_drop.png",
         "fig10_temperature.png", "fig11_vapour_mass_fraction.png", "fig12_gas_particle_mass.png",
         "fig13_d2_against_time.png", "fig14_temperature_vs_C.png", "fig15_vapour_vs_C.png",
-        "fig16_evaporated_mass_vs_C.png"]
+        "fig16_evaporated_mass_vs_C.png", "spheres_evaporated_mass_vs_C.png", "spheres_temperature_vs_C.png",
+        "spheres_d2_against_time.png", "spheres_temperature.png"]
 
 
 def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
@@ -23,6 +24,12 @@ def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
     assert "(lifetime 4.2835 s)" in text and "24.0503 s" in text and "2D lifetimes in this box" in text
     assert "| two drops, C = 6 |" in text and "| single drop, n = 3721 |" in text and "| all runs |" in text
     assert "Still running" not in text  # every section finished
+    # the spheres beside the planar drops and the free-space two-sphere theory
+    spheres = text.split("## Beyond the paper: the drops as spheres")[1]
+    assert "| spheres |" in spheres and "| planar drops (above) |" in spheres
+    assert "| two spheres, unbounded, steady | 0.8026 | 0.9231 | 0.9524 |" in spheres
+    assert "(lifetime 4.2835 s)" in spheres and "quasi-steady sphere in its far field" in spheres
+    assert "| single sphere |" in text and "| two spherical drops, C = 6 |" in text
     # the studies ran as sweeps, with their tables
     assert (tmp_path / "study_resolution" / "sweep.csv").exists()
     assert (tmp_path / "study_spacing" / "sweep.csv").exists()

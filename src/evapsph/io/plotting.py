@@ -317,7 +317,7 @@ def compare_figures(runs: list[RunData], out: Path, labels: list[str] | None = N
         _curves(runs, labels, lambda r, h: h["liquid_mass"] / h["liquid_mass"][0], "liquid mass / initial",
                 "liquid mass (the paper's Fig. 8)", out / "liquid_mass.png"),
         _curves(runs, labels, lambda r, h: (h["liquid_mass"][0] - h["liquid_mass"]) / max(len(r.config.droplets), 1),
-                "evaporated mass per drop [kg/m]", "evaporated mass per drop (the paper's Fig. 16)",
+                "evaporated mass per drop [kg]" if runs and _is_axis(runs[0]) else "evaporated mass per drop [kg/m]", "evaporated mass per drop (the paper's Fig. 16)",
                 out / "evaporated_mass.png"),
     ]
 
@@ -367,12 +367,36 @@ def initial_distributions(runs: list[RunData], labels: list[str], path: Path) ->
     return path
 
 
+def _snapshot_columns(runs, frames, labels, field, path, label, vmin, vmax) -> Path:
+    """:func:`snapshot_grid` for axisymmetric runs: one column per run (their boxes are
+    tall), the meridian plane mirrored about the axis, a shared height scale."""
+    plt = _plt()
+    spans = [np.ptp(f["x"][f["phase"] != BOUNDARY], axis=0) for f in frames]
+    hmax = max(float(s[1]) for s in spans)
+    wsum = sum(2.0 * float(s[0]) for s in spans)
+    fig = plt.figure(figsize=(min(3.0 + 9.0 * wsum / hmax, 14.0), 7.0), constrained_layout=True)
+    grid = fig.add_gridspec(1, len(runs) + 1, width_ratios=[2.0 * float(s[0]) / hmax for s in spans] + [0.03])
+    im = None
+    for k, (f, r, lab) in enumerate(zip(frames, runs, labels)):
+        ax = fig.add_subplot(grid[0, k])
+        im = draw_particles(ax, f, field, cmap="inferno" if field == "T" else "viridis", vmin=vmin, vmax=vmax,
+                            dx=r.config.domain.dx, axis=True)
+        ax.set_title(f"{lab}\n{_time_label(float(f['t']))}", fontsize=8)
+    fig.colorbar(im, cax=fig.add_subplot(grid[0, -1]), label=label)
+    save_figure(fig, path)
+    plt.close(fig)
+    return path
+
+
 def snapshot_grid(runs: list[RunData], labels: list[str], field: str, path: Path, label: str) -> Path:
-    """The last frame of several runs coloured by one field, one shared scale (Figs. 14-15)."""
+    """The last frame of several runs coloured by one field, one shared scale (Figs. 14-15);
+    axisymmetric runs side by side, each mirrored about its axis."""
     plt = _plt()
     frames = [r.frame(-1) for r in runs]
     vals = np.concatenate([f[field][f["phase"] != BOUNDARY] for f in frames])
     vmin, vmax = np.percentile(vals, [1, 99])
+    if runs and _is_axis(runs[0]):
+        return _snapshot_columns(runs, frames, labels, field, path, label, vmin, vmax)
     # one row per run, each panel as wide as its own box (the boxes grow with C)
     spans = [np.ptp(f["x"][f["phase"] != BOUNDARY], axis=0) for f in frames]
     wmax = max(float(s[0]) for s in spans)

@@ -10,6 +10,9 @@ figure     experiment                                      full / ``--quick``
 9-13       single drop at n = 3721 (from the study above)  3 s / 2 ms
 14-16      two drops at C = 2, 3, 6, 8, 9, 10 and the      0.1 s moving / 0.1 s frozen
            single drop in the C = 10 box                   transport at dx = 0.05 mm
+spheres    the interacting drops and the single drop as    as the planar ones
+           spheres (the axisymmetric mode, beyond the
+           paper): against the 3D law and Kelvin's images
 =========  ==============================================  ===========================
 
 The full version is the paper's, with the evaporation cases' clock K
@@ -107,6 +110,129 @@ def _extrapolated_lifetime(t: np.ndarray, d2: np.ndarray) -> float:
     slope, icpt = np.polyfit(t[sel], d2[sel], 1)
     return float(-icpt / slope) if slope < 0 else float("inf")
 
+
+
+def _spacing_study(case: str, out: Path, study: str, base: list[str], end: float, workers: int, quiet: bool,
+                   rep: "_Report", tag: str) -> dict:
+    """The paper's C study of ``case`` (a [drop_row] case): a sweep over SPACINGS in
+    ``out/study`` and the single drop in the C = 10 box; the evaporated mass per drop over
+    the single drop's at the end, the smallest C from which every larger spacing is within
+    2 % of it, and the comparison figures (evaporated mass, T and Y snapshots)."""
+    from evapsph.io.plotting import compare_figures, snapshot_grid
+    from evapsph.studies.sweep import run_name, sweep
+
+    sweep(case, ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)], out / study, base=base,
+          end_time=end, workers=workers, log=lambda msg: None)
+    runs = [load(out / study / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
+    rep.walls += [(f"two {tag}drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
+    failed = _not_complete([(f"C = {C}", r) for C, r in zip(SPACINGS, runs)])
+    if failed:
+        return {"failed": failed}
+    ref = _run(case, out, base + ["drop_row.count=1", "drop_row.spacing_ratio=10", "drop_row.box_spacing_ratio=10"],
+               end, quiet)
+    rep.walls.append((f"single {tag}drop in the C = 10 box", _wall(ref)))
+    if ref.status != "complete":
+        return {"failed": _not_complete([("single drop in the C = 10 box", ref)])}
+    labels = [f"C = {C}" for C in SPACINGS]
+    paths = compare_figures(runs + [ref], out / study / "comparison", labels + ["single, C = 10 box"])
+    # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
+    pick = [runs[0], runs[SPACINGS.index(6)] if 6 in SPACINGS else runs[len(runs) // 2], runs[-1], ref]
+    names = ["C = 2", "C = 6", "C = 10", "single"]
+    grids = [snapshot_grid(pick, names, "T", out / study / "comparison" / "temperature_vs_C.png", "T [K]"),
+             snapshot_grid(pick, names, "Y", out / study / "comparison" / "vapour_vs_C.png", "Y")]
+    m_ref = ref.history["liquid_mass"][0] - ref.history["liquid_mass"][-1]
+    ratios = [float((r.history["liquid_mass"][0] - r.history["liquid_mass"][-1]) / 2 / m_ref) for r in runs]
+    smallest = None
+    for C, q in reversed(list(zip(SPACINGS, ratios))):
+        if abs(q - 1) > 0.02:
+            break
+        smallest = C
+    return {"failed": [], "ratios": ratios, "smallest": smallest, "figures": [paths[1], *grids],
+            "K": runs[0].config.evaporation.acceleration}
+
+
+def sphere_statements(single) -> list[str]:
+    """The single sphere's d^2 and surface temperature beside the 3D references: the
+    paper's two D^2-law lifetimes and the quasi-steady sphere in this run's far field at
+    the extreme surface temperatures (a markdown table)."""
+    from evapsph.analysis import theory as th
+    from evapsph.physics.saturation import Saturation
+
+    cfg, h = single.config, single.history
+    liq, gas = cfg.liquid, cfg.gas
+    t, Ts = h["t"], h["interface_T_mean"]
+    d2 = h["d2"] / h["d2"][0]
+    T_hi = float(np.nanmax(Ts[1:])) if Ts.size > 1 else float("nan")
+    T_lo = float(np.nanmin(Ts[1:])) if Ts.size > 1 else float("nan")
+    t_end = float(t[-1])
+    sat = Saturation.from_config(cfg)
+    R0 = math.sqrt(h["d2"][0]) / 2
+    R_inf = cfg.domain.far_field_radius or math.inf
+    life = [th.lifetime_sphere(R0, R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0) if math.isfinite(T)
+            else float("nan") for T in (T_hi, T_lo)]
+    far = f"its far field (R_inf = {R_inf * 1e3:g} mm)" if math.isfinite(R_inf) else "unbounded gas"
+    return ["| statement | paper | evapsph (sphere) |", "|---|---|---|",
+            f"| surface temperature over the run | {PAPER_SURFACE_T[0]:g} K falling to {PAPER_SURFACE_T[1]:g} K over "
+            f"{PAPER_SURFACE_T[2]:g} s (its 2D drop) | {T_hi:.1f} K (after the first row) falling to {T_lo:.1f} K |",
+            f"| d^2/d0^2 at {t_end:.3g} s | between the 3D D^2 laws: {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[0]):.3f} "
+            f"(lifetime {PAPER_LIFETIMES_3D[0]:g} s) and {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[1]):.3f} "
+            f"({PAPER_LIFETIMES_3D[1]:g} s) | {d2[-1]:.4f} |",
+            f"| lifetime of the quasi-steady sphere in {far} at the extreme surface temperatures | - | "
+            f"{life[0]:.2f} s at {T_hi:.1f} K, {life[1]:.2f} s at {T_lo:.1f} K; our d^2 extrapolated linearly from "
+            f"the last half: {_extrapolated_lifetime(t, d2):.2f} s |", ""]
+
+
+def _spheres(out: Path, rep: "_Report", ends: dict, quick: bool, quiet: bool, workers: int, planar: dict) -> None:
+    """The paper's evaporation experiments with the drops as spheres (the axisymmetric
+    mode): the C study beside the planar one, then the single sphere over the paper's
+    3 s against the 3D D^2 law."""
+    from evapsph.analysis.theory import two_sphere_rate_ratio
+
+    inter_end, ev_end = ends["interacting"], ends["evaporation"]
+    frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
+    lines = ["## Beyond the paper: the drops as spheres", "",
+             "The same experiments in the axisymmetric mode (`[domain] geometry = \"axisymmetric\"`): each drop "
+             "is a sphere on the axis, so its evaporation follows the 3D law the paper compares with.", ""]
+    study = _spacing_study("interacting-evaporation-axisymmetric", out, "study_spacing_spheres", frozen, inter_end,
+                           workers, quiet, rep, "spherical ")
+    if study["failed"]:
+        lines += ["### Interacting spheres", "", *study["failed"], ""]
+    else:
+        _copy(study["figures"][0], out / "spheres_evaporated_mass_vs_C.png")
+        _copy(study["figures"][1], out / "spheres_temperature_vs_C.png")
+        planar_row = (["| planar drops (above) | " + " | ".join(f"{q:.4f}" for q in planar["ratios"]) + " |"]
+                      if not planar["failed"] else [])
+        lines += ["### Interacting spheres", "",
+                  f"Evaporated mass per sphere at t = {inter_end:g} s (K = {study['K']:g}) over the single sphere's in "
+                  f"the C = 10 box{' (frozen transport, dx = 0.05 mm)' if quick else ''}, beside the planar drops "
+                  "and the steady ratio of two spheres in unbounded gas (Kelvin's images, "
+                  "`theory.two_sphere_rate_ratio`; the box and the start, when neither drop feels the other, both "
+                  "raise the measured ratio toward 1):", "",
+                  "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
+                  "| spheres | " + " | ".join(f"{q:.4f}" for q in study["ratios"]) + " |", *planar_row,
+                  "| two spheres, unbounded, steady | " + " | ".join(f"{two_sphere_rate_ratio(C):.4f}" for C in SPACINGS)
+                  + " |", "",
+                  f"Smallest C within 2 % of the single sphere: "
+                  f"{study['smallest'] if study['smallest'] else 'none of those run'} (the paper's planar drops: "
+                  f"C > {PAPER_SMALLEST_C}).", ""]
+    rep.add("spheres", lines + ["### The single sphere", "", "Running.", ""])
+    single = _run("single-evaporation-axisymmetric", out, [], ev_end, quiet)
+    rep.walls.append(("single sphere", _wall(single)))
+    lines += ["### The single sphere", ""]
+    if single.status != "complete":
+        lines += _not_complete([("single sphere", single)])
+    h = single.history
+    if len(h.get("t", ())) > 1:
+        for src, dst in (("d2.png", "spheres_d2_against_time.png"), ("temperature.png", "spheres_temperature.png"),
+                         ("phase.png", "spheres_single_drop.png")):
+            if (single.path / "figures" / src).exists():
+                _copy(single.path / "figures" / src, out / dst)
+        lines += [f"The paper's drop as a sphere (R = 0.3 mm, K = {single.config.evaporation.acceleration:g}) at "
+                  f"t = {h['t'][-1]:.3g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, liquid T "
+                  f"{h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K. Figures: spheres_d2_against_time.png "
+                  "(with the 3D law at the extreme surface temperatures), spheres_temperature.png.", "",
+                  *sphere_statements(single)]
+    rep.add("spheres", lines)
 
 def _copy(src: Path, dst: Path) -> Path:
     tmp = dst.with_name(dst.stem + ".tmp" + dst.suffix)
@@ -215,9 +341,10 @@ class _Report:
     """``report.md``, rewritten as each section completes: a paper run that is stopped
     leaves the sections it finished (and says which are still to come)."""
 
-    ORDER = ("capillary", "single", "interacting", "resolution")
+    ORDER = ("capillary", "single", "interacting", "resolution", "spheres")
     TITLES = {"capillary": "Section 4.1: surface tension", "single": "Section 4.2: single drop",
-              "interacting": "Section 4.2: interacting drops", "resolution": "Section 4.2: resolution study"}
+              "interacting": "Section 4.2: interacting drops", "resolution": "Section 4.2: resolution study",
+              "spheres": "Beyond the paper: the drops as spheres"}
 
     def __init__(self, out: Path, header: list[str]):
         self.path = out / "report.md"
@@ -260,7 +387,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
     get the other workers."""
     from evapsph.analysis import diagnostics as dg
     from evapsph.config import load_config
-    from evapsph.io.plotting import compare_figures, initial_distributions, snapshot_grid
+    from evapsph.io.plotting import compare_figures, initial_distributions
     from evapsph.studies.sweep import run_name, sweep
 
     out = Path(out)
@@ -318,42 +445,26 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
         # --- interacting drops
         inter_end = ends["interacting"]
         frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
-        sweep("interacting-evaporation", ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)],
-              out / "study_spacing", base=frozen, end_time=inter_end, workers=free, log=lambda msg: None)
-        runs = [load(out / "study_spacing" / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
-        rep.walls += [(f"two drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
-        failed = _not_complete([(f"C = {C}", r) for C, r in zip(SPACINGS, runs)])
-        if failed:
-            rep.add("interacting", ["## Section 4.2: interacting drops", "", *failed, ""])
-        if not failed:
-            labels = [f"C = {C}" for C in SPACINGS]
-            ref = _run("interacting-evaporation", out, frozen + ["drop_row.count=1", "drop_row.spacing_ratio=10",
-                                                                 "drop_row.box_spacing_ratio=10"], inter_end, quiet)
-            rep.walls.append(("single drop in the C = 10 box", _wall(ref)))
-            paths = compare_figures(runs + [ref], out / "study_spacing" / "comparison", labels + ["single, C = 10 box"])
-            _copy(paths[1], out / "fig16_evaporated_mass_vs_C.png")
-            # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
-            pick = [runs[0], runs[SPACINGS.index(6)], runs[-1], ref]
-            snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "T", out / "fig14_temperature_vs_C.png", "T [K]")
-            snapshot_grid(pick, ["C = 2", "C = 6", "C = 10", "single"], "Y", out / "fig15_vapour_vs_C.png", "Y")
-            m_ref = (ref.history["liquid_mass"][0] - ref.history["liquid_mass"][-1])
-            ratios = [float((r.history["liquid_mass"][0] - r.history["liquid_mass"][-1]) / 2 / m_ref) for r in runs]
-            # the smallest C from which every larger spacing is within 2 % of the single drop
-            smallest = None
-            for C, q in reversed(list(zip(SPACINGS, ratios))):
-                if abs(q - 1) > 0.02:
-                    break
-                smallest = C
+        planar = _spacing_study("interacting-evaporation", out, "study_spacing", frozen, inter_end, free, quiet, rep,
+                                "")
+        if planar["failed"]:
+            rep.add("interacting", ["## Section 4.2: interacting drops", "", *planar["failed"], ""])
+        else:
+            ratios, smallest = planar["ratios"], planar["smallest"]
+            _copy(planar["figures"][0], out / "fig16_evaporated_mass_vs_C.png")
+            _copy(planar["figures"][1], out / "fig14_temperature_vs_C.png")
+            _copy(planar["figures"][2], out / "fig15_vapour_vs_C.png")
             rep.add("interacting", [
                 "## Section 4.2: interacting drops", "",
-                f"Evaporated mass per drop at t = {inter_end:g} s (K = {runs[0].config.evaporation.acceleration:g}) "
-            "over the single drop's"
+                f"Evaporated mass per drop at t = {inter_end:g} s (K = {planar['K']:g}) over the single drop's"
                 f"{' (frozen transport, dx = 0.05 mm)' if quick else ''}:", "",
                 "| C | " + " | ".join(str(C) for C in SPACINGS) + " |", "|---|" + "---|" * len(SPACINGS),
                 "| ratio | " + " | ".join(f"{q:.4f}" for q in ratios) + " |", "",
                 f"Smallest C within 2 % of the single drop: {smallest if smallest else 'none of those run'}; "
                 f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
                 "to the walls, so the box grows with C.", ""])
+        # --- beyond the paper: the same experiments with spheres (axisymmetric)
+        _spheres(out, rep, ends, quick, quiet, free, planar)
         # --- the resolution study (Figs. 7, 8): the finest first, it is the longest
         order = sorted(dxs, key=float)
         sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, workers=free,
