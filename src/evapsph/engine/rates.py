@@ -165,9 +165,9 @@ def _force_pass(AXIS):
         the pressure p r of each member, the viscosity times the pair's mid radius
         (r_i + r_j) / 2 (signed for a mirror image: no flux across the axis), the artificial
         stress times the unsigned mean radius (a repulsion, toward an image too). The axisymmetric variant adds
-        the hoop pressure, the neighbours' half of the pair sum at i's own pressure (so that a
-        uniform pressure exerts no force on a lattice and the ordering force stays), and writes
-        its pressure-free weight sum to ``hoop`` (the
+        the hoop pressure p_i V_i sum_j V_j r_j grad_i W_ij (so that a uniform pressure exerts
+        no force on a lattice, the ordering force stays, and the sum is -grad p / rho where
+        the ring areas vary), and writes its pressure-free weight sum to ``hoop`` (the
         continuity's hoop term, :func:`evapsph.physics.axisymmetric.hoop_density_rate`)."""
         use_as = as_eps > 0.0 or as_eps2 > 0.0
         for i in prange(rho.size):
@@ -234,7 +234,9 @@ def _force_pass(AXIS):
                 fx += ax
                 fy += ay
                 if AXIS:
-                    c = Vj2 * w_j * gk
+                    # the hoop's weight V_i V_j r_j (not V_j^2 r_j): with the ordering term it
+                    # sums to -grad p / rho also where the volumes vary (physics.axisymmetric)
+                    c = (V[i] * V[j] if phase[j] != BOUNDARY else Vj2) * w_j * gk
                     hx += c * qx
                     hy += c * qy
                     fx += p_h * c * qx

@@ -13,25 +13,33 @@ that cylindrical coordinates add (no swirl):
 
 * momentum, pressure (eq. 4): -(1/rho) grad p = -(1/(rho r)) grad(p r) + (p / (rho r)) e_r.
   The pair sum takes p_i r_i and p_j r_j in place of eq. 4's pressures and divides by the
-  ring mass; the hoop pressure p/(rho r) e_r is added as the neighbours' half of that pair
-  sum at i's own pressure, p_i sum_j V_j^2 r_j grad_i W_ij / m_i, which is p_i A_i e_r / m_i
-  in the continuum (sum_j V_j r_j grad_i W_ij = grad r). The pressure force is then
-  -V_i^2 r_i p_i sum_j grad_i W_ij - sum_j V_j^2 r_j (p_j - p_i) grad_i W_ij: the first
-  term is the planar scheme's ordering force (zero on a lattice, and up to the axis with
-  the mirror images), so a uniform pressure exerts no force on the lattice and a ring
-  displaced from its place is pushed back, toward the axis as elsewhere; the second is a
-  difference-form gradient (engine.rates.force_pass). (The hoop over both members'
-  weights, p_i sum_j (V_i^2 r_i + V_j^2 r_j) grad_i W_ij, also balances a uniform
+  ring mass; the hoop pressure p/(rho r) e_r is added as p_i V_i sum_j V_j r_j grad_i W_ij
+  / m_i, which is p_i A_i e_r / m_i in the continuum (sum_j V_j r_j grad_i W_ij = grad r).
+  The pressure force is then -V_i^2 r_i p_i sum_j grad_i W_ij - sum_j V_j r_j (V_j p_j -
+  V_i p_i) grad_i W_ij: the first term is the planar scheme's ordering force (zero on a
+  lattice, and up to the axis with the mirror images), so a uniform pressure exerts no
+  force on a lattice of equal rings and a ring displaced from its place is pushed back,
+  toward the axis as elsewhere. Where the ring areas vary (a ring moved in r keeps its
+  mass per radian, so its area goes as 1/r; an evaporating ring loses mass), the two
+  terms sum to -grad p / rho in the continuum, as the planar pair does: the ordering term
+  is -r p grad V there (the particles' number density goes as 1/V) and the second
+  grad(V r p) - p V e_r. The earlier hoop weight V_j^2 r_j (the neighbours' half of the
+  pair sum at i's own pressure) left -grad p / rho + p grad V / (rho V), a force of the
+  absolute pressure (p_r included) toward larger rings: the evaporating sphere's rings,
+  thinned in the liquid and swollen in the gas, drove its mode 2 until the run broke at
+  1.4-1.7 s of its 3 s, and a drop whose surface rings start at 0.7 of their area (the gas's
+  at 1.3) broke up within 1 ms; now both settle (docs/axisymmetric.md). (The hoop over both
+  members' weights, p_i sum_j (V_i^2 r_i + V_j^2 r_j) grad_i W_ij, also balances a uniform
   pressure, on any arrangement, but cancels the ordering force: the rings next to the
-  axis then drifted onto it, docs/axisymmetric.md). Across the interface (gas-liquid pairs,
-  with the balanced cross-phase pressure of momentum.py) no pair takes the neighbour's
-  signed weight r_j: near the axis that weight turns the jump of a field into a radial
-  force of order jump x (r_j - r_i) / r_i, which the CSF balanced only where the curvature
-  estimate was exact, so the curvature's noise at the poles pushed the rings there off
-  their places. A liquid ring's hoop takes the gas member's pressure, which cancels the
-  pair's gas half, so the ring feels its own half, -V_i^2 r_i p~_l grad W with
-  p~_l = p_l - sigma kappa; a gas ring takes the pair with its own weight r_i for both
-  members (engine.rates.force_pass);
+  axis then drifted onto it.) Across the interface (gas-liquid pairs, with the balanced
+  cross-phase pressure of momentum.py) no pair takes the neighbour's signed weight r_j
+  with a jump of pressure: near the axis that weight turns the jump of a field into a
+  radial force of order jump x (r_j - r_i) / r_i, which the CSF balanced only where the
+  curvature estimate was exact, so the curvature's noise at the poles pushed the rings
+  there off their places. A liquid ring's hoop takes the gas member's pressure, which
+  cancels the pair's gas half up to the area term -p_g V_j r_j (V_j - V_i), so the ring
+  feels its own half, -V_i^2 r_i p~_l grad W with p~_l = p_l - sigma kappa; a gas ring
+  takes the pair with its own weight r_i for both members (engine.rates.force_pass);
 * momentum, viscosity (eq. 4, the Laplacian form mu lap v): the pair term weighted by the
   pair's mid radius (r_i + r_j)/2 and divided by the ring mass is Brookshaw's estimate of
   (mu / (rho r)) div(r grad v) = (mu/rho)(lap_m v + (1/r) d_r v); the vector Laplacian
@@ -90,8 +98,7 @@ the axis by construction; and the pair sums stay the planar ones, so the axis ad
 kernel code. The hoop terms divide by r: the lattice's first rings start at r = dx / 2, and
 a ring that would cross the axis is reflected (the axis is a symmetry line); the ordering
 force of the pair pressure (above) keeps the first rings at their places (0.49 dx in the
-static sphere to 8 ms). An evaporating sphere that moves still goes unstable
-(docs/axisymmetric.md, the open problem).
+static sphere to 8 ms).
 """
 from __future__ import annotations
 
