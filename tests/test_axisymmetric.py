@@ -3,7 +3,8 @@ mirror images at the axis, uniform states at rest up to the axis, the stability 
 ring-weighted pressure, the sphere's curvature, the sphere's volume and mass, and the heat
 and mass transfer in ring form: the Laplacian against quadratic fields, the frozen sphere
 against the exact quasi-steady rate, and the budgets with merging and splitting; the static
-sphere at rest and the oscillating sphere against Lamb's period less the lattice's deficit."""
+sphere at rest, the oscillating sphere against Lamb's period, the moving evaporating sphere
+against the quasi-steady sphere, and two spheres against their cylinder's capacity."""
 import math
 
 import numpy as np
@@ -522,3 +523,28 @@ def test_two_spheres_evaporate_as_the_capacity_of_their_cylinder_predicts():
     ratio = rates["pair"] / rates["one"]
     assert ratio == pytest.approx(fd, abs=0.01)
     assert ratio > two_sphere_rate_ratio(2.0) + 0.1  # the cylinder, not free space, sets it
+
+
+def test_a_sphere_whose_surface_rings_lost_area_settles():
+    """What evaporation does to the rings, imposed at once on the sphere at rest (R/dx = 7.5,
+    the evaporating case's): the liquid rings within 1.5 dx of the surface at 0.7 of their
+    mass (so of their area), the gas rings there at 1.3. The liquid's rms speed from 5 to
+    6 ms stays below 0.05 sqrt(sigma/(rho R)) (measured 0.022-0.033; the planar drop with
+    the same start: 0.009). With the hoop weight V_j^2 r_j it broke up within 1 ms (and at
+    0.9 / 1.1 kept 0.06-0.11): its spurious force p grad V / (rho V) pushed toward the
+    larger rings (physics.axisymmetric)."""
+    sim = Simulation(load_config(CASE, ["domain.dx=4e-5"]))
+    s = sim.state
+    c = sim.cfg.droplets[0]
+    dx = sim.cfg.domain.dx
+    d = np.hypot(s.x[:, 0] - c.x, s.x[:, 1] - c.y)
+    s.m[(s.phase == LIQUID) & (d > c.radius - 1.5 * dx)] *= 0.7
+    s.m[(s.phase == GAS) & (d < c.radius + 1.5 * dx)] *= 1.3
+    s.M[:] = s.m * s.Y
+    u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * c.radius))
+    rms = []
+    for k in range(1, 25):
+        sim.advance(k * 2.5e-4)
+        L = s.phase == LIQUID
+        rms.append(math.sqrt((s.m[L] * (s.v[L] ** 2).sum(1)).sum() / s.m[L].sum()) / u_cap)
+    assert np.all(np.isfinite(rms)) and max(rms[-4:]) < 0.05, rms
