@@ -111,7 +111,6 @@ def _extrapolated_lifetime(t: np.ndarray, d2: np.ndarray) -> float:
     return float(-icpt / slope) if slope < 0 else float("inf")
 
 
-
 def _spacing_study(case: str, out: Path, study: str, base: list[str], end: float, workers: int, quiet: bool,
                    rep: "_Report", tag: str) -> dict:
     """The paper's C study of ``case`` (a [drop_row] case): a sweep over SPACINGS in
