@@ -40,8 +40,9 @@ def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
 
 
 def test_a_stopped_paper_run_leaves_the_sections_it_finished(tmp_path, monkeypatch):
-    """report.md is rewritten as each section completes: stopped in the resolution study,
-    it has the capillary, single-drop and interacting sections and names what is left."""
+    """report.md is rewritten as each section completes: stopped in the spheres' C study
+    (which runs before the resolution study), it has the capillary, single-drop and
+    interacting sections and names what is left."""
     import pytest
 
     import evapsph.studies.sweep as sw
@@ -52,7 +53,7 @@ def test_a_stopped_paper_run_leaves_the_sections_it_finished(tmp_path, monkeypat
     real = sw.sweep
 
     def stopped(case, *a, **kw):
-        if case == "single-evaporation":
+        if case == "interacting-evaporation-axisymmetric":
             raise KeyboardInterrupt("stopped")
         return real(case, *a, **kw)
 
@@ -62,7 +63,8 @@ def test_a_stopped_paper_run_leaves_the_sections_it_finished(tmp_path, monkeypat
     text = (tmp_path / "report.md").read_text()
     assert "## Section 4.1: surface tension" in text and "## Section 4.2: interacting drops" in text
     assert "| surface temperature over the run |" in text
-    assert "## Still running" in text and "Section 4.2: resolution study" in text.split("## Still running")[1]
+    left = text.split("## Still running")[1]
+    assert "Section 4.2: resolution study" in left and "Beyond the paper: the drops as spheres" in left
 
 
 def test_an_unfinished_resolution_study_shows_its_curves_so_far(tmp_path):
