@@ -99,9 +99,9 @@ def mode2_period_ratio_sphere(modulus: float, radius: float, sigma: float) -> fl
     left out (as is the gas's share), so omega^2 / omega_Lamb^2 = 1 + (15/32) G R / sigma.
     Measured at R/dx = 15 (-11.9 % predicted): -12.4 / -10.9 % (crossings / fit) with the
     hoop weight V_j^2 r_j, but -4.1 / -4.0 % with the kept V_i V_j r_j, whose pressure sum
-    is -grad p / rho where the rings' areas change (docs/axisymmetric.md): the old weight's
-    stiffening of the rings' radial motion, not the shear modulus alone, made most of the
-    deficit, so this prediction no longer describes the sphere."""
+    is -grad p / rho where the rings' areas change (docs/axisymmetric.md). So the old match
+    owed part of itself to that weight's stiffening of the rings' radial motion, and this
+    prediction no longer describes the sphere (the two shares not measured apart)."""
     return (1.0 + 15.0 * modulus * radius / (32.0 * sigma)) ** -0.5
 
 
