@@ -192,16 +192,17 @@ def static_sphere_run():
 
 
 def test_static_sphere_laplace_jump(static_sphere_run):
-    """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured +1.3 %; 1.006-1.02 from
-    1.6 to 8 ms). With the CSF's plain colour gradient against the ring-weighted pair
+    """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured +1.4 %; +1.3 % with the
+    hoop weight V_j^2 r_j, 1.006-1.02 from 1.6 to 8 ms). With the CSF's plain colour gradient against the ring-weighted pair
     pressure it settled at +16 % (docs/axisymmetric.md)."""
     assert abs(static_sphere_run["jump"] - 1) < 0.05
 
 
 def test_static_sphere_spurious_speed(static_sphere_run):
-    """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: 0.035;
-    0.004-0.02 from 1.6 to 8 ms). With the signed neighbour weight across the interface it
-    was 0.04-0.08, and the run ended near 2.7 ms (docs/axisymmetric.md)."""
+    """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: 0.047 with
+    the hoop weight V_i V_j r_j and the gas at 30 m/s; 0.035 with V_j^2 r_j at 20 m/s). With
+    the signed neighbour weight across the interface it was 0.04-0.08, and the run ended
+    near 2.7 ms (docs/axisymmetric.md)."""
     assert static_sphere_run["speed"] < 0.05
 
 
