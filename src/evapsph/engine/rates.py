@@ -174,7 +174,8 @@ def _force_pass(AXIS):
             rho_i = rho[i]
             p_i = p[i]
             ph_i = phase[i]
-            Vi2 = V[i] * V[i]
+            V_i = V[i]
+            Vi2 = V_i * V_i
             S_i = stress_coefficient(p_i - as_p0, as_eps, as_eps2)
             vix = v[i, 0]
             viy = v[i, 1]
@@ -235,8 +236,9 @@ def _force_pass(AXIS):
                 fy += ay
                 if AXIS:
                     # the hoop's weight V_i V_j r_j (not V_j^2 r_j): with the ordering term it
-                    # sums to -grad p / rho also where the volumes vary (physics.axisymmetric)
-                    c = (V[i] * V[j] if phase[j] != BOUNDARY else Vj2) * w_j * gk
+                    # sums to -grad p / rho also where the volumes vary (physics.axisymmetric);
+                    # a wall's pair keeps V_j^2 r_j, the variant measured (docs/axisymmetric.md)
+                    c = (V_i * V[j] if phase[j] != BOUNDARY else Vj2) * w_j * gk
                     hx += c * qx
                     hy += c * qy
                     fx += p_h * c * qx

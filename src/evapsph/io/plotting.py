@@ -317,8 +317,8 @@ def compare_figures(runs: list[RunData], out: Path, labels: list[str] | None = N
         _curves(runs, labels, lambda r, h: h["liquid_mass"] / h["liquid_mass"][0], "liquid mass / initial",
                 "liquid mass (the paper's Fig. 8)", out / "liquid_mass.png"),
         _curves(runs, labels, lambda r, h: (h["liquid_mass"][0] - h["liquid_mass"]) / max(len(r.config.droplets), 1),
-                "evaporated mass per drop [kg]" if runs and _is_axis(runs[0]) else "evaporated mass per drop [kg/m]", "evaporated mass per drop (the paper's Fig. 16)",
-                out / "evaporated_mass.png"),
+                f"evaporated mass per drop [{'kg' if runs and _is_axis(runs[0]) else 'kg/m'}]",
+                "evaporated mass per drop (the paper's Fig. 16)", out / "evaporated_mass.png"),
     ]
 
 

@@ -14,7 +14,8 @@ that cylindrical coordinates add (no swirl):
 * momentum, pressure (eq. 4): -(1/rho) grad p = -(1/(rho r)) grad(p r) + (p / (rho r)) e_r.
   The pair sum takes p_i r_i and p_j r_j in place of eq. 4's pressures and divides by the
   ring mass; the hoop pressure p/(rho r) e_r is added as p_i V_i sum_j V_j r_j grad_i W_ij
-  / m_i, which is p_i A_i e_r / m_i in the continuum (sum_j V_j r_j grad_i W_ij = grad r).
+  / m_i (a wall neighbour's term with V_j^2 in place of V_i V_j), which is p_i A_i e_r / m_i
+  in the continuum (sum_j V_j r_j grad_i W_ij = grad r).
   The pressure force is then -V_i^2 r_i p_i sum_j grad_i W_ij - sum_j V_j r_j (V_j p_j -
   V_i p_i) grad_i W_ij: the first term is the planar scheme's ordering force (zero on a
   lattice, and up to the axis with the mirror images), so a uniform pressure exerts no

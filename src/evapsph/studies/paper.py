@@ -72,7 +72,10 @@ PAPER_LIFETIMES_3D = (4.2835, 24.0503)     # the 3D D^2-law lifetimes of its Fig
 
 
 def statements(single) -> list[str]:
-    """The paper's statements on the single drop beside ours (a markdown table)."""
+    """The paper's statements on the single drop beside ours (a markdown table): the surface
+    temperature, d^2 against the paper's two 3D D^2-law lifetimes, and the lifetimes of the
+    quasi-steady reference at the extreme surface temperatures: the 2D drop in its box
+    (planar runs) or the sphere in its far field (axisymmetric runs)."""
     from evapsph.analysis import theory as th
     from evapsph.physics.saturation import Saturation
 
@@ -87,19 +90,27 @@ def statements(single) -> list[str]:
     t_end = float(t[-1])
     sat = Saturation.from_config(cfg)
     R0 = math.sqrt(h["d2"][0]) / 2
-    R_inf = th.conformal_radius_square(min(cfg.domain.width, cfg.domain.height))
-    life_2d = [th.lifetime_2d(R0, R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0) for T in (T_hi, T_lo)]
-    rows = ["| statement | paper | evapsph |", "|---|---|---|",
-            f"| surface temperature over the run | {PAPER_SURFACE_T[0]:g} K falling to {PAPER_SURFACE_T[1]:g} K over "
-            f"{PAPER_SURFACE_T[2]:g} s | mean surface T {T_hi:.1f} K (after the first row) falling to {T_lo:.1f} K "
-            f"(at {t[i_lo]:.3g} s); {Ts[k24]:.1f} K at {t[k24]:.3g} s |",
-            f"| d^2/d0^2 at {t_end:g} s | between the 3D D^2 laws: {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[0]):.3f} "
-            f"(lifetime {PAPER_LIFETIMES_3D[0]:g} s) and {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[1]):.3f} "
-            f"({PAPER_LIFETIMES_3D[1]:g} s) | {d2[-1]:.4f} |",
-            f"| 2D lifetimes in this box at the extreme surface temperatures | - | {life_2d[0]:.2f} s at {T_hi:.1f} K, "
-            f"{life_2d[1]:.1f} s at {T_lo:.1f} K; our d^2 extrapolated linearly from the last half: "
-            f"{_extrapolated_lifetime(t, d2):.2f} s |", ""]
-    return rows
+    if cfg.domain.geometry == "axisymmetric":
+        R_inf = cfg.domain.far_field_radius or math.inf
+        where = (f"the quasi-steady sphere in its far field (R_inf = {R_inf * 1e3:g} mm)" if math.isfinite(R_inf)
+                 else "the quasi-steady sphere in unbounded gas")
+        life = [th.lifetime_sphere(R0, R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0) for T in (T_hi, T_lo)]
+        head = ["| statement | paper | evapsph (sphere) |", "|---|---|---|"]
+        life_row = f"| lifetime of {where} at the extreme surface temperatures | - |"
+    else:
+        R_inf = th.conformal_radius_square(min(cfg.domain.width, cfg.domain.height))
+        life = [th.lifetime_2d(R0, R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0) for T in (T_hi, T_lo)]
+        head = ["| statement | paper | evapsph |", "|---|---|---|"]
+        life_row = "| 2D lifetimes in this box at the extreme surface temperatures | - |"
+    return head + [
+        f"| surface temperature over the run | {PAPER_SURFACE_T[0]:g} K falling to {PAPER_SURFACE_T[1]:g} K over "
+        f"{PAPER_SURFACE_T[2]:g} s | mean surface T {T_hi:.1f} K (after the first row) falling to {T_lo:.1f} K "
+        f"(at {t[i_lo]:.3g} s); {Ts[k24]:.1f} K at {t[k24]:.3g} s |",
+        f"| d^2/d0^2 at {t_end:g} s | between the 3D D^2 laws: {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[0]):.3f} "
+        f"(lifetime {PAPER_LIFETIMES_3D[0]:g} s) and {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[1]):.3f} "
+        f"({PAPER_LIFETIMES_3D[1]:g} s) | {d2[-1]:.4f} |",
+        f"{life_row} {life[0]:.2f} s at {T_hi:.1f} K, {life[1]:.2f} s at {T_lo:.1f} K; our d^2 extrapolated "
+        f"linearly from the last half: {_extrapolated_lifetime(t, d2):.2f} s |", ""]
 
 
 def _extrapolated_lifetime(t: np.ndarray, d2: np.ndarray) -> float:
@@ -135,8 +146,9 @@ def _spacing_study(case: str, out: Path, study: str, base: list[str], end: float
     labels = [f"C = {C}" for C in SPACINGS]
     paths = compare_figures(runs + [ref], out / study / "comparison", labels + ["single, C = 10 box"])
     # the paper shows C = 2, 7, 10 in Figs. 14-15, but 7 is not in its study: we show 6
-    pick = [runs[0], runs[SPACINGS.index(6)] if 6 in SPACINGS else runs[len(runs) // 2], runs[-1], ref]
-    names = ["C = 2", "C = 6", "C = 10", "single"]
+    mid = SPACINGS.index(6) if 6 in SPACINGS else len(SPACINGS) // 2
+    pick = [runs[0], runs[mid], runs[-1], ref]
+    names = [f"C = {SPACINGS[0]}", f"C = {SPACINGS[mid]}", f"C = {SPACINGS[-1]}", "single"]
     grids = [snapshot_grid(pick, names, "T", out / study / "comparison" / "temperature_vs_C.png", "T [K]"),
              snapshot_grid(pick, names, "Y", out / study / "comparison" / "vapour_vs_C.png", "Y")]
     m_ref = ref.history["liquid_mass"][0] - ref.history["liquid_mass"][-1]
@@ -148,37 +160,6 @@ def _spacing_study(case: str, out: Path, study: str, base: list[str], end: float
         smallest = C
     return {"failed": [], "ratios": ratios, "smallest": smallest, "figures": [paths[1], *grids],
             "K": runs[0].config.evaporation.acceleration}
-
-
-def sphere_statements(single) -> list[str]:
-    """The single sphere's d^2 and surface temperature beside the 3D references: the
-    paper's two D^2-law lifetimes and the quasi-steady sphere in this run's far field at
-    the extreme surface temperatures (a markdown table)."""
-    from evapsph.analysis import theory as th
-    from evapsph.physics.saturation import Saturation
-
-    cfg, h = single.config, single.history
-    liq, gas = cfg.liquid, cfg.gas
-    t, Ts = h["t"], h["interface_T_mean"]
-    d2 = h["d2"] / h["d2"][0]
-    T_hi = float(np.nanmax(Ts[1:])) if Ts.size > 1 else float("nan")
-    T_lo = float(np.nanmin(Ts[1:])) if Ts.size > 1 else float("nan")
-    t_end = float(t[-1])
-    sat = Saturation.from_config(cfg)
-    R0 = math.sqrt(h["d2"][0]) / 2
-    R_inf = cfg.domain.far_field_radius or math.inf
-    life = [th.lifetime_sphere(R0, R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0) if math.isfinite(T)
-            else float("nan") for T in (T_hi, T_lo)]
-    far = f"its far field (R_inf = {R_inf * 1e3:g} mm)" if math.isfinite(R_inf) else "unbounded gas"
-    return ["| statement | paper | evapsph (sphere) |", "|---|---|---|",
-            f"| surface temperature over the run | {PAPER_SURFACE_T[0]:g} K falling to {PAPER_SURFACE_T[1]:g} K over "
-            f"{PAPER_SURFACE_T[2]:g} s (its 2D drop) | {T_hi:.1f} K (after the first row) falling to {T_lo:.1f} K |",
-            f"| d^2/d0^2 at {t_end:.3g} s | between the 3D D^2 laws: {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[0]):.3f} "
-            f"(lifetime {PAPER_LIFETIMES_3D[0]:g} s) and {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[1]):.3f} "
-            f"({PAPER_LIFETIMES_3D[1]:g} s) | {d2[-1]:.4f} |",
-            f"| lifetime of the quasi-steady sphere in {far} at the extreme surface temperatures | - | "
-            f"{life[0]:.2f} s at {T_hi:.1f} K, {life[1]:.2f} s at {T_lo:.1f} K; our d^2 extrapolated linearly from "
-            f"the last half: {_extrapolated_lifetime(t, d2):.2f} s |", ""]
 
 
 def _spheres(out: Path, rep: "_Report", ends: dict, quick: bool, quiet: bool, workers: int, planar: dict) -> None:
@@ -230,7 +211,7 @@ def _spheres(out: Path, rep: "_Report", ends: dict, quick: bool, quiet: bool, wo
                   f"t = {h['t'][-1]:.3g} s: d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.5f}, liquid T "
                   f"{h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K. Figures: spheres_d2_against_time.png "
                   "(with the 3D law at the extreme surface temperatures), spheres_temperature.png.", "",
-                  *sphere_statements(single)]
+                  *statements(single)]
     rep.add("spheres", lines)
 
 def _copy(src: Path, dst: Path) -> Path:

@@ -23,6 +23,16 @@ from evapsph.verification.checks import (Check, _advance_sampling, _variant, dam
     decay_rate, oscillation_period, rayleigh_period)
 
 
+def _at_rest(centre, radius: float, margin: float):
+    """A sampler of a drop at rest: (t, Laplace jump, largest fluid speed), the jump between
+    the particles at least ``margin`` inside and outside the surface (dg.pressure_jump)."""
+    def sample(s):
+        st = s.state
+        return (s.t, dg.pressure_jump(st.x, st.phase, st.p, centre, radius, margin),
+                float(np.hypot(*st.v[st.phase != BOUNDARY].T).max()))
+    return sample
+
+
 def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4, **over) -> list[Check]:
     """A drop at rest: Laplace jump sigma/R and spurious currents (validation.md)."""
     dx = radius / r_over_dx
@@ -35,12 +45,7 @@ def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3
     sigma, rho_l = cfg.liquid.sigma, cfg.liquid.rho
     centre = (box / 2, box / 2)
 
-    def sample(s):
-        st = s.state
-        return (s.t, dg.pressure_jump(st.x, st.phase, st.p, centre, radius, 2 * s.support),
-                float(np.hypot(*st.v[st.phase != BOUNDARY].T).max()))
-
-    rows = np.array(_advance_sampling(sim, end_time, end_time / 50, sample))
+    rows = np.array(_advance_sampling(sim, end_time, end_time / 50, _at_rest(centre, radius, 2 * sim.support)))
     t, jump, vmax = rows.T
     late = t >= 0.5 * end_time
     dp = float(jump[late].mean())
@@ -104,13 +109,9 @@ def static_sphere(end_time: float = 3e-3, **over) -> list[Check]:
     d = cfg.droplets[0]
     u_cap = math.sqrt(cfg.liquid.sigma / (cfg.liquid.rho * d.radius))
 
-    def sample(s):
-        st = s.state
-        return (s.t, dg.pressure_jump(st.x, st.phase, st.p, (0.0, d.y), d.radius, 0.5 * d.radius),
-                float(np.hypot(*st.v[st.phase != BOUNDARY].T).max()) / u_cap)
-
-    rows = np.array(_advance_sampling(sim, end_time, 2.5e-4, sample))
+    rows = np.array(_advance_sampling(sim, end_time, 2.5e-4, _at_rest((0.0, d.y), d.radius, 0.5 * d.radius)))
     t, jump, speed = rows.T
+    speed = speed / u_cap
     series = {"t": t, "jump / (2 sigma/R)": jump / (2 * cfg.liquid.sigma / d.radius), "max speed / u_cap": speed}
     name = f"static sphere R/dx={d.radius / cfg.domain.dx:.3g}"
     return [Check(f"{name}: Laplace jump", float(jump[-1]), 2 * cfg.liquid.sigma / d.radius, 0.05, "Pa",
@@ -150,6 +151,7 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
                   series={"t": t, "m (z^2 - r^2/2)": sig},
                   details={"lamb_period": ref, "fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"],
                            "lamb_decay_rate": lamb_rate, "lattice_predicted_period_error": lattice})]
+
 
 def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0.025, 0.05, 0.1, 0.2),
                     variants: dict | None = None, radius: float = 3e-4) -> list[dict]:
