@@ -531,7 +531,7 @@ def test_a_sphere_whose_surface_rings_lost_area_settles():
     the evaporating case's): the liquid rings within 1.5 dx of the surface at 0.7 of their
     mass (so of their area), the gas rings there at 1.3. The liquid's rms speed from 5 to
     6 ms stays below 0.05 sqrt(sigma/(rho R)) (measured 0.022-0.033; the planar drop with
-    the same start: 0.009). With the hoop weight V_j^2 r_j it broke up within 1 ms (and at
+    the same start: 0.009-0.010). With the hoop weight V_j^2 r_j it broke up within 1 ms (and at
     0.9 / 1.1 kept 0.06-0.11): its spurious force p grad V / (rho V) pushed toward the
     larger rings (physics.axisymmetric)."""
     sim = Simulation(load_config(CASE, ["domain.dx=4e-5"]))
