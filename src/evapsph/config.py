@@ -159,6 +159,12 @@ class Numerics(_Section):
         "gauge", "-", "pressure in S_k of eq. 19: p - p_r (default) or p as in the paper")
     artificial_stress_n: int = _f(4, "-", "exponent n of f_ij in eq. 17", ge=1, le=12)
     eta: float = _f(0.1, "-", "eta / h in the viscous term's regularisation", gt=0)
+    ring_refinement: bool = _f(
+        True, "-", "axisymmetric runs: split rings the flow spread thin, merge rings it crowded (physics/ring_refinement.py; "
+        "planar runs never refine)")
+    ring_split_above: float = _f(1.8, "-", "areal mass m / (r rho_ref dx^2) above which a ring splits in two", gt=1, le=10)
+    ring_merge_below: float = _f(0.4, "-", "areal mass below which a ring merges into its nearest ring of its phase",
+                                 ge=0, lt=1)
     initial_pressure: Literal["laplace", "reference"] = _f(
         "laplace", "-", "initial liquid pressure: p_r + sigma/R_eq (at rest) or p_r")
 
@@ -264,6 +270,10 @@ class Config(_Section):
         if ev.enabled and ev.frozen and not (ev.heat_transfer or ev.mass_transfer):
             raise ValueError("[evaporation] frozen = true with heat_transfer and mass_transfer both false has nothing "
                              "to evolve; switch one of them on")
+        num = self.numerics
+        if num.ring_merge_below * 2.0 >= num.ring_split_above:
+            raise ValueError(f"[numerics] ring_merge_below = {num.ring_merge_below:g} must be below half of "
+                             f"ring_split_above = {num.ring_split_above:g}, or a merged ring would split again")
         if ev.split_min_distance >= ev.split_distance:
             raise ValueError(f"[evaporation] split_min_distance = {ev.split_min_distance:g} must be below "
                              f"split_distance = {ev.split_distance:g} (both in dx)")

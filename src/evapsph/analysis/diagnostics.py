@@ -238,6 +238,24 @@ def gas_depths(x, phase, m, dx, rho=None, h_factor: float = 1.3, level: float = 
     return out
 
 
+def meridian_plane(x, phase, m):
+    """An axisymmetric state as a planar one: the rings and their mirror images (-r, z)
+    across the axis, each with its areal mass m / r (so m / rho is its area), for the
+    planar diagnostics (:func:`gas_depths`, :func:`colour_field`)."""
+    mirror = x * np.array([-1.0, 1.0])
+    areal = m / np.maximum(x[:, 0], 1e-300)
+    return np.concatenate([x, mirror]), np.concatenate([phase, phase]), np.concatenate([areal, areal])
+
+
+def sphere_moment(x, phase, m, zc: float) -> float:
+    """The ring-mass moment sum m (z - zc)^2 - r^2 / 2 of the liquid: the signal of an
+    axisymmetric drop's mode 2 about z = zc (the Legendre P_2 shape, r^2 P_2(cos theta))."""
+    liq = phase == LIQUID
+    z = x[liq, 1] - zc
+    r = x[liq, 0]
+    return float((m[liq] * (z * z - 0.5 * r * r)).sum())
+
+
 def pressure_jump(x, phase, p, centre, radius, margin):
     """Mean liquid minus mean gas pressure, each over particles at least ``margin`` from
     the interface r = radius (the gas also ``margin`` from the box walls is not

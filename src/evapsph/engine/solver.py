@@ -60,6 +60,7 @@ from evapsph.physics.momentum import pair_table
 from evapsph.physics.energy import conductivity_table
 from evapsph.physics.mass_transfer import STEFAN_Y
 from evapsph.physics.merge_split import merge_and_split, split_candidates
+from evapsph.physics import ring_refinement
 from evapsph.engine.rates import passes
 from evapsph.physics.axisymmetric import hoop_density_rate, hoop_viscous, reflect_at_axis
 from evapsph.physics.saturation import Saturation
@@ -230,6 +231,8 @@ class Simulation:
         self.wall_impulse = np.zeros(2)
         self.csf_impulse = np.zeros(2)
         self.momentum0 = self.fluid_momentum()
+        self.refine = self.axis and bool(num.ring_refinement)
+        self.refinements = 0  # rings split plus rings merged by refine_rings
         self._init_transfer()
 
     def _init_transfer(self):
@@ -456,6 +459,8 @@ class Simulation:
             s.rho[:] = self._rho_tmp
         if self.evaporation and self.cfg.evaporation.merge_split:
             self.merge_split()
+        if self.refine:
+            self.refine_rings()
         update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
         return dt
 
@@ -579,6 +584,52 @@ class Simulation:
             nl.invalidate()
         return n
 
+    def refine_rings(self) -> int:
+        """Axisymmetric runs: split the rings the flow spread thin and merge those it
+        crowded (:mod:`evapsph.physics.ring_refinement`); returns how many changed."""
+        s, num = self.state, self.cfg.numerics
+        nl = self.neighbours
+        if nl.n != s.n:
+            return 0
+        dx = self.cfg.domain.dx
+        splits, sites, merges = ring_refinement.plan(
+            s.x, s.m, s.phase, self.props.rho_ref, nl.start, nl.end, nl.nbr, nl.w, self.layout.cell_area,
+            num.ring_split_above, num.ring_merge_below, 0.5 * dx, (0.4 * dx) ** 2)
+        if not (splits.size or merges.size):
+            return 0
+        fields, src = ring_refinement.apply(s, splits, sites, merges)
+        self._reindex(fields, src)
+        self.refinements += splits.size + merges.shape[0]
+        return splits.size + merges.shape[0]
+
+    def _reindex(self, fields: dict, src: np.ndarray) -> None:
+        """Take new particle arrays (a changed count): the state's fields from ``fields``,
+        and every per-particle work array carried over from the particle each came from
+        (``src``: the old index of each new particle)."""
+        n_old = self.state.n
+        for k, v in fields.items():
+            setattr(self.state, k, v)
+
+        moved = {}  # by id, so that an array held twice (e.g. in _lap_args) stays one array
+
+        def carry(a):
+            if not (isinstance(a, np.ndarray) and a.ndim and a.shape[0] == n_old):
+                return a
+            if id(a) not in moved:
+                moved[id(a)] = a[src]
+            return moved[id(a)]
+
+        for k, v in list(vars(self).items()):
+            if k == "state":
+                continue
+            if isinstance(v, np.ndarray):
+                setattr(self, k, carry(v))
+            elif isinstance(v, tuple):
+                setattr(self, k, tuple(carry(a) for a in v))
+        self._stages = None
+        self.colour = (self.state.phase == LIQUID).astype(np.float64)
+        self.neighbours.invalidate()
+
     def advance(self, t_end: float, max_steps: int = 0) -> None:
         """Step until ``t_end`` (exactly) or ``max_steps`` steps."""
         n0 = self.step_count
@@ -592,7 +643,7 @@ class Simulation:
 
     # --- restart ------------------------------------------------------------------
     _SCALARS = ("t", "flow_t", "step_count", "dt", "absorbed_mass", "evaporated_mass", "wall_heat", "transfer_enthalpy",
-                "merges", "energy0", "mass0", "liquid_mass0", "vapour0")
+                "merges", "refinements", "energy0", "mass0", "liquid_mass0", "vapour0")
     _ARRAYS = ("wall_impulse", "csf_impulse", "momentum0")
 
     def snapshot(self) -> dict:
@@ -610,13 +661,17 @@ class Simulation:
 
     def restore(self, snap: dict) -> None:
         """Inverse of :meth:`snapshot`."""
+        n_old, n_new = self.state.n, snap["state/m"].size
+        if n_new != n_old:  # a refined axisymmetric run: the work arrays are refilled by the next step
+            self._reindex({k: snap[f"state/{k}"].copy() for k in self.state.as_dict()},
+                          np.minimum(np.arange(n_new), n_old - 1))
         for k in self.state.as_dict():
             getattr(self.state, k)[...] = snap[f"state/{k}"]
         for k in self._ARRAYS:
             getattr(self, k)[...] = snap[f"sim/{k}"]
         for k, v in snap["scalars"].items():
             if k in self._SCALARS:
-                setattr(self, k, int(v) if k in ("step_count", "merges") else float(v))
+                setattr(self, k, int(v) if k in ("step_count", "merges", "refinements") else float(v))
         if "flow_t" not in snap["scalars"]:  # a checkpoint from before the ramp
             self.flow_t = self.t / self.K
         self.colour[:] = self.state.phase == LIQUID

@@ -135,10 +135,7 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     d = cfg.droplets[0]
 
     def moment(s):
-        liq = s.state.phase == LIQUID
-        z = s.state.x[liq, 1] - d.y
-        r = s.state.x[liq, 0]
-        return s.t, float((s.state.m[liq] * (z * z - 0.5 * r * r)).sum())
+        return s.t, dg.sphere_moment(s.state.x, s.state.phase, s.state.m, d.y)
 
     rows = np.array(_advance_sampling(sim, end_time, end_time / 200, moment))
     t, sig = rows[:, 0], rows[:, 1]
@@ -294,6 +291,49 @@ def merged_drop_ringing(end_time: float = 2e-2, dx: float | None = None, t_fit: 
               details=details),
         Check(f"{name}: mode-2 decay rate against Lamb for R_m", fit["decay_rate"], lamb, 0.20, "1/s",
               series=series, details=details),
+    ]
+
+
+def merged_sphere_ringing(end_time: float = 5e-3, t_fit: float = 1e-3, every: float = 5e-5, **over) -> list[Check]:
+    """``droplet-coalescence-axisymmetric``: two touching water spheres of radius R merge
+    head-on into one of R_m = 2^(1/3) R (volume), which rings in its axisymmetric mode 2.
+    Over ``end_time``: the liquid volume 2 pi sum m / rho, no gas deeper than h inside the
+    liquid at any sample (the meridian plane mirrored about the axis), and the ringing of
+    the moment sum m ((z - z_c)^2 - r^2 / 2) about the liquid's centroid: its damped-sine
+    fit from ``t_fit`` on against Lamb's mode-2 period for R_m (within 10 %); the fit's
+    decay rate and Lamb's 5 nu / R_m^2 go in ``details`` (the scheme's own damping
+    dominates water's, as for the planar merged drop)."""
+    cfg = load_config("droplet-coalescence-axisymmetric", [f"{k}={v}" for k, v in over.items()])
+    sim = Simulation(cfg)
+    dx, h = cfg.domain.dx, sim.h
+
+    def sample(sm):
+        st = sm.state
+        liq = st.phase == LIQUID
+        zc = float((st.m[liq] * st.x[liq, 1]).sum() / st.m[liq].sum())
+        xm, ph, am = dg.meridian_plane(st.x, st.phase, st.m)
+        depth = dg.gas_depths(xm, ph, am, dx, rho=np.concatenate([st.rho, st.rho]), h_factor=cfg.domain.h_factor)
+        return (sm.t, float((st.m[liq] / st.rho[liq]).sum()), depth.max(initial=0.0) / h,
+                dg.sphere_moment(st.x, st.phase, st.m, zc), st.n)
+
+    t, vol, pen, moment, n = np.array(_advance_sampling(sim, end_time, every, sample)).T
+    R_m = 2.0 ** (1.0 / 3.0) * cfg.droplets[0].radius
+    T_ref = lamb_period_sphere(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, R_m)
+    sel = t >= t_fit
+    fit = damped_sine_fit(t[sel], moment[sel])
+    series = {"t": t, "m (z^2 - r^2/2)": moment, "volume_change": vol / vol[0] - 1, "penetration_h": pen,
+              "particles": n}
+    details = {"fit": fit, "lamb_period": T_ref, "crossings_period": oscillation_period(t[sel], moment[sel]),
+               "lamb_decay_rate": lamb_decay_rate_sphere(2, cfg.liquid.mu / cfg.liquid.rho, R_m),
+               "refinements": sim.refinements, "particles": [int(n[0]), int(n[-1])]}
+    name = f"merged sphere to {end_time * 1e3:g} ms"
+    return [
+        Check(f"{name}: liquid volume change", float(np.abs(vol / vol[0] - 1).max()), 0.0, 0.02, "", kind="max",
+              series=series),
+        Check(f"{name}: deepest gas particle inside liquid / h (any sample)", float(pen.max()), 0.0, 1.0, "",
+              kind="max", series=series),
+        Check(f"{name}: mode-2 period against Lamb's for R_m", fit["period"], T_ref, 0.10, "s", series=series,
+              details=details),
     ]
 
 

@@ -9,7 +9,7 @@ import numpy as np
 from evapsph.config import load_config
 from evapsph.io.output import atomic_write_text, save_figure
 from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalescence, merged_drop_ringing,
-                                            oscillating_drop, oscillating_sphere, square_drop, static_drop,
+                                            merged_sphere_ringing, oscillating_drop, oscillating_sphere, square_drop, static_drop,
                                             static_sphere, viscous_decay)
 from evapsph.verification.checks import Check, _guard
 
@@ -63,7 +63,8 @@ def validate(out: Path, quick: bool = False) -> Path:
                    _guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
     groups.append(("Sphere capillarity (axisymmetric)",
                    _guard("static sphere", static_sphere, 3e-3 if quick else 5e-3)
-                   + _guard("oscillating sphere", oscillating_sphere, 3e-3 if quick else 4e-3)))
+                   + _guard("oscillating sphere", oscillating_sphere, 3e-3 if quick else 4e-3)
+                   + _guard("merged sphere", merged_sphere_ringing, 5e-3)))
     groups += _evaporation_groups(quick)
     elapsed = time.perf_counter() - t0
     lines = ["# evapsph validation report", "",

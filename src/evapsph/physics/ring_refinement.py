@@ -1,0 +1,189 @@
+"""Ring refinement of the axisymmetric mode: split rings the flow has spread thin, merge
+rings it has crowded (not in the paper; physics.md has no axisymmetric mode; this module
+is our addition, docs/axisymmetric.md "Ring refinement").
+
+A ring keeps its mass per radian m as it moves, so its area in the meridian plane,
+A = m / (rho r), goes as 1/r: a flow toward the axis spreads the rings apart in the
+meridian plane (a ring at a retreating pole of a merging drop reached 5 times its lattice
+area within 0.5 ms) and a flow away from it crowds them (0.3 times at the spreading
+neck). A spread ring has too few neighbours in the direction it was stretched, and the
+run broke at the first such rings. Refinement is the remedy of adaptive SPH (the splitting
+and merging of Feldman & Bonet 2007 and Vacondio et al. 2013), applied to the ring's
+areal mass gamma = m / (r rho_ref dx^2) (1 on the initial lattice), in both phases:
+
+* a ring with gamma > ``split_above`` splits in two, at r_s +- (dx/2) e with e the
+  direction in which its neighbours stand farthest apart (the eigenvector of the smaller
+  eigenvalue of sum_j W_ij r_ij r_ij^T, mirror images across the axis included); the
+  daughters share the mass per radian in proportion to their radii (the same areal mass,
+  half the parent's), and take its velocity, density, T and Y, so the ring's mass,
+  momentum, vapour mass and energy are conserved exactly. A split is skipped if a daughter
+  would stand within 0.4 dx of another particle or at less than half the
+  parent's radius (e is then taken along the axis first);
+* a ring with gamma < ``merge_below`` merges into its nearest neighbour of its own phase
+  (not one already refined in this pass), if the merged ring's areal mass stays below
+  ``split_above``: mass, vapour mass and volume add, position and velocity are mass
+  weighted (momentum conserved), T is mass weighted (sum m c_p T conserved in a phase).
+
+The particle count changes (the engine reallocates its arrays,
+``Simulation.refine_rings``). Planar runs never refine: there a particle's area changes
+only with its density.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from evapsph.physics.phases import BOUNDARY
+
+
+@njit(cache=True)
+def _sparse_direction(i, start, end, nbr, w, x):
+    """Unit vector along which i's neighbours stand farthest apart (the smaller
+    eigenvalue's eigenvector of sum_j W_ij r_ij r_ij^T; mirror images included)."""
+    sxx = 0.0
+    sxy = 0.0
+    syy = 0.0
+    for k in range(start[i], end[i]):
+        j = nbr[k]
+        sj = 1.0
+        if j < 0:
+            j, sj = -j - 1, -1.0
+        if w[k] <= 0.0:
+            continue
+        dx = sj * x[j, 0] - x[i, 0]
+        dy = x[j, 1] - x[i, 1]
+        sxx += w[k] * dx * dx
+        sxy += w[k] * dx * dy
+        syy += w[k] * dy * dy
+    # smaller eigenvalue of [[sxx, sxy], [sxy, syy]] and its eigenvector
+    half_tr = 0.5 * (sxx + syy)
+    disc = math.sqrt(max(0.25 * (sxx - syy) ** 2 + sxy * sxy, 0.0))
+    lam = half_tr - disc
+    if abs(sxy) > 1e-30 * (sxx + syy + 1e-300):
+        ex, ey = lam - syy, sxy
+    elif sxx <= syy:
+        ex, ey = 1.0, 0.0
+    else:
+        ex, ey = 0.0, 1.0
+    n = math.sqrt(ex * ex + ey * ey)
+    return ex / n, ey / n
+
+
+@njit(cache=True)
+def _crowded(px, py, skip, start, end, nbr, x, dmin2):
+    """True if (px, py) stands within sqrt(dmin2) of a neighbour of ``skip`` (not itself)."""
+    for k in range(start[skip], end[skip]):
+        j = nbr[k]
+        sj = 1.0
+        if j < 0:
+            j, sj = -j - 1, -1.0
+        elif j == skip:
+            continue
+        dx = sj * x[j, 0] - px
+        dy = x[j, 1] - py
+        if dx * dx + dy * dy < dmin2:
+            return True
+    return False
+
+
+@njit(cache=True)
+def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_below, half, dmin2):
+    """Which rings split (and where) and which merge, in one sequential, deterministic pass.
+
+    Returns (splits, sites, merges): ``splits`` the indices of the rings that split,
+    ``sites`` their daughters' positions (k, 4) = (r1, z1, r2, z2), ``merges`` (k, 2) rows
+    (a, b): ring a merges into ring b. No ring takes part twice."""
+    n = m.size
+    gamma = np.empty(n)
+    for i in range(n):
+        gamma[i] = m[i] / (x[i, 0] * rho_ref[phase[i]] * area) if phase[i] != BOUNDARY and x[i, 0] > 0 else 1.0
+    used = np.zeros(n, np.bool_)
+    order = np.argsort(-gamma)
+    splits = np.empty(n, np.int64)
+    sites = np.empty((n, 4))
+    ns = 0
+    for q in range(n):
+        s = order[q]
+        if gamma[s] <= split_above:
+            break
+        ex, ey = _sparse_direction(s, start, end, nbr, w, x)
+        for attempt in range(2):
+            if attempt == 1:
+                if ex == 0.0:
+                    break
+                ex, ey = 0.0, 1.0  # along the axis
+            r1, z1 = x[s, 0] + half * ex, x[s, 1] + half * ey
+            r2, z2 = x[s, 0] - half * ex, x[s, 1] - half * ey
+            if min(r1, r2) < 0.5 * x[s, 0]:
+                continue
+            if _crowded(r1, z1, s, start, end, nbr, x, dmin2) or _crowded(r2, z2, s, start, end, nbr, x, dmin2):
+                continue
+            splits[ns] = s
+            sites[ns, 0], sites[ns, 1], sites[ns, 2], sites[ns, 3] = r1, z1, r2, z2
+            ns += 1
+            used[s] = True
+            break
+    merges = np.empty((n, 2), np.int64)
+    nm = 0
+    for q in range(n - 1, -1, -1):
+        a = order[q]
+        if gamma[a] >= merge_below:
+            break
+        if used[a]:
+            continue
+        best = -1
+        d2best = math.inf
+        for k in range(start[a], end[a]):
+            j = nbr[k]
+            if j < 0 or j == a or used[j] or phase[j] != phase[a]:
+                continue
+            dx = x[j, 0] - x[a, 0]
+            dy = x[j, 1] - x[a, 1]
+            d2 = dx * dx + dy * dy
+            if d2 < d2best:
+                d2best = d2
+                best = j
+        if best < 0:
+            continue
+        mt = m[a] + m[best]
+        r = (m[a] * x[a, 0] + m[best] * x[best, 0]) / mt
+        if mt / (r * rho_ref[phase[a]] * area) >= split_above:
+            continue
+        merges[nm, 0] = a
+        merges[nm, 1] = best
+        nm += 1
+        used[a] = True
+        used[best] = True
+    return splits[:ns], sites[:ns], merges[:nm]
+
+
+def apply(state, splits, sites, merges):
+    """The refined particle arrays and, for each new particle, the old index it came from
+    (a daughter: its parent; the rest: themselves). Conserves mass, momentum, vapour mass,
+    volume and, within a phase, sum m c_p T to round-off."""
+    x, v, rho, m, T, Y, M = (a.copy() for a in (state.x, state.v, state.rho, state.m, state.T, state.Y, state.M))
+    keep = np.ones(m.size, bool)
+    for a, b in merges:
+        ma, mb = m[a], m[b]
+        mt = ma + mb
+        vol = ma / rho[a] + mb / rho[b]
+        x[b] = (ma * x[a] + mb * x[b]) / mt
+        v[b] = (ma * v[a] + mb * v[b]) / mt
+        T[b] = (ma * T[a] + mb * T[b]) / mt
+        m[b] = mt
+        M[b] = M[a] + M[b]
+        Y[b] = M[b] / mt if M[b] else Y[b]
+        rho[b] = mt / vol
+        keep[a] = False
+    share = sites[:, 0] / (sites[:, 0] + sites[:, 2])  # the first daughter's part of the mass per radian
+    m2, M2 = m[splits] * (1.0 - share), M[splits] * (1.0 - share)
+    m[splits] *= share
+    M[splits] *= share
+    x2 = sites[:, 2:4].copy()
+    x[splits] = sites[:, 0:2]
+    src = np.concatenate([np.flatnonzero(keep), splits])
+    fields = {"x": (x, x2), "v": (v, v[splits]), "rho": (rho, rho[splits]), "m": (m, m2), "p": (state.p, state.p[splits]),
+              "phase": (state.phase, state.phase[splits]), "T": (T, T[splits]), "Y": (Y, Y[splits]), "M": (M, M2)}
+    return {k: np.concatenate([a[keep], b]) for k, (a, b) in fields.items()}, src
