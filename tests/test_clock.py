@@ -201,6 +201,28 @@ def test_the_clock_warns_past_its_bounds():
     assert clock.assess(load_config("static-droplet")) is None
 
 
+def test_the_clock_bounds_of_a_sphere_use_the_spheres_outflow_and_lifetime():
+    """An axisymmetric run is a sphere: u_s = D ln(1+B) / (R (1 - R/R_inf)) and the sphere's
+    lifetime in its far field, not the 2D law's (which gave the sphere case Mach 0.058 and
+    154 capillary times at K = 100; it is 0.108 and 65.7, past both bounds)."""
+    import math
+
+    from evapsph.analysis import theory
+
+    cfg = load_config("single-evaporation-axisymmetric")
+    a = clock.assess(cfg)
+    R, R_inf = cfg.droplets[0].radius, cfg.domain.far_field_radius
+    planar = clock.assess(load_config("single-evaporation-axisymmetric", ['domain.geometry="planar"',
+                                                                          "droplets.0.x=3e-3", "domain.width=6e-3"]))
+    # the same drop, far field and gas: the outflows differ by ln(R_inf/R) / (1 - R/R_inf)
+    assert a.stefan_mach / planar.stefan_mach == pytest.approx(math.log(R_inf / R) / (1 - R / R_inf), rel=1e-12)
+    Y_s = float(clock.Saturation.from_config(cfg)(cfg.liquid.T0))
+    assert a.lifetime == pytest.approx(theory.lifetime_sphere(R, R_inf, cfg.liquid.rho, cfg.gas.rho, cfg.gas.D, Y_s),
+                                       rel=1e-12)
+    assert a.stefan_mach == pytest.approx(0.108, abs=5e-4) and a.warning is not None
+    assert clock.assess(load_config("single-evaporation-axisymmetric", ["evaporation.acceleration=60"])).warning is None
+
+
 def test_acceleration_leaves_a_capillary_case_unchanged():
     """K only scales transport: a capillary case is unchanged by it, bit for bit."""
     a = Simulation(load_config("static-droplet", ["domain.dx=8e-5"]))

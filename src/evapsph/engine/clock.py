@@ -13,12 +13,18 @@ the transport. Every time the user sees is transport (physical) time.
 
 Where K breaks the physics, two numbers say it (:func:`assess`):
 
-* the Stefan flow's Mach number K u_s / c_g, with u_s = D ln(1+B) / (R ln(R_inf/R)) the
-  2D quasi-steady outflow at the surface at the initial liquid temperature: the flow the
-  clock speeds up must stay nearly incompressible (density error ~ Ma^2); bound 0.1;
-* the drop's lifetime in flow time, t_life / K (the 2D law at the initial surface state),
-  over the capillary time sqrt(rho_l R^3 / sigma): the drop must relax its shape many
-  times while it shrinks; bound 100.
+* the Stefan flow's Mach number K u_s / c_g, with u_s the quasi-steady outflow at the
+  surface at the initial liquid temperature: D ln(1+B) / (R ln(R_inf/R)) for the planar
+  (2D) drop, D ln(1+B) / (R (1 - R/R_inf)) for the sphere of an axisymmetric run (2.6 x
+  the 2D value at R_inf = 10 R): the flow the clock speeds up must stay nearly
+  incompressible (density error ~ Ma^2); bound 0.1;
+* the drop's lifetime in flow time, t_life / K (the 2D law, or the sphere's, at the
+  initial surface state), over the capillary time sqrt(rho_l R^3 / sigma): the drop must
+  relax its shape many times while it shrinks; bound 100.
+
+R_inf is ``[domain] far_field_radius`` where it is set; otherwise the inner conformal
+radius of the square box (planar) or the distance from the drop to the nearest wall
+(axisymmetric).
 
 Past either bound the run warns (it still runs). The accepted maximum is
 :data:`evapsph.config.ACCELERATION_MAX`.
@@ -41,7 +47,7 @@ class ClockAssessment:
     K: float
     stefan_mach: float        # K u_s / c_g
     lifetime_ratio: float     # (t_life / K) / t_capillary
-    lifetime: float           # 2D quasi-steady lifetime at the initial state [s]
+    lifetime: float           # quasi-steady lifetime at the initial state (2D or sphere) [s]
 
     @property
     def warning(self) -> str | None:
@@ -65,15 +71,28 @@ def assess(cfg) -> ClockAssessment | None:
     K = float(ev.acceleration)
     liq, gas = cfg.liquid, cfg.gas
     R = min(d.equivalent_radius for d in cfg.droplets)
-    R_inf = max(theory.conformal_radius_square(min(cfg.domain.width, cfg.domain.height)), 1.5 * R)
+    dom = cfg.domain
+    sphere = dom.geometry == "axisymmetric"
+    if dom.far_field_radius:
+        R_inf = dom.far_field_radius
+    elif sphere:
+        d = cfg.droplets[0]
+        R_inf = min(dom.width, d.y, dom.height - d.y)
+    else:
+        R_inf = theory.conformal_radius_square(min(dom.width, dom.height))
+    R_inf = max(R_inf, 1.5 * R)
     Y_s = float(Saturation.from_config(cfg)(liq.T0))
     Y_inf = gas.Y0
     if Y_s <= Y_inf or gas.D <= 0:
         return ClockAssessment(K, 0.0, math.inf, math.inf)
     lnB = math.log1p(theory.spalding(Y_s, Y_inf))
-    u_s = gas.D * lnB / (R * math.log(R_inf / R))
+    if sphere:
+        u_s = gas.D * lnB / (R * (1.0 - R / R_inf))
+        life = theory.lifetime_sphere(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
+    else:
+        u_s = gas.D * lnB / (R * math.log(R_inf / R))
+        life = theory.lifetime_2d(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
     mach = K * u_s / cfg.numerics.sound_speed_gas
-    life = theory.lifetime_2d(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
     t_cap = math.sqrt(liq.rho * R**3 / liq.sigma) if liq.sigma > 0 else 0.0
     ratio = (life / K) / t_cap if t_cap > 0 else math.inf
     return ClockAssessment(K, mach, ratio, life)
