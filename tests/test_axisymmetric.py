@@ -30,6 +30,8 @@ COARSE = ["domain.dx=4e-5", "droplets.0.radius=3.2e-4"]  # R/dx = 8, a quarter o
     (["numerics.gradient_correction=true"], "[numerics] gradient_correction"),
     (["droplets.0.mode=4", "droplets.0.amplitude=0.1"], "mode = 4"),
     (["domain.gravity=[1.0, 0.0]"], "[domain] gravity"),
+    (["numerics.ring_merge_below=0.9", "numerics.ring_split_above=1.5"], "[numerics] ring_merge_below = 0.9"),
+    (["numerics.ring_split_above=0.8"], "[numerics] ring_split_above"),
 ])
 def test_bad_axisymmetric_input_is_one_line_naming_the_key(overrides, needle):
     with pytest.raises(ConfigError) as err:

@@ -5,9 +5,8 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-import pytest
 
-from evapsph import ConfigError, Simulation, load_config
+from evapsph import Simulation, load_config
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.verification import capillary as V
 
@@ -120,16 +119,6 @@ def test_a_refined_run_resumes_bit_for_bit():
     for k, v in sim.state.as_dict().items():
         assert np.array_equal(getattr(fresh.state, k), v), k
     assert fresh.refinements == sim.refinements and fresh.t == sim.t
-
-
-@pytest.mark.parametrize("overrides,needle", [
-    (["numerics.ring_merge_below=0.9", "numerics.ring_split_above=1.5"], "[numerics] ring_merge_below = 0.9"),
-    (["numerics.ring_split_above=0.8"], "[numerics] ring_split_above"),
-])
-def test_bad_refinement_thresholds_are_one_line_naming_the_key(overrides, needle):
-    with pytest.raises(ConfigError) as err:
-        load_config(CASE, overrides)
-    assert needle in str(err.value) and "\n" not in str(err.value)
 
 
 @lru_cache(maxsize=None)

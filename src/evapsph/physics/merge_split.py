@@ -25,16 +25,21 @@ from numba import njit
 from evapsph.physics.phases import GAS, LIQUID
 
 
+#: no particle excluded (the ``used`` argument of :func:`nearest`)
+NONE_USED = np.zeros(0, np.bool_)
+
+
 @njit(cache=True)
-def _nearest(i, start, end, nbr, x, phase, want):
-    """Nearest neighbour of i in its list row (of phase ``want``; -1 = any phase)."""
+def nearest(i, start, end, nbr, x, phase, want, used):
+    """Nearest neighbour of i in its list row (of phase ``want``; -1 = any phase), leaving
+    out the particles marked in ``used`` (a boolean array, or NONE_USED)."""
     best = -1
     d2best = math.inf
     for k in range(start[i], end[i]):
         j = nbr[k]
         if j < 0:
             continue  # a mirror image across the axis is no merge partner
-        if want >= 0 and phase[j] != want:
+        if (want >= 0 and phase[j] != want) or (used.size and used[j]):
             continue
         dx = x[j, 0] - x[i, 0]
         dy = x[j, 1] - x[i, 1]
@@ -49,7 +54,7 @@ def _nearest(i, start, end, nbr, x, phase, want):
 def _split_site(s, start, end, nbr, x, phase, half, dmin2, axis):
     """Daughter positions of parent s, or (nan, ...) if one would crowd a neighbour (or,
     with ``axis``, stand closer to the axis than half the minimum distance)."""
-    nb = _nearest(s, start, end, nbr, x, phase, -1)
+    nb = nearest(s, start, end, nbr, x, phase, -1, NONE_USED)
     if nb < 0:
         tx, ty = 1.0, 0.0
     else:
@@ -91,7 +96,7 @@ def merge_and_split(x, v, rho, m, T, Y, M, phase, start, end, nbr, merge_below, 
     for a in range(m.size):
         if phase[a] != LIQUID or (m[a] / x[a, 0] if axis else m[a]) >= merge_below:
             continue
-        b = _nearest(a, start, end, nbr, x, phase, LIQUID)
+        b = nearest(a, start, end, nbr, x, phase, LIQUID, NONE_USED)
         if b < 0:
             continue
         # find the next gas particle that can split

@@ -35,6 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
+from evapsph.physics.merge_split import nearest
 from evapsph.physics.phases import BOUNDARY
 
 
@@ -133,18 +134,7 @@ def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_belo
             break
         if used[a]:
             continue
-        best = -1
-        d2best = math.inf
-        for k in range(start[a], end[a]):
-            j = nbr[k]
-            if j < 0 or j == a or used[j] or phase[j] != phase[a]:
-                continue
-            dx = x[j, 0] - x[a, 0]
-            dy = x[j, 1] - x[a, 1]
-            d2 = dx * dx + dy * dy
-            if d2 < d2best:
-                d2best = d2
-                best = j
+        best = nearest(a, start, end, nbr, x, phase, phase[a], used)
         if best < 0:
             continue
         mt = m[a] + m[best]
