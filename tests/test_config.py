@@ -97,3 +97,19 @@ def test_cli_cases_and_show_config():
     assert r.returncode == 0
     cfg = from_dict(tomllib.loads(r.stdout))
     assert cfg.droplets[0].side == 6e-4 and cfg.numerics.p_ref == 150.0
+
+
+def test_validate_only_picks_groups_by_word_and_refuses_a_word_that_picks_none(tmp_path):
+    from evapsph.verification.report import select_groups
+
+    groups = [("Static drop", None), ("Sphere capillarity (axisymmetric)", None),
+              ("Frozen sphere (axisymmetric) against the exact rate", None)]
+    assert [t for t, _ in select_groups(groups, ["SPHERE"])] == [groups[1][0], groups[2][0]]
+    assert [t for t, _ in select_groups(groups, ["static", "frozen"])] == [groups[0][0], groups[2][0]]
+    with pytest.raises(ConfigError) as err:
+        select_groups(groups, ["bubble"])
+    assert "--only bubble" in str(err.value) and "Static drop" in str(err.value) and "\n" not in str(err.value)
+    out = tmp_path / "v"
+    r = subprocess.run([sys.executable, "-m", "evapsph", "validate", "--only", "bubble", "--out", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--only bubble" in r.stderr and not out.exists()

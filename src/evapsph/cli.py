@@ -48,6 +48,8 @@ def _parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="run the verification cases and write a report with plots")
     v.add_argument("--out", default="validation", help="report directory (default validation/)")
     v.add_argument("--quick", action="store_true", help="shorter runs (a few minutes)")
+    v.add_argument("--only", nargs="+", metavar="WORD",
+                   help="run only the groups whose title contains one of these words (e.g. --only sphere)")
 
     pl = sub.add_parser("plot", help="(re)make the figures of a run directory, or compare several")
     pl.add_argument("dir", nargs="+", help="run directory; several: comparison plots (Figs. 8, 16)")
@@ -141,7 +143,7 @@ def _dispatch(args) -> int:
     if args.command == "validate":
         from evapsph.verification.report import validate
 
-        report = validate(Path(args.out), quick=args.quick)
+        report = validate(Path(args.out), quick=args.quick, only=args.only)
         print(f"report: {report}")
         return 0
     if args.command == "plot":

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from evapsph.config import load_config
+from evapsph.config import ConfigError, load_config
 from evapsph.io.output import atomic_write_text, save_figure
 from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalescence, merged_drop_ringing,
                                             merged_sphere_ringing, oscillating_drop, oscillating_sphere, square_drop, static_drop,
@@ -14,10 +14,11 @@ from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalesc
 from evapsph.verification.checks import Check, _guard
 
 
-def validate(out: Path, quick: bool = False) -> Path:
-    """Run the verification cases and write ``out/report.md`` with plots."""
+def validate(out: Path, quick: bool = False, only: list[str] | None = None) -> Path:
+    """Run the verification cases and write ``out/report.md`` with plots; ``only``: words
+    picking the groups to run (a group runs if its title contains one of them, case
+    insensitive; e.g. ``["sphere"]``), the whole report without it."""
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
     end = 2e-3 if quick else 5e-3
     groups = []
     t0 = time.perf_counter()
@@ -26,14 +27,14 @@ def validate(out: Path, quick: bool = False) -> Path:
     # the middle of the window where both of the square lattice's moduli are positive
     # (lattice.py: the diagonal one turns negative near h = 1.37 dx): an option, not the default
     h135 = {"domain.h_factor": 1.35}
-    groups.append(("Static drop", _guard("static drop R/dx=7.5", static_drop, 7.5, end)
+    groups.append(("Static drop", lambda: _guard("static drop R/dx=7.5", static_drop, 7.5, end)
                    + _guard("static drop R/dx=15", static_drop, 15, end)
                    + _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal))
                    + _guard("static drop R/dx=15 (gradient-corrected)", lambda: static_drop(15, end, **corrected))
                    + _guard("static drop R/dx=7.5, h=1.35 dx", lambda: static_drop(7.5, end, **h135))
                    + _guard("static drop R/dx=15, h=1.35 dx", lambda: static_drop(15, end, **h135))))
     t_osc = 3.2e-3 if quick else 5e-3
-    groups.append(("Drop oscillations", _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
+    groups.append(("Drop oscillations", lambda: _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
                    # a larger h makes the square lattice's modulus small (docs/verification.md): also at h = 1.5 dx
                    + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
@@ -48,27 +49,32 @@ def validate(out: Path, quick: bool = False) -> Path:
                    # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
                    + _guard("mode-4 oscillation R/dx=17",
                             lambda: oscillating_drop(16.925, 3e-3, 3.385e-4, mode=4))))
-    groups.append(("Viscous decay of drop oscillations", _guard("mode-2 viscous decay", viscous_decay, 10, t_osc)))
-    groups.append(("Square drop (Figs. 3, 4)", _guard("square drop (hyperbolic)", square_drop, "hyperbolic", end)
+    groups.append(("Viscous decay of drop oscillations", lambda: _guard("mode-2 viscous decay", viscous_decay, 10, t_osc)))
+    groups.append(("Square drop (Figs. 3, 4)", lambda: _guard("square drop (hyperbolic)", square_drop, "hyperbolic", end)
                    + _guard("square drop (quintic)", square_drop, "quintic", end)
                    + _guard("square drop (gradient-corrected)", lambda: square_drop("hyperbolic", end, **corrected))
                    + _guard("square drop, h=1.35 dx", lambda: square_drop("hyperbolic", end, **h135))))
-    groups.append(("Coalescence (Fig. 5)", _guard("coalescence", coalescence, end)
+    groups.append(("Coalescence (Fig. 5)", lambda: _guard("coalescence", coalescence, end)
                    + _guard("coalescence, viscous", lambda: coalescence(end, mu=VISCOUS_MU))
                    + _guard("coalescence (gradient-corrected)", lambda: coalescence(end, **corrected))
                    + _guard("coalescence, h=1.35 dx", lambda: coalescence(end, **h135))))
     # the water merged drop rings for ~45 ms: its period and decay against theory over 20 ms
     # (the roundness at 5 ms above is what the paper states, not what physics does)
     groups.append(("Merged drop ringing (Fig. 5 to 20 ms)",
-                   _guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
+                   lambda: _guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
     groups.append(("Sphere capillarity (axisymmetric)",
-                   _guard("static sphere", static_sphere, 3e-3 if quick else 5e-3)
+                   lambda: _guard("static sphere", static_sphere, 3e-3 if quick else 5e-3)
                    + _guard("oscillating sphere", oscillating_sphere, 3e-3 if quick else 4e-3)
                    + _guard("merged sphere", merged_sphere_ringing, 5e-3)))
     groups += _evaporation_groups(quick)
+    if only:
+        groups = select_groups(groups, only)
+    out.mkdir(parents=True, exist_ok=True)
+    groups = [(title, run()) for title, run in groups]
     elapsed = time.perf_counter() - t0
     lines = ["# evapsph validation report", "",
-             f"Generated by `evapsph validate{' --quick' if quick else ''}` in {elapsed:.0f} s. "
+             f"Generated by `evapsph validate{' --quick' if quick else ''}"
+             f"{' --only ' + ' '.join(only) if only else ''}` in {elapsed:.0f} s. "
              "Reference values from validation.md; every number below was measured by this run. "
              "Interface radii are the colour-contour radii of `diagnostics.interface_radii` "
              "(the outermost-particle measure is plotted beside them); the deepest gas particle is "
@@ -97,11 +103,22 @@ def validate(out: Path, quick: bool = False) -> Path:
         png = _plot_group(out, title, checks)
         if png:
             lines += [f"![{title}]({png.name})", ""]
-    lines += _lattice_table()
-    lines += _amplitude_table(quick)
+    if not only:
+        lines += _lattice_table()
+        lines += _amplitude_table(quick)
     path = out / "report.md"
     atomic_write_text(path, "\n".join(lines))
     return path
+
+
+def select_groups(groups: list, only: list[str]) -> list:
+    """The (title, thunk) groups whose title contains one of the words ``only`` (case
+    insensitive); none: a one-line error naming ``--only`` and the titles to pick from."""
+    picked = [(title, run) for title, run in groups if any(w.lower() in title.lower() for w in only)]
+    if not picked:
+        raise ConfigError(f"--only {' '.join(only)}: no group of the report matches; pick words of: "
+                          + "; ".join(title for title, _ in groups))
+    return picked
 
 
 def _lattice_table() -> list[str]:
@@ -156,32 +173,35 @@ def _amplitude_table(quick: bool) -> list[str]:
 
 
 def _evaporation_groups(quick: bool) -> list:
+    """(title, thunk) of the transport and evaporation groups."""
     from evapsph.verification import evaporation as ve
 
-    transport = (_guard("contact", ve.contact_temperature) + _guard("diffusion step", ve.diffusion_step)
-                 + _guard("Stefan tube", ve.stefan_tube))
-    if not quick:
-        transport += _guard("Stefan tube (L = 80 dx)", ve.stefan_tube, 4e-5, 80, 0.4)
+    def transport():
+        checks = (_guard("contact", ve.contact_temperature) + _guard("diffusion step", ve.diffusion_step)
+                  + _guard("Stefan tube", ve.stefan_tube))
+        if not quick:
+            checks += _guard("Stefan tube (L = 80 dx)", ve.stefan_tube, 4e-5, 80, 0.4)
+        return checks
+
+    def convergence(name, dxs, run, label):
+        checks = [c for dx in dxs for c in _guard(f"{name} dx={dx}", lambda d=dx: [run(d)])]
+        if checks:
+            checks[-1].series = {"dx [mm]": np.array(dxs[:len(checks)]) * 1e3,
+                                 label: np.array([100 * (c.measured / c.reference - 1) for c in checks])}
+        return checks
+
     dxs = (6e-5, 4e-5, 3e-5) if quick else (6e-5, 4e-5, 3e-5, 2e-5)
-    frozen = [c for dx in dxs for c in _guard(f"frozen drop dx={dx}", lambda d=dx: [ve.frozen_drop(d)])]
-    if frozen:
-        frozen[-1].series = {"dx [mm]": np.array(dxs[:len(frozen)]) * 1e3,
-                             "signed rate error vs 2D law [%]": np.array(
-                                 [100 * (c.measured / c.reference - 1) for c in frozen])}
-    moving = _guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0])
     # the frozen sphere (axisymmetric) in a far field of 4 R (quick) or 10 R
     far, t_sph = (4.0, 0.05) if quick else (10.0, 0.15)
     sdxs = (6e-5, 4e-5) if quick else (6e-5, 4e-5, 3e-5)
-    sphere = [c for dx in sdxs for c in _guard(f"frozen sphere dx={dx}",
-                                               lambda d=dx: [ve.frozen_sphere(d, far, t_sph)])]
-    if sphere:
-        sphere[-1].series = {"dx [mm]": np.array(sdxs[:len(sphere)]) * 1e3,
-                             "signed rate error vs the exact sphere [%]": np.array(
-                                 [100 * (c.measured / c.reference - 1) for c in sphere])}
     return [("Heat and species transport (validation.md)", transport),
-            ("Frozen drop against the 2D quasi-steady law", frozen),
-            ("Frozen sphere (axisymmetric) against the exact rate in its far field", sphere),
-            ("Moving drop with heat transfer", moving)]
+            ("Frozen drop against the 2D quasi-steady law",
+             lambda: convergence("frozen drop", dxs, ve.frozen_drop, "signed rate error vs 2D law [%]")),
+            ("Frozen sphere (axisymmetric) against the exact rate in its far field",
+             lambda: convergence("frozen sphere", sdxs, lambda d: ve.frozen_sphere(d, far, t_sph),
+                                 "signed rate error vs the exact sphere [%]")),
+            ("Moving drop with heat transfer",
+             lambda: _guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0]))]
 
 
 def _plot_group(out: Path, title: str, checks: list[Check]):
