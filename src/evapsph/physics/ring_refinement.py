@@ -4,9 +4,9 @@ is our addition, docs/axisymmetric.md "Ring refinement").
 
 A ring keeps its mass per radian m as it moves, so its area in the meridian plane,
 A = m / (rho r), goes as 1/r: a flow toward the axis spreads the rings apart in the
-meridian plane (a ring at a retreating pole of a merging drop reached 5 times its lattice
-area within 0.5 ms) and a flow away from it crowds them (0.3 times at the spreading
-neck). A spread ring has too few neighbours in the direction it was stretched, and the
+meridian plane (in two spheres merging head-on, the gas beyond the retreating poles
+reached 5 times its lattice areal mass by 1.25 ms) and a flow away from it crowds them
+(0.3 times at the spreading neck). A spread ring has too few neighbours in the direction it was stretched, and the
 run broke at the first such rings. Refinement is the remedy of adaptive SPH (the splitting
 and merging of Feldman & Bonet 2007 and Vacondio et al. 2013), applied to the ring's
 areal mass gamma = m / (r rho_ref dx^2) (1 on the initial lattice), in both phases:
@@ -16,9 +16,9 @@ areal mass gamma = m / (r rho_ref dx^2) (1 on the initial lattice), in both phas
   eigenvalue of sum_j W_ij r_ij r_ij^T, mirror images across the axis included); the
   daughters share the mass per radian in proportion to their radii (the same areal mass,
   half the parent's), and take its velocity, density, T and Y, so the ring's mass,
-  momentum, vapour mass and energy are conserved exactly. A split is skipped if a daughter
-  would stand within 0.4 dx of another particle or at less than half the
-  parent's radius (e is then taken along the axis first);
+  momentum, vapour mass and energy are conserved exactly. Where a daughter would stand
+  within 0.4 dx of another particle or at less than half the parent's radius, e along
+  the axis is tried instead, and failing that the ring does not split;
 * a ring with gamma < ``merge_below`` merges into its nearest neighbour of its own phase
   (not one already refined in this pass), if the merged ring's areal mass stays below
   ``split_above``: mass, vapour mass and volume add, position and velocity are mass
