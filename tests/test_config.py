@@ -113,3 +113,19 @@ def test_validate_only_picks_groups_by_word_and_refuses_a_word_that_picks_none(t
     r = subprocess.run([sys.executable, "-m", "evapsph", "validate", "--only", "bubble", "--out", str(out)],
                        capture_output=True, text=True)
     assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--only bubble" in r.stderr and not out.exists()
+
+
+def test_every_report_note_formats_with_the_details_its_check_has():
+    """The report's notes read only the details a check carries: the oscillating sphere's
+    fit has no D^2_min (a KeyError there ended an `evapsph validate --only sphere` run after
+    its checks had run)."""
+    from evapsph.verification.checks import Check
+    from evapsph.verification.report import group_lines
+
+    sphere = Check("sphere mode-2 oscillation: period", 1.1e-3, 1.0e-3, 0.1, "s",
+                   details={"fit_period": 1.05e-3, "fit_decay_rate": 147.0})
+    drop = Check("mode-2 oscillation: period", 1.1e-3, 1.0e-3, 0.1, "s",
+                 details={"fit_period": 1.05e-3, "fit_decay_rate": 95.0, "nonaffine_d2": 0.01})
+    lines = group_lines("Oscillations", [sphere, drop])
+    assert lines[0] == "## Oscillations" and sum("damped-sine fit" in x for x in lines) == 2
+    assert sum("D^2_min" in x for x in lines) == 1 and any("+5.00 %" in x for x in lines)

@@ -82,24 +82,7 @@ def validate(out: Path, quick: bool = False, only: list[str] | None = None) -> P
              "with the radial measure along rays from the centroid (`diagnostics.gas_penetration`) "
              "beside it.", ""]
     for title, checks in groups:
-        lines += [f"## {title}", "", "| check | measured | reference | error | tolerance | result |",
-                  "|---|---|---|---|---|---|"]
-        for c in checks:
-            lines.append(f"| {c.name} | {c.measured:.5g} {c.unit} | {c.reference:.5g} | {c.error:.3g} | "
-                         f"{c.tolerance:g} | {'pass' if c.passed else '**FAIL**'} |")
-        for c in checks:
-            if "message" in c.details:
-                lines.append(f"- {c.name.split(':')[0]} stopped: {c.details['message']}")
-            if "fit_period" in c.details:
-                fp = c.details["fit_period"]
-                lines.append(f"- {c.name.split(':')[0]}: damped-sine fit (`damped_sine_fit`) period {fp:.5g} s, "
-                             f"{100 * (fp / c.reference - 1):+.2f} % against {100 * (c.measured / c.reference - 1):+.2f} % "
-                             f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (negative: growing); "
-                             f"inner liquid's mean D^2_min at the end {c.details['nonaffine_d2']:.2g} dx^2")
-            if "radial_measure_h" in c.details:
-                lines.append(f"- {c.name.split(':')[0]}: deepest gas by the radial measure "
-                             f"{c.details['radial_measure_h']:.3g} h")
-        lines.append("")
+        lines += group_lines(title, checks)
         png = _plot_group(out, title, checks)
         if png:
             lines += [f"![{title}]({png.name})", ""]
@@ -109,6 +92,30 @@ def validate(out: Path, quick: bool = False, only: list[str] | None = None) -> P
     path = out / "report.md"
     atomic_write_text(path, "\n".join(lines))
     return path
+
+
+def group_lines(title: str, checks: list[Check]) -> list[str]:
+    """The report's table of one group and the notes its checks' details carry."""
+    lines = [f"## {title}", "", "| check | measured | reference | error | tolerance | result |",
+             "|---|---|---|---|---|---|"]
+    for c in checks:
+        lines.append(f"| {c.name} | {c.measured:.5g} {c.unit} | {c.reference:.5g} | {c.error:.3g} | "
+                     f"{c.tolerance:g} | {'pass' if c.passed else '**FAIL**'} |")
+    for c in checks:
+        if "message" in c.details:
+            lines.append(f"- {c.name.split(':')[0]} stopped: {c.details['message']}")
+        if "fit_period" in c.details:
+            fp = c.details["fit_period"]
+            d2 = c.details.get("nonaffine_d2")
+            lines.append(f"- {c.name.split(':')[0]}: damped-sine fit (`damped_sine_fit`) period {fp:.5g} s, "
+                         f"{100 * (fp / c.reference - 1):+.2f} % against {100 * (c.measured / c.reference - 1):+.2f} % "
+                         f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (negative: growing)"
+                         + (f"; inner liquid's mean D^2_min at the end {d2:.2g} dx^2" if d2 is not None else ""))
+        if "radial_measure_h" in c.details:
+            lines.append(f"- {c.name.split(':')[0]}: deepest gas by the radial measure "
+                         f"{c.details['radial_measure_h']:.3g} h")
+    lines.append("")
+    return lines
 
 
 def select_groups(groups: list, only: list[str]) -> list:
