@@ -551,3 +551,26 @@ def test_a_sphere_whose_surface_rings_lost_area_settles():
         L = s.phase == LIQUID
         rms.append(math.sqrt((s.m[L] * (s.v[L] ** 2).sum(1)).sum() / s.m[L].sum()) / u_cap)
     assert np.all(np.isfinite(rms)) and max(rms[-4:]) < 0.05, rms
+
+
+@pytest.mark.parametrize("geometry", ["axisymmetric", "planar"])
+def test_walls_that_take_the_fluids_pressure_hold_a_gas_above_p_r_at_rest(geometry):
+    """A box of gas at rest, compressed uniformly to 1 % above its reference density (p =
+    p_r + 10.8 Pa): with the walls at p_r (the default) the pair's difference p_w - p pulls
+    the first rows toward the walls; with ``wall_pressure = "fluid"`` (Adami, Hu & Adams 2012)
+    the walls push back with the gas's own pressure. Largest speed after 200 steps:
+    measured 0.22 / 0.060 m/s at p_r (axisymmetric / planar) against 3e-13 / 3e-13."""
+    from evapsph.physics.equation_of_state import update_pressure
+
+    speeds = {}
+    for wall in ("reference", "fluid"):
+        sim = _box(drops=False, sets=(f"domain.geometry={geometry}", f"numerics.wall_pressure={wall}"))
+        s = sim.state
+        gas = s.phase == GAS
+        s.rho[gas] *= 1.01
+        update_pressure(s.rho, s.phase, sim.props.rho_ref, sim.props.c, sim.cfg.numerics.p_ref, s.p)
+        for _ in range(200):
+            sim.step()
+        speeds[wall] = float(np.hypot(*s.v[gas].T).max())
+    assert speeds["reference"] > 1e-3, speeds
+    assert speeds["fluid"] < 1e-3 * speeds["reference"], speeds

@@ -65,6 +65,7 @@ from evapsph.engine.rates import passes
 from evapsph.physics.axisymmetric import hoop_density_rate, hoop_viscous, reflect_at_axis
 from evapsph.physics.saturation import Saturation
 from evapsph.physics.shepard import shepard_filter
+from evapsph.physics.wall_pressure import fluid_wall_pressure
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
 from evapsph.engine.supersteps import rkl1_stages, rkl1_weights, rkl2_stages, rkl2_weights, stage_rates, stage_state
@@ -313,6 +314,11 @@ class Simulation:
         """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
         s, nl, num = self.state, self.neighbours, self.cfg.numerics
         self.refresh_neighbours()
+        if num.wall_pressure == "fluid":
+            # the walls take the fluid's pressure (and the density and volume that go with it)
+            fluid_wall_pressure(nl.start, nl.end, nl.nbr, nl.w, s.x, s.rho, s.phase, self.props.rho_ref[BOUNDARY],
+                                self.props.c[BOUNDARY], num.p_ref, *self.gravity, s.p)
+            np.divide(self.mu, s.rho, out=self.V)
         csf = self.csf_on
         if csf:
             self.passes.normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar, self.colour,
