@@ -139,7 +139,7 @@ def test_two_spheres_merge_head_on_and_keep_their_volume_and_phases():
 
 def test_the_merged_sphere_rings_at_lambs_period():
     """The merged sphere (R_m = 2^(1/3) 0.3 mm) rings in its mode 2: the damped-sine fit
-    from 1 ms within 10 % of Lamb's 1.914 ms (measured 2.054 ms, +7.3 %; crossings +7.4 %)."""
+    from 1 ms within 10 % of Lamb's 1.914 ms (measured 2.053 ms, +7.2 %; crossings +7.4 %)."""
     c = _merged_sphere()[2]
     assert c.passed, (c.measured, c.reference, c.error)
     assert c.details["fit"]["amplitude"] > 0
