@@ -129,3 +129,40 @@ def test_every_report_note_formats_with_the_details_its_check_has():
     lines = group_lines("Oscillations", [sphere, drop])
     assert lines[0] == "## Oscillations" and sum("damped-sine fit" in x for x in lines) == 2
     assert sum("D^2_min" in x for x in lines) == 1 and any("+5.00 %" in x for x in lines)
+
+
+def test_report_figures_name_each_run_in_every_panel_in_one_colour(tmp_path):
+    """A group's figure: runs that share a series (one run's several checks) plot once, with
+    the name of the first check that carries it, and keep their colour in every panel; a
+    panel that holds only some runs still names them (the sphere group's merged sphere was
+    unnamed in its volume panel, and the oscillating sphere's moment was paired with the
+    wrong check when the runs had unequal numbers of checks)."""
+    import numpy as np
+    from matplotlib import pyplot as plt
+
+    from evapsph.verification import report
+    from evapsph.verification.checks import Check
+
+    t = np.linspace(0.0, 5e-3, 20)
+    a = {"t": t, "jump": np.ones(20), "speed": t}
+    b = {"t": t, "moment": np.sin(3e3 * t)}
+    c = {"t": t, "moment": np.cos(3e3 * t), "volume": 0 * t}
+    checks = [Check("static: jump", 1, 1, 0.1, series=a), Check("static: speed", 1, 1, 0.1, series=a),
+              Check("oscillating: period", 1, 1, 0.1, series=b)] + [
+             Check(f"merged: {k}", 1, 1, 0.1, series=c) for k in ("volume", "gas", "period")]
+    figs = []
+    orig = report.save_figure
+    report.save_figure = lambda fig, path, dpi=100: figs.append(fig)
+    try:
+        report._plot_group(tmp_path, "Group", checks)
+    finally:
+        report.save_figure = orig
+    axes = {ax.get_ylabel(): ax for ax in figs[0].axes}
+    names = {k: [ln.get_label() for ln in ax.get_lines()] for k, ax in axes.items()}
+    assert names == {"jump": ["static"], "speed": ["static"], "moment": ["oscillating", "merged"],
+                     "volume": ["merged"]}, names
+    assert all(ax.get_legend() is not None for ax in axes.values())
+    colour = {ln.get_label(): ln.get_color() for ax in axes.values() for ln in ax.get_lines()}
+    assert axes["volume"].get_lines()[0].get_color() == axes["moment"].get_lines()[1].get_color() == colour["merged"]
+    assert len(set(colour.values())) == 3
+    plt.close("all")

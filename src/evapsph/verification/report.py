@@ -109,7 +109,7 @@ def group_lines(title: str, checks: list[Check]) -> list[str]:
             d2 = c.details.get("nonaffine_d2")
             lines.append(f"- {c.name.split(':')[0]}: damped-sine fit (`damped_sine_fit`) period {fp:.5g} s, "
                          f"{100 * (fp / c.reference - 1):+.2f} % against {100 * (c.measured / c.reference - 1):+.2f} % "
-                         f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (negative: growing)"
+                         f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (a negative rate would be growth)"
                          + (f"; inner liquid's mean D^2_min at the end {d2:.2g} dx^2" if d2 is not None else ""))
         if "radial_measure_h" in c.details:
             lines.append(f"- {c.name.split(':')[0]}: deepest gas by the radial measure "
@@ -217,15 +217,16 @@ def _plot_group(out: Path, title: str, checks: list[Check]):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    seen = []
+    seen, owners = [], []  # each distinct series, and the first check that carries it
     for c in checks:
         if c.series and not any(c.series is s for s in seen):
             seen.append(c.series)
+            owners.append(c)
     if not seen:
         return None
     if "t" not in seen[0]:  # profiles: one panel per check, every curve against the first key
         fig, axes = plt.subplots(1, len(seen), figsize=(4.6 * len(seen), 3.4), squeeze=False)
-        for ax, series, c in zip(axes[0], seen, [c for c in checks if c.series]):
+        for ax, series, c in zip(axes[0], seen, owners):
             xk = next(iter(series))
             for k, v in series.items():
                 if k != xk:
@@ -236,13 +237,15 @@ def _plot_group(out: Path, title: str, checks: list[Check]):
     else:
         keys = list(dict.fromkeys(k for series in seen for k in series if k != "t"))
         fig, axes = plt.subplots(1, len(keys), figsize=(4.2 * len(keys), 3.4), squeeze=False)
-        for series, c in zip(seen, [c for c in checks if c.series][:: max(1, len(checks) // len(seen))]):
+        for n, (series, c) in enumerate(zip(seen, owners)):
             for ax, k in zip(axes[0], keys):
-                if k in series:
-                    ax.plot(series["t"] * 1e3, series[k], label=c.name.split(":")[0])
+                if k in series:  # a run keeps its colour in every panel
+                    ax.plot(series["t"] * 1e3, series[k], color=f"C{n % 10}", label=c.name.split(":")[0])
                     ax.set_xlabel("t [ms]")
                     ax.set_ylabel(k)
-        axes[0][0].legend(fontsize=7)
+        for ax in axes[0]:  # every panel names its runs (a panel may hold a subset of them)
+            if ax.get_lines():
+                ax.legend(fontsize=7)
     fig.suptitle(title)
     fig.tight_layout()
     path = out / (title.split(" (")[0].lower().replace(" ", "_").replace("-", "") + ".png")
