@@ -166,3 +166,32 @@ def test_report_figures_name_each_run_in_every_panel_in_one_colour(tmp_path):
     assert axes["volume"].get_lines()[0].get_color() == axes["moment"].get_lines()[1].get_color() == colour["merged"]
     assert len(set(colour.values())) == 3
     plt.close("all")
+
+
+def test_report_profile_panels_take_the_convergence_title_and_draw_references_as_lines(tmp_path):
+    """A convergence panel (every dx in one series, carried by the last check) is titled by
+    its study, not by the last dx; a key ending in " exact" is a reference line, every other
+    curve its measured points (a label that merely contained "exact" was drawn as a bare line)."""
+    import numpy as np
+    from matplotlib import pyplot as plt
+
+    from evapsph.verification import report
+    from evapsph.verification.checks import Check
+
+    conv = [Check(f"frozen sphere dx={d:g} mm: rate", 1, 1, 0.1) for d in (0.06, 0.03)]
+    conv[-1].series = {"dx [mm]": np.array([0.06, 0.03]), "rate error vs the exact sphere [%]": np.array([0.4, 0.04])}
+    conv[-1].details["panel"] = "frozen sphere: against dx"
+    prof = Check("contact: T", 1, 1, 0.1, series={"y": np.arange(3.0), "T": np.ones(3), "T exact": np.ones(3)})
+    figs = []
+    orig = report.save_figure
+    report.save_figure = lambda fig, path, dpi=100: figs.append(fig)
+    try:
+        report._plot_group(tmp_path, "Profiles", conv + [prof])
+    finally:
+        report.save_figure = orig
+    a, b = figs[0].axes
+    assert a.get_title() == "frozen sphere: against dx" and b.get_title() == "contact"
+    styles = {ln.get_label(): ln.get_marker() for ax in (a, b) for ln in ax.get_lines()}
+    assert styles == {"rate error vs the exact sphere [%]": "o", "T": "o", "T exact": "None"}, styles
+    assert [ln.get_linestyle() for ln in b.get_lines()] == ["None", "-"]
+    plt.close("all")

@@ -1,6 +1,7 @@
 """``evapsph validate``: every verification check, its figures and ``report.md``."""
 from __future__ import annotations
 
+import textwrap
 import time
 from pathlib import Path
 
@@ -195,6 +196,7 @@ def _evaporation_groups(quick: bool) -> list:
         if checks:
             checks[-1].series = {"dx [mm]": np.array(dxs[:len(checks)]) * 1e3,
                                  label: np.array([100 * (c.measured / c.reference - 1) for c in checks])}
+            checks[-1].details["panel"] = f"{name}: against dx"  # the panel holds every dx, not the last
         return checks
 
     dxs = (6e-5, 4e-5, 3e-5) if quick else (6e-5, 4e-5, 3e-5, 2e-5)
@@ -230,9 +232,12 @@ def _plot_group(out: Path, title: str, checks: list[Check]):
             xk = next(iter(series))
             for k, v in series.items():
                 if k != xk:
-                    ax.plot(series[xk], v, "o" if "exact" not in k else "-", ms=2.5, label=k)
+                    # a reference profile ("T exact") as a line, measured values as points
+                    # (joined along a convergence study's dx)
+                    style = "-" if k.endswith(" exact") else ("o-" if "panel" in c.details else "o")
+                    ax.plot(series[xk], v, style, ms=3, label=k)
             ax.set_xlabel(xk)
-            ax.set_title(c.name.split(":")[0], fontsize=8)
+            ax.set_title(c.details.get("panel", c.name.split(":")[0]), fontsize=8)
             ax.legend(fontsize=7)
     else:
         keys = list(dict.fromkeys(k for series in seen for k in series if k != "t"))
@@ -246,7 +251,8 @@ def _plot_group(out: Path, title: str, checks: list[Check]):
         for ax in axes[0]:  # every panel names its runs (a panel may hold a subset of them)
             if ax.get_lines():
                 ax.legend(fontsize=7)
-    fig.suptitle(title)
+    width = fig.get_size_inches()[0]
+    fig.suptitle(textwrap.fill(title, max(30, int(9 * width))), fontsize=11 if width < 6 else 12)
     fig.tight_layout()
     path = out / (title.split(" (")[0].lower().replace(" ", "_").replace("-", "") + ".png")
     save_figure(fig, path, dpi=100)
