@@ -28,6 +28,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from evapsph.physics.axisymmetric import image
 from evapsph.physics.gradient_correction import correction_matrix
 from evapsph.physics.kernels import w_and_dwdr
 
@@ -70,16 +71,6 @@ def entry(code, axis):
     (engine.rates.passes), so the planar loops carry no decode and no sign."""
     if axis:
         return image(code)
-    return code, 1.0
-
-
-@njit(cache=True, inline="always")
-def image(code):
-    """Decode a neighbour entry: (j, s) with s = 1.0 for particle j itself and s = -1.0
-    for its mirror image across the axis x = 0 (entry -(j + 1); axisymmetric runs only).
-    The image of j sits at (-x_j, y_j) with velocity (-u_j, v_j) and j's scalars."""
-    if code < 0:
-        return -code - 1, -1.0
     return code, 1.0
 
 

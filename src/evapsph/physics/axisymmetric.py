@@ -108,6 +108,16 @@ from numba import njit, prange
 from evapsph.physics.phases import BOUNDARY
 
 
+@njit(cache=True, inline="always")
+def image(code):
+    """Decode a neighbour entry: (j, s) with s = 1.0 for particle j itself and s = -1.0
+    for its mirror image across the axis x = 0 (entry -(j + 1); axisymmetric runs only).
+    The image of j sits at (-x_j, y_j) with velocity (-u_j, v_j) and j's scalars."""
+    if code < 0:
+        return -code - 1, -1.0
+    return code, 1.0
+
+
 @njit(cache=True, parallel=True)
 def hoop_density_rate(x, v, rho, V, phase, hoop, drho):
     """Continuity's hoop term, d rho_i/dt += -rho_i (u_i . H_i) / (V_i r_i) (fluid

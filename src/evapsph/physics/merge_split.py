@@ -22,6 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
+from evapsph.physics.axisymmetric import image
 from evapsph.physics.phases import GAS, LIQUID
 
 
@@ -67,10 +68,7 @@ def _split_site(s, start, end, nbr, x, phase, half, dmin2, axis):
     if axis and min(ax, bx) < 2.0 * half:
         return math.nan, math.nan, math.nan, math.nan
     for k in range(start[s], end[s]):
-        j = nbr[k]
-        sj = 1.0
-        if j < 0:
-            j, sj = -j - 1, -1.0  # the mirror image of j across the axis
+        j, sj = image(nbr[k])  # sj = -1: the mirror image of j across the axis
         for px, py in ((ax, ay), (bx, by)):
             dx = sj * x[j, 0] - px
             dy = x[j, 1] - py

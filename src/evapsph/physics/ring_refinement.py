@@ -35,6 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
+from evapsph.physics.axisymmetric import image
 from evapsph.physics.merge_split import nearest
 from evapsph.physics.phases import BOUNDARY
 
@@ -47,10 +48,7 @@ def _sparse_direction(i, start, end, nbr, w, x):
     sxy = 0.0
     syy = 0.0
     for k in range(start[i], end[i]):
-        j = nbr[k]
-        sj = 1.0
-        if j < 0:
-            j, sj = -j - 1, -1.0
+        j, sj = image(nbr[k])
         if w[k] <= 0.0:
             continue
         dx = sj * x[j, 0] - x[i, 0]
@@ -76,11 +74,8 @@ def _sparse_direction(i, start, end, nbr, w, x):
 def _crowded(px, py, skip, start, end, nbr, x, dmin2):
     """True if (px, py) stands within sqrt(dmin2) of a neighbour of ``skip`` (not itself)."""
     for k in range(start[skip], end[skip]):
-        j = nbr[k]
-        sj = 1.0
-        if j < 0:
-            j, sj = -j - 1, -1.0
-        elif j == skip:
+        j, sj = image(nbr[k])
+        if sj > 0.0 and j == skip:
             continue
         dx = sj * x[j, 0] - px
         dy = x[j, 1] - py

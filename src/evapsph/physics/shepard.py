@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from numba import njit, prange
 
+from evapsph.physics.axisymmetric import image
 from evapsph.physics.phases import BOUNDARY
 
 
@@ -23,9 +24,7 @@ def shepard_filter(start, end, nbr, w, m, rho, phase, w0, out):
         num = m[i] * w0
         den = m[i] / rho[i] * w0
         for k in range(start[i], end[i]):
-            j = nbr[k]
-            if j < 0:
-                j = -j - 1  # the mirror image of j across the axis (axisymmetric runs): j's scalars
+            j = image(nbr[k])[0]  # a mirror image across the axis (axisymmetric runs) has j's scalars
             if phase[j] == ph:
                 num += m[j] * w[k]
                 den += m[j] / rho[j] * w[k]

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from numba import njit, prange
 
+from evapsph.physics.axisymmetric import image
 from evapsph.physics.phases import BOUNDARY
 
 
@@ -31,10 +32,7 @@ def fluid_wall_pressure(start, end, nbr, w, x, rho, phase, rho_w, c_w, p_ref, gx
         num = 0.0
         den = 0.0
         for k in range(start[i], end[i]):
-            j = nbr[k]
-            sj = 1.0
-            if j < 0:
-                j, sj = -j - 1, -1.0  # the mirror image of j across the axis
+            j, sj = image(nbr[k])  # sj = -1: the mirror image of j across the axis
             if phase[j] == BOUNDARY or w[k] <= 0.0:
                 continue
             num += w[k] * (p[j] + rho[j] * (gx * (x[i, 0] - sj * x[j, 0]) + gy * (x[i, 1] - x[j, 1])))
