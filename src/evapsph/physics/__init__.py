@@ -18,6 +18,9 @@ module                        what it computes                                 p
 :mod:`evapsph.physics.xsph`                  XSPH velocity correction                         eq. 21
 :mod:`evapsph.physics.merge_split`           particle merging and splitting                   section 3.2
 :mod:`evapsph.physics.gradient_correction`   Bonet-Lok kernel gradient correction (option)    -
+:mod:`evapsph.physics.wall_pressure`         the walls' pressure: p_r or the fluid's (option) eq. 4
+:mod:`evapsph.physics.axisymmetric`          hoop terms and the axis of the (r, z) mode       -
+:mod:`evapsph.physics.ring_refinement`       splitting and merging rings (r, z mode)          -
 :mod:`.phases`                the phase ids (gas, liquid, boundary)            -
 ============================  ===============================================  ==========
 
