@@ -131,7 +131,17 @@ def test_every_report_note_formats_with_the_details_its_check_has():
     assert sum("D^2_min" in x for x in lines) == 1 and any("+5.00 %" in x for x in lines)
 
 
-def test_report_figures_name_each_run_in_every_panel_in_one_colour(tmp_path):
+def _group_figure(monkeypatch, tmp_path, checks):
+    """The figure that the report's plotting draws for ``checks``, kept open instead of saved."""
+    from evapsph.verification import report
+
+    figs = []
+    monkeypatch.setattr(report, "save_figure", lambda fig, path, dpi=100: figs.append(fig))
+    report._plot_group(tmp_path, "Group", checks)
+    return figs[0]
+
+
+def test_report_figures_name_each_run_in_every_panel_in_one_colour(monkeypatch, tmp_path):
     """A group's figure: runs that share a series (one run's several checks) plot once, with
     the name of the first check that carries it, and keep their colour in every panel; a
     panel that holds only some runs still names them (the sphere group's merged sphere was
@@ -140,7 +150,6 @@ def test_report_figures_name_each_run_in_every_panel_in_one_colour(tmp_path):
     import numpy as np
     from matplotlib import pyplot as plt
 
-    from evapsph.verification import report
     from evapsph.verification.checks import Check
 
     t = np.linspace(0.0, 5e-3, 20)
@@ -150,14 +159,7 @@ def test_report_figures_name_each_run_in_every_panel_in_one_colour(tmp_path):
     checks = [Check("static: jump", 1, 1, 0.1, series=a), Check("static: speed", 1, 1, 0.1, series=a),
               Check("oscillating: period", 1, 1, 0.1, series=b)] + [
              Check(f"merged: {k}", 1, 1, 0.1, series=c) for k in ("volume", "gas", "period")]
-    figs = []
-    orig = report.save_figure
-    report.save_figure = lambda fig, path, dpi=100: figs.append(fig)
-    try:
-        report._plot_group(tmp_path, "Group", checks)
-    finally:
-        report.save_figure = orig
-    axes = {ax.get_ylabel(): ax for ax in figs[0].axes}
+    axes = {ax.get_ylabel(): ax for ax in _group_figure(monkeypatch, tmp_path, checks).axes}
     names = {k: [ln.get_label() for ln in ax.get_lines()] for k, ax in axes.items()}
     assert names == {"jump": ["static"], "speed": ["static"], "moment": ["oscillating", "merged"],
                      "volume": ["merged"]}, names
@@ -168,28 +170,20 @@ def test_report_figures_name_each_run_in_every_panel_in_one_colour(tmp_path):
     plt.close("all")
 
 
-def test_report_profile_panels_take_the_convergence_title_and_draw_references_as_lines(tmp_path):
+def test_report_profile_panels_take_the_convergence_title_and_draw_references_as_lines(monkeypatch, tmp_path):
     """A convergence panel (every dx in one series, carried by the last check) is titled by
     its study, not by the last dx; a key ending in " exact" is a reference line, every other
     curve its measured points (a label that merely contained "exact" was drawn as a bare line)."""
     import numpy as np
     from matplotlib import pyplot as plt
 
-    from evapsph.verification import report
     from evapsph.verification.checks import Check
 
     conv = [Check(f"frozen sphere dx={d:g} mm: rate", 1, 1, 0.1) for d in (0.06, 0.03)]
     conv[-1].series = {"dx [mm]": np.array([0.06, 0.03]), "rate error vs the exact sphere [%]": np.array([0.4, 0.04])}
     conv[-1].details["panel"] = "frozen sphere: against dx"
     prof = Check("contact: T", 1, 1, 0.1, series={"y": np.arange(3.0), "T": np.ones(3), "T exact": np.ones(3)})
-    figs = []
-    orig = report.save_figure
-    report.save_figure = lambda fig, path, dpi=100: figs.append(fig)
-    try:
-        report._plot_group(tmp_path, "Profiles", conv + [prof])
-    finally:
-        report.save_figure = orig
-    a, b = figs[0].axes
+    a, b = _group_figure(monkeypatch, tmp_path, conv + [prof]).axes
     assert a.get_title() == "frozen sphere: against dx" and b.get_title() == "contact"
     styles = {ln.get_label(): ln.get_marker() for ax in (a, b) for ln in ax.get_lines()}
     assert styles == {"rate error vs the exact sphere [%]": "o", "T": "o", "T exact": "None"}, styles
