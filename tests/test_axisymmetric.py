@@ -193,6 +193,7 @@ def static_sphere_run():
     return {"jump": jump.measured / jump.reference, "speed": speed.measured}
 
 
+@pytest.mark.xdist_group("static_sphere")
 def test_static_sphere_laplace_jump(static_sphere_run):
     """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured +1.4 %; +1.3 % with the
     hoop weight V_j^2 r_j, 1.006-1.02 from 1.6 to 8 ms). With the CSF's plain colour gradient against the ring-weighted pair
@@ -200,6 +201,7 @@ def test_static_sphere_laplace_jump(static_sphere_run):
     assert abs(static_sphere_run["jump"] - 1) < 0.05
 
 
+@pytest.mark.xdist_group("static_sphere")
 def test_static_sphere_spurious_speed(static_sphere_run):
     """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: 0.047 with
     the hoop weight V_i V_j r_j and the gas at 30 m/s; 0.035 with V_j^2 r_j at 20 m/s). With
@@ -439,6 +441,7 @@ def oscillating_sphere_check():
     return check
 
 
+@pytest.mark.xdist_group("oscillating_sphere")
 def test_the_sphere_oscillates_at_lambs_period(oscillating_sphere_check):
     """Mode 2 of a sphere at R/dx = 15 (0.05 m/s at the surface, 3 ms): the period within
     10 % of Lamb's 1.353 ms, the issue's first criterion, by the crossings and by the fit
@@ -456,6 +459,7 @@ def test_the_sphere_oscillates_at_lambs_period(oscillating_sphere_check):
     assert abs(c.details["fit_period"] / lamb - 1) < 0.10, c.details
 
 
+@pytest.mark.xdist_group("oscillating_sphere")
 def test_the_sphere_oscillation_decays(oscillating_sphere_check):
     """The fitted decay rate at least Lamb's viscous 5 nu / R^2 less 50 % (the scheme adds
     numerical damping; the planar drop's is about 95 1/s, docs/verification.md). Measured:

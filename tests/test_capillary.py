@@ -114,6 +114,7 @@ def _ringing():
     return V.merged_drop_ringing(2e-2)
 
 
+@pytest.mark.xdist_group("merged_drop")
 def test_merged_drop_keeps_area_and_phases():
     """Fig. 5 over 20 ms: area within 2 %, no gas deeper than h inside the liquid at any
     output time (measured 0.47 %, 0.11 h)."""
@@ -121,6 +122,7 @@ def test_merged_drop_keeps_area_and_phases():
         _assert(c)
 
 
+@pytest.mark.xdist_group("merged_drop")
 def test_merged_drop_rings_at_rayleighs_period():
     """The merged drop (R_m = sqrt(2) 0.3 mm) rings in mode 2, as water's must (decay time
     R_m^2 / (4 nu) = 45 ms; it cannot be round at 5 ms, where the paper says "round after a
@@ -132,6 +134,7 @@ def test_merged_drop_rings_at_rayleighs_period():
 
 
 @NOT_MET
+@pytest.mark.xdist_group("merged_drop")
 def test_merged_drop_decays_at_lambs_rate():
     """The ringing's decay rate against Lamb's 2 n (n - 1) nu / R_m^2 = 22.2 1/s, within
     20 % (the bound of the oscillating-drop decay check): measured 62.9 1/s (2.8 x) with the

@@ -7,6 +7,9 @@ import numpy as np
 import pytest
 
 import evapsph
+
+# hang guards, not speed bounds: the CI host has run 4 x slower than this one
+HANG = 1800
 from evapsph.engine import clock
 from evapsph.studies.clock_study import D2_BOUND, T_BOUND, deviations
 from evapsph.config import ACCELERATION_MAX, ConfigError, load_config
@@ -146,7 +149,7 @@ K_CASE = ["run", "single-evaporation", "--set", "domain.dx=6e-5", "--set", "run.
 def test_resume_with_K_is_bit_identical(tmp_path):
     ref = tmp_path / "ref"
     p = _evapsph(*K_CASE, "--out", str(ref))
-    assert p.wait(300) == 0, p.stderr.read()
+    assert p.wait(HANG) == 0, p.stderr.read()
     out = tmp_path / "killed"
     p = _evapsph(*K_CASE, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
     _wait_for(out / "checkpoint.h5")
@@ -154,7 +157,7 @@ def test_resume_with_K_is_bit_identical(tmp_path):
     p.wait(30)
     assert evapsph.load(out).status == "running"
     r = _evapsph("run", "--resume", str(out), "--quiet")
-    assert r.wait(300) == 0, r.stderr.read()
+    assert r.wait(HANG) == 0, r.stderr.read()
     _same_run(ref, out)
 
 

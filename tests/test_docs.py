@@ -26,5 +26,5 @@ def test_the_docs_have_examples():
 def test_python_example_runs_as_written(code, tmp_path):
     env = dict(os.environ, NUMBA_NUM_THREADS="1", MPLBACKEND="Agg")
     p = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
-                       timeout=600)
+                       timeout=1800)  # a hang guard, not a speed bound
     assert p.returncode == 0, p.stderr[-3000:]

@@ -25,6 +25,7 @@ def evap_runs(tmp_path_factory):
     return runs
 
 
+@pytest.mark.xdist_group("evap_runs")
 def test_history_has_the_evaporation_columns(evap_runs):
     h = evap_runs[0].history
     for c in COLUMNS:
@@ -35,6 +36,7 @@ def test_history_has_the_evaporation_columns(evap_runs):
     assert np.allclose(h["energy_total"], h["energy_total"][0], rtol=1e-12)
 
 
+@pytest.mark.xdist_group("evap_runs")
 def test_frames_carry_T_Y_and_vapour_mass(evap_runs):
     run = evap_runs[0]
     with h5py.File(run.path / "particles.h5", "r") as f:
@@ -45,6 +47,7 @@ def test_frames_carry_T_Y_and_vapour_mass(evap_runs):
         np.testing.assert_allclose(g["Y"][()][gas], g["vapour_mass"][()][gas] / g["m"][()][gas], rtol=1e-12)
 
 
+@pytest.mark.xdist_group("evap_runs")
 def test_plot_makes_the_papers_figures(evap_runs, tmp_path):
     run = evap_runs[0]
     for name in ("phase", "pressure", "history", "temperature", "vapour", "gas_mass", "d2"):
@@ -57,6 +60,7 @@ def test_plot_makes_the_papers_figures(evap_runs, tmp_path):
     assert_figure(out / "evaporated_mass.png")
 
 
+@pytest.mark.xdist_group("evap_runs")
 def test_theory_lines_of_the_d2_plot(evap_runs):
     from evapsph.io.plotting import theory_lines
 

@@ -20,6 +20,7 @@ def run_dir(tmp_path_factory):
     return out, data
 
 
+@pytest.mark.xdist_group("io_run_dir")
 def test_run_directory_contents(run_dir):
     out, data = run_dir
     for name in ("config.toml", "history.csv", "particles.h5", "particles.pvd", "status.txt",
@@ -35,6 +36,7 @@ def test_run_directory_contents(run_dir):
     assert np.isclose(data.history["t"][-1], 1e-4)
 
 
+@pytest.mark.xdist_group("io_run_dir")
 def test_hdf5_frames_schema(run_dir):
     out, data = run_dir
     with h5py.File(out / "particles.h5") as f:
@@ -49,6 +51,7 @@ def test_hdf5_frames_schema(run_dir):
         assert np.isclose(g.attrs["t"], 1e-4) and g.attrs["step"] > 0
 
 
+@pytest.mark.xdist_group("io_run_dir")
 def test_load_gives_the_same_data_as_run(run_dir):
     out, data = run_dir
     again = evapsph.load(out)
@@ -60,6 +63,7 @@ def test_load_gives_the_same_data_as_run(run_dir):
     assert np.allclose(data.times, [0, 5e-5, 1e-4])
 
 
+@pytest.mark.xdist_group("io_run_dir")
 def test_paraview_series_reads_back_with_vtk(run_dir):
     vtk = pytest.importorskip("vtk")
     out, data = run_dir
@@ -78,6 +82,7 @@ def test_paraview_series_reads_back_with_vtk(run_dir):
     assert np.allclose(vtk_to_numpy(grid.GetPointData().GetArray("p")), frame["p"])
 
 
+@pytest.mark.xdist_group("io_run_dir")
 def test_refuses_to_overwrite_a_run(run_dir):
     out, data = run_dir
     with pytest.raises(ConfigError, match="already holds a run"):

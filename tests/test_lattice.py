@@ -66,6 +66,7 @@ def _square_axes():
 
 @pytest.mark.parametrize("variant", [{"angle": 45.0}, {"lattice": "hexagonal"}, {"p_ref": 300.0},
                                      {"h_factor": 1.35}])
+@pytest.mark.xdist_group("lattice_square_axes")
 def test_mode2_period_change_follows_the_lattice_modulus(variant):
     """Changing the lattice's stiffness changes the mode-2 period as the liquid lattice's
     shear modulus predicts: against the square lattice strained along its axes at

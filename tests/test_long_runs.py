@@ -10,6 +10,9 @@ import pytest
 
 import evapsph
 
+# hang guards, not speed bounds: the CI host has run 4 x slower than this one
+HANG = 1800
+
 CASE = ["run", "single-evaporation", "--set", "evaporation.acceleration=1", "--set", "domain.dx=6e-5", "--set", "run.output_interval=2.5e-4",
         "--set", "output.figures=false", "--end-time", "2e-3", "--quiet"]
 
@@ -20,7 +23,7 @@ def _evapsph(*args, **kw):
                             stderr=subprocess.PIPE, text=True, **kw)
 
 
-def _wait_for(path, timeout=120):
+def _wait_for(path, timeout=HANG):
     t0 = time.time()
     while not path.exists():
         if time.time() - t0 > timeout:
@@ -45,10 +48,11 @@ def _same_run(a, b):
 def reference(tmp_path_factory):
     out = tmp_path_factory.mktemp("ref") / "run"
     p = _evapsph(*CASE, "--out", str(out))
-    assert p.wait(300) == 0, p.stderr.read()
+    assert p.wait(HANG) == 0, p.stderr.read()
     return out
 
 
+@pytest.mark.xdist_group("long_runs_reference")
 def test_resume_after_sigkill_is_bit_identical(reference, tmp_path):
     out = tmp_path / "killed"
     p = _evapsph(*CASE, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
@@ -61,11 +65,12 @@ def test_resume_after_sigkill_is_bit_identical(reference, tmp_path):
     data.frame(-1)
     assert data.times[-1] < 2e-3  # killed mid-way
     r = _evapsph("run", "--resume", str(out), "--quiet")
-    assert r.wait(300) == 0, r.stderr.read()
+    assert r.wait(HANG) == 0, r.stderr.read()
     assert evapsph.load(out).status == "complete"
     _same_run(reference, out)
 
 
+@pytest.mark.xdist_group("long_runs_reference")
 @pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_signal_writes_a_checkpoint_and_says_how_to_resume(reference, tmp_path, sig, code):
     out = tmp_path / "sig"
@@ -77,7 +82,7 @@ def test_signal_writes_a_checkpoint_and_says_how_to_resume(reference, tmp_path, 
     assert "--resume" in err and "Traceback" not in err
     assert evapsph.load(out).status == "interrupted"
     r = _evapsph("run", "--resume", str(out), "--quiet")
-    assert r.wait(300) == 0, r.stderr.read()
+    assert r.wait(HANG) == 0, r.stderr.read()
     _same_run(reference, out)
 
 

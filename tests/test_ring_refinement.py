@@ -5,6 +5,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+import pytest
 
 from evapsph import Simulation, load_config
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
@@ -126,6 +127,7 @@ def _merged_sphere():
     return V.merged_sphere_ringing(5e-3)
 
 
+@pytest.mark.xdist_group("merged_sphere")
 def test_two_spheres_merge_head_on_and_keep_their_volume_and_phases():
     """droplet-coalescence-axisymmetric to 5 ms: the liquid volume within 2 % (measured
     0.59 %), no gas deeper than h inside the liquid at any 0.05 ms sample (measured 0), rings
@@ -137,6 +139,7 @@ def test_two_spheres_merge_head_on_and_keep_their_volume_and_phases():
     assert period.details["refinements"] > 0
 
 
+@pytest.mark.xdist_group("merged_sphere")
 def test_the_merged_sphere_rings_at_lambs_period():
     """The merged sphere (R_m = 2^(1/3) 0.3 mm) rings in its mode 2: the damped-sine fit
     from 1 ms within 10 % of Lamb's 1.914 ms (measured 2.053 ms, +7.2 %; crossings +7.4 %)."""
