@@ -7,16 +7,13 @@ import numpy as np
 import pytest
 
 import evapsph
-
-# hang guards, not speed bounds: the CI host has run 4 x slower than this one
-HANG = 1800
 from evapsph.engine import clock
 from evapsph.studies.clock_study import D2_BOUND, T_BOUND, deviations
 from evapsph.config import ACCELERATION_MAX, ConfigError, load_config
 from evapsph.engine.solver import Simulation
 from evapsph.engine.state import LIQUID
 
-from test_long_runs import _evapsph, _same_run, _wait_for
+from test_long_runs import HANG, _evapsph, _same_run, _wait_for
 
 COARSE = ["domain.dx=8e-5"]
 NO_RAMP = "evaporation.acceleration_ramp=0"

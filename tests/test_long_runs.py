@@ -10,7 +10,7 @@ import pytest
 
 import evapsph
 
-# hang guards, not speed bounds: the CI host has run 4 x slower than this one
+# hang guards, not speed bounds (also test_clock's): the CI host has run 4 x slower than this one
 HANG = 1800
 
 CASE = ["run", "single-evaporation", "--set", "evaporation.acceleration=1", "--set", "domain.dx=6e-5", "--set", "run.output_interval=2.5e-4",
