@@ -48,6 +48,10 @@ class Domain(_Section):
         0.0, "m", "a Dirichlet far field: fluid farther than this from the first drop's centre is a wall held at the "
         "gas's T0 and Y0 (a sphere about the axis in axisymmetric runs, a circle in planar ones), the exact outer "
         "boundary of the quasi-steady references; 0 = the box's walls", ge=0)
+    matched_radius: float = _f(
+        0.0, "m", "with far_field_radius: the particles end at this radius from the (single) drop's centre, and the "
+        "gas out to far_field_radius is the quasi-steady outer solution with Stefan flow, matched each step to the gas "
+        "3 dx inside it (physics/far_field.py; docs/axisymmetric.md); 0 = particles out to far_field_radius", ge=0)
     lattice: Literal["square", "hexagonal"] = _f(
         "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
@@ -269,6 +273,9 @@ class Config(_Section):
                 raise ValueError(f"[[droplets]] #{n + 1} is smaller than 2 dx; refine [domain] dx or enlarge the drop")
         if d.far_field_radius:
             self._check_far_field(axis)
+        elif d.matched_radius:
+            raise ValueError("[domain] matched_radius needs [domain] far_field_radius (the outer solution's R_inf); "
+                             "set it, or set matched_radius = 0")
         ev = self.evaporation
         if ev.enabled and ev.frozen and not (ev.heat_transfer or ev.mass_transfer):
             raise ValueError("[evaporation] frozen = true with heat_transfer and mass_transfer both false has nothing "
@@ -296,9 +303,22 @@ class Config(_Section):
             if reach + 2 * d.dx > R_inf:
                 raise ValueError(f"[domain] far_field_radius = {R_inf:g} m does not hold [[droplets]] #{n + 1} "
                                  f"(it reaches {reach:g} m from the first drop's centre); raise it")
-        lo_x = 0.0 if axis else c.x - R_inf
-        if lo_x < 0 or c.x + R_inf > d.width or c.y - R_inf < 0 or c.y + R_inf > d.height:
-            raise ValueError(f"[domain] far_field_radius = {R_inf:g} m about ({c.x:g}, {c.y:g}) m leaves the "
+        R_box, key = R_inf, "far_field_radius"
+        if d.matched_radius:
+            R_c, R = d.matched_radius, c.half_extent
+            if len(self.droplets) > 1:
+                raise ValueError("[domain] matched_radius assumes one drop's radially symmetric far field, and the "
+                                 f"case has {len(self.droplets)} [[droplets]]; set matched_radius = 0")
+            if R_c >= R_inf:
+                raise ValueError(f"[domain] matched_radius = {R_c:g} m must lie inside far_field_radius = {R_inf:g} m; "
+                                 "lower it, or set it to 0 for particles out to the far field")
+            if R_c < 2.0 * R or R_c - 4.0 * d.dx < R + 4.0 * d.dx:
+                raise ValueError(f"[domain] matched_radius = {R_c:g} m is too close to the drop (radius {R:g} m): "
+                                 "the outer solution needs R_c >= 2 R and 8 dx of gas outside the drop; raise it")
+            R_box, key = R_c, "matched_radius"
+        lo_x = 0.0 if axis else c.x - R_box
+        if lo_x < 0 or c.x + R_box > d.width or c.y - R_box < 0 or c.y + R_box > d.height:
+            raise ValueError(f"[domain] {key} = {R_box:g} m about ({c.x:g}, {c.y:g}) m leaves the "
                              f"{d.width:g} x {d.height:g} m domain; enlarge [domain] width/height or lower it")
 
     def _check_axisymmetric(self):

@@ -112,8 +112,10 @@ def mode2_velocity_axisymmetric(drop: Droplet, pts: np.ndarray) -> np.ndarray:
 def _far_field(cfg: Config, nb: int, pts, phase, rho, v):
     """``[domain] far_field_radius``: the fluid beyond R_inf from the first drop's centre
     becomes wall (Dirichlet at the gas's T0 and Y0, as the box's walls are), and only a
-    shell of ``nb`` spacings of it is kept, so the box's walls drop out."""
-    R_inf = cfg.domain.far_field_radius
+    shell of ``nb`` spacings of it is kept, so the box's walls drop out. With
+    ``matched_radius`` R_c the wall starts at R_c instead (physics/far_field.py holds it
+    at the outer solution)."""
+    R_inf = cfg.domain.matched_radius or cfg.domain.far_field_radius
     c = cfg.droplets[0]
     dist = np.hypot(pts[:, 0] - c.x, pts[:, 1] - c.y)
     phase = np.where((dist > R_inf) & (phase != LIQUID), BOUNDARY, phase)

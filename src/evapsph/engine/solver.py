@@ -54,6 +54,7 @@ from numba import njit
 from evapsph.physics import kernels
 from evapsph.config import Config, ConfigError
 from evapsph.physics.equation_of_state import update_pressure
+from evapsph.physics.far_field import MatchedFarField
 from evapsph.engine.geometry import Layout, build_particles
 from evapsph.engine.neighbours import NeighbourList
 from evapsph.physics.momentum import pair_table
@@ -257,6 +258,8 @@ class Simulation:
         self.ptr = np.zeros((n, 2))
         self.reservoir = 1.0
         self.mirror = None            # optional symmetry walls (see geometry.mirror_map)
+        # [domain] matched_radius: the walls beyond R_c follow the outer solution (physics/far_field.py)
+        self.matched = MatchedFarField(cfg, BOUNDARY) if cfg.domain.matched_radius else None
         self.K = float(ev.acceleration) if self.evaporation else 1.0  # the clock's factor (its ramp: clock_factor)
         self.ramp = float(ev.acceleration_ramp) if self.evaporation and not ev.frozen else 0.0
         self.substeps = 1             # transport passes of the last step
@@ -370,6 +373,8 @@ class Simulation:
         """Y_s(T_l), then the transport pass (eqs. 5, 6, 10, 12)."""
         s, ev = self.state, self.cfg.evaporation
         self.saturation.update(s)
+        if self.matched is not None:
+            self.matched.apply(s)
         phase = s.phase
         if self.mirror is not None:
             # symmetry walls take the state and the phase of their image (transport only)
@@ -384,6 +389,8 @@ class Simulation:
                                    self.props.cp, self.props.D, self.eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
                                    ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
                                    self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr)
+        if self.matched is not None:
+            self.matched.absorb(s, self.mdot, self.qdot)
 
     def choose_dt(self, dt_max: float = math.inf) -> float:
         """The flow step: the smallest limit, and at most ``dt_max`` of transport time
@@ -663,6 +670,8 @@ class Simulation:
         if nl.n > 0:
             out.update({"nl/nbr": nl.nbr.copy(), "nl/end": nl.end.copy(), "nl/x_ref": nl.x_ref.copy()})
             out["scalars"].update({"nl_stride": nl.stride, "nl_rebuilds": nl.rebuilds})
+        if self.matched is not None:
+            out["scalars"].update({"matched_Q": self.matched.Q, "matched_H": self.matched.H})
         return out
 
     def restore(self, snap: dict) -> None:
@@ -678,6 +687,9 @@ class Simulation:
         for k, v in snap["scalars"].items():
             if k in self._SCALARS:
                 setattr(self, k, int(v) if k in ("step_count", "merges", "refinements") else float(v))
+        if self.matched is not None and "matched_Q" in snap["scalars"]:
+            self.matched.Q = float(snap["scalars"]["matched_Q"])
+            self.matched.H = float(snap["scalars"]["matched_H"])
         if "flow_t" not in snap["scalars"]:  # a checkpoint from before the ramp
             self.flow_t = self.t / self.K
         self.colour[:] = self.state.phase == LIQUID

@@ -163,7 +163,8 @@ def frozen_sphere(dx: float = 4e-5, far_field: float = 10.0, t_end: float = 0.15
     return Check(f"frozen sphere dx={dx * 1e3:g} mm, R_inf = {far_field:g} R: steady rate vs the exact sphere",
                  rate, ref, 0.03, "kg/s",
                  details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count, "particles": s.n,
-                          "budget": sim.vapour_error()})
+                          "budget": sim.vapour_error(),
+                          "closure_flow": sim.matched.Q if sim.matched is not None else math.nan})
 
 
 def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,
