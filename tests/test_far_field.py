@@ -9,6 +9,7 @@ import pytest
 
 from evapsph import ConfigError, Simulation, load_config
 from evapsph.physics.far_field import outer_at, resistance
+from evapsph.analysis.diagnostics import history_row
 from evapsph.physics.phases import BOUNDARY, LIQUID
 
 RHO, D, K_G, CP = 1.2, 2e-5, 0.046, 1000.0
@@ -119,3 +120,58 @@ def test_a_matched_run_resumes_bit_for_bit():
     for k, v in sim.state.as_dict().items():
         assert np.array_equal(getattr(fresh.state, k), v), k
     assert (fresh.matched.Q, fresh.matched.H) == (sim.matched.Q, sim.matched.H)
+
+
+def test_the_moving_sphere_with_the_matched_far_field_follows_the_quasi_steady_sphere():
+    """`single-evaporation-axisymmetric-matched` coarsened (dx = 0.06 mm; R_c = 4 R of a far
+    field at 10 R; the case's c_g = 30 m/s, K = 100) moving with heat transfer to 0.3 s: the
+    liquid cools and d^2 falls at every sample, the gas stays slow (below 0.2 m/s; a 4 R
+    particle far field with walls at p_r pushes a gas ring through them within 4 ms,
+    test_axisymmetric), and from 0.2 s on the rate is the exact quasi-steady sphere's for
+    R_inf = 10 R at its own interface Y within 5 % (measured -3.1 to -2.0 %); the walls
+    take up 5-7 % more than the drop gives, the vapour the cooling drop's gas gives back.
+    The mass budget to 1e-12."""
+    from evapsph.analysis.theory import rate_sphere
+
+    cfg = load_config("single-evaporation-axisymmetric-matched", ["domain.dx=6e-5"])
+    sim = Simulation(cfg)
+    rows = []
+    for k in range(1, 13):
+        sim.advance(k * 0.025)
+        sim.check()
+        rows.append(history_row(sim))
+    T = np.array([r["liquid_T_mean"] for r in rows])
+    d2 = np.array([r["d2"] for r in rows])
+    assert np.all(np.diff(T) < 0) and T[-1] < 331.0, T
+    assert np.all(np.diff(d2) < 0), d2
+    assert max(r["max_speed"] for r in rows) < 0.2
+    assert max(abs(r["mass_error"]) for r in rows) < 1e-12
+    for r in rows[7:]:
+        exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
+                            r["interface_Y_mean"])
+        assert abs(r["evaporation_rate"] / exact - 1) < 0.05, (r["t"], r["evaporation_rate"], exact)
+    assert 1.0 < sim.matched.Q / rows[-1]["evaporation_rate"] < 1.1
+
+
+def test_the_planar_frozen_drop_with_the_matched_far_field_evaporates_at_the_2d_rate():
+    """The closure in the planar mode (the cylinder's outer solution): the frozen drop of
+    `single-evaporation` in a far field at R_inf = 10 R, its particles ending at 4 R, at
+    0.15 s against the 2D law 2 pi rho_g D ln(1+B) / ln(R_inf / R) within 3 %; the
+    closure's flow is what its walls absorb. Measured +1.85 % at dx = 0.06 mm (+1.21 % at
+    0.04 mm; the frozen drop in its Dirichlet box: +1.2 / +0.8 %)."""
+    from evapsph.analysis import theory as th
+    from evapsph.verification.evaporation import EXACT
+
+    cfg = load_config("single-evaporation", [EXACT, "evaporation.frozen=true", "evaporation.heat_transfer=false",
+                                             "domain.dx=6e-5", "domain.far_field_radius=3e-3",
+                                             "domain.matched_radius=1.2e-3"])
+    sim = Simulation(cfg)
+    s = sim.state
+    liq = s.phase == LIQUID
+    R = math.sqrt(liq.sum() * sim.layout.cell_area / math.pi)
+    ref = th.rate_2d(R, 3e-3, cfg.gas.rho, cfg.gas.D, float(sim.saturation(cfg.liquid.T0)), 0.0)
+    sim.advance(0.15)
+    rate = float(-sim.mdot[liq].sum())
+    absorbed = float(sim.mdot[s.phase == BOUNDARY].sum())
+    assert 0.0 < rate / ref - 1 < 0.03, rate / ref - 1
+    assert sim.matched.Q == pytest.approx(absorbed, rel=1e-3)

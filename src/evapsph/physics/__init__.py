@@ -21,6 +21,7 @@ module                        what it computes                                 p
 :mod:`evapsph.physics.wall_pressure`         the walls' pressure: p_r or the fluid's (option) eq. 4
 :mod:`evapsph.physics.axisymmetric`          hoop terms and the axis of the (r, z) mode       -
 :mod:`evapsph.physics.ring_refinement`       splitting and merging rings (r, z mode)          -
+:mod:`evapsph.physics.far_field`             the matched far field's outer solution (option)  -
 :mod:`.phases`                the phase ids (gas, liquid, boundary)            -
 ============================  ===============================================  ==========
 
