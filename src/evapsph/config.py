@@ -50,8 +50,9 @@ class Domain(_Section):
         "boundary of the quasi-steady references; 0 = the box's walls", ge=0)
     matched_radius: float = _f(
         0.0, "m", "with far_field_radius: the particles end at this radius from the (single) drop's centre, and the "
-        "gas out to far_field_radius is the quasi-steady outer solution with Stefan flow, matched each step to the gas "
-        "3 dx inside it (physics/far_field.py; docs/axisymmetric.md); 0 = particles out to far_field_radius", ge=0)
+        "gas out to far_field_radius is the quasi-steady outer solution with Stefan flow, held on the walls there and "
+        "carrying on the vapour and heat they absorb (physics/far_field.py; docs/axisymmetric.md); 0 = particles out "
+        "to far_field_radius", ge=0)
     lattice: Literal["square", "hexagonal"] = _f(
         "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)

@@ -201,7 +201,7 @@ def _evaporation_groups(quick: bool) -> list:
 
     dxs = (6e-5, 4e-5, 3e-5) if quick else (6e-5, 4e-5, 3e-5, 2e-5)
     # the matched far field (physics/far_field.py): particles to R_c = 4 R of a far field at 10 R
-    MATCHED_4R = ("domain.matched_radius=1.2e-3", "domain.width=1.2e-3")
+    matched_4r = ("domain.matched_radius=1.2e-3", "domain.width=1.2e-3")
     # the frozen sphere (axisymmetric) in a far field of 4 R (quick) or 10 R
     far, t_sph = (4.0, 0.05) if quick else (10.0, 0.15)
     sdxs = (6e-5, 4e-5) if quick else (6e-5, 4e-5, 3e-5)
@@ -213,7 +213,7 @@ def _evaporation_groups(quick: bool) -> list:
                                  "signed rate error vs the exact sphere [%]")),
             ("Frozen sphere with its particles ending at 4 R (the matched far field), against the exact rate for 10 R",
              lambda: convergence("matched frozen sphere", sdxs,
-                                 lambda d: ve.frozen_sphere(d, 10.0, 0.15, overrides=MATCHED_4R),
+                                 lambda d: ve.frozen_sphere(d, 10.0, 0.15, overrides=matched_4r),
                                  "signed rate error vs the exact sphere [%]")),
             ("Moving drop with heat transfer",
              lambda: _guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0]))]
