@@ -37,7 +37,7 @@ particles then take the outer solution's Y and T at their own distance,
 Read directly, this is an explicit fixed point whose gain is about the ratio of the
 shell's resistance to the walls' contact resistance, R_c / dx >> 1, and it would ring.
 So Q and H_c relax toward what was absorbed by a factor omega = 1 / (1 + 4 A_c g_c / dx)
-a pass (A_c g_c / dx bounds that gain; A_c the shell's area at R_c): the error then
+a pass (A_c g_c / dx estimates that gain, the 4 a margin; A_c the shell's area at R_c): the error then
 shrinks every pass, and the fixed point is the same. At t = 0 nothing has been absorbed
 and the walls hold T_inf and Y_inf, as the particle far field's do. An earlier reading,
 matching Y and T to the gas a few spacings inside R_c, amplified the walls' own
