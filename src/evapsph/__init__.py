@@ -10,7 +10,7 @@ Python API::
 
 Lower level: :class:`evapsph.Simulation` steps a configured particle system directly;
 :mod:`evapsph.analysis.diagnostics` measures a frame; :mod:`evapsph.analysis.theory` holds the
-reference solutions; :func:`evapsph.studies.sweep` runs studies.
+reference solutions; :func:`evapsph.reference` the 1D transient drop of a case; :func:`evapsph.studies.sweep` runs studies.
 
 The packages, each importing only those above it in this list:
 
@@ -31,6 +31,7 @@ from evapsph.studies.runner import run
 from evapsph.physics.saturation import Saturation
 from evapsph.engine.solver import Simulation, SimulationUnstable
 from evapsph.studies.sweep import sweep
+from evapsph.studies.reference import reference
 from evapsph.analysis import diagnostics
 
 # ``import evapsph.analysis.diagnostics`` keeps working (the module lives in evapsph.analysis)
@@ -38,4 +39,4 @@ _sys.modules.setdefault("evapsph.analysis.diagnostics", diagnostics)
 
 __version__ = "0.1.0"
 __all__ = ["Config", "ConfigError", "RunData", "Saturation", "Simulation", "SimulationUnstable", "builtin_cases",
-           "diagnostics", "load", "load_config", "run", "sweep", "to_toml", "__version__"]
+           "diagnostics", "load", "load_config", "reference", "run", "sweep", "to_toml", "__version__"]

@@ -1,4 +1,4 @@
-"""Command line: ``evapsph run | cases | show-config | validate | plot | sweep | clock-study | paper``.
+"""Command line: ``evapsph run | cases | show-config | validate | plot | sweep | clock-study | reference | paper``.
 
 Errors in the input (unknown keys, wrong types, unphysical values, missing files) print
 one line naming the key and the fix and exit with status 2, before anything is written.
@@ -72,6 +72,15 @@ def _parser() -> argparse.ArgumentParser:
     cs.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="fixed overrides")
     cs.add_argument("--out", default="clock-study", help="study directory (default clock-study/)")
     cs.add_argument("--workers", type=int, default=1, help="local parallel runs (default 1)")
+
+    rf = sub.add_parser("reference", help="the 1D transient reference of a single-drop case or run (seconds)")
+    rf.add_argument("source", metavar="CASE-or-RUN-DIR",
+                    help="built-in case, TOML case file, or a run directory (writes DIR/reference.csv, redraws d2.png)")
+    rf.add_argument("--out", help="CSV file to write (default: DIR/reference.csv, or <case name>-reference.csv)")
+    rf.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="config overrides")
+    rf.add_argument("--end-time", type=float, help="end time [s] (default: the case's end time, or the run's last)")
+    rf.add_argument("--cells", type=int, default=40,
+                    help="liquid cells (the gas gets 3 x as many; default 40: d^2 within 1e-5 of the converged)")
 
     pp = sub.add_parser("paper", help="run every experiment of the paper and write its figures and a report")
     pp.add_argument("--out", default="paper", help="output directory (default paper/)")
@@ -177,6 +186,19 @@ def _dispatch(args) -> int:
         if not (args.end_time > 0):
             raise ConfigError(f"--end-time {args.end_time!r}: must be a positive time in seconds")
         print(f"table: {study(args.out, ks, args.end_time, args.case, args.set, workers=args.workers)}")
+        return 0
+    if args.command == "reference":
+        from evapsph.studies.reference import run_reference
+
+        if args.cells < 4:
+            raise ConfigError(f"--cells {args.cells}: at least 4 cells in the liquid")
+        if args.end_time is not None and not args.end_time > 0:
+            raise ConfigError(f"--end-time {args.end_time!r}: must be a positive time in seconds")
+        path, h, wall = run_reference(args.source, Path(args.out) if args.out else None, args.set, args.end_time,
+                                      args.cells)
+        print(f"1D reference: t = {h['t'][-1]:.6g} s, d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.6f}, surface "
+              f"{h['interface_T_mean'][-1]:.2f} K, budgets {max(h['mass_error'].max(), h['vapour_error'].max(), h['energy_error'].max()):.1e} "
+              f"({wall:.1f} s) -> {path}")
         return 0
     if args.command == "paper":
         from evapsph.studies.paper import paper

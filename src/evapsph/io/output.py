@@ -338,6 +338,19 @@ class RunData:
         return self.frame(int(np.argmin(np.abs(self.times - t))))
 
 
+def write_columns(path: Path, columns, table: dict[str, np.ndarray]) -> Path:
+    """A table of equal-length columns as CSV, written atomically (reference.csv)."""
+    buf = io.StringIO()
+    w = csv.writer(buf)
+    w.writerow(columns)
+    for k in range(len(table[columns[0]])):
+        w.writerow([_fmt(float(table[c][k])) for c in columns])
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, buf.getvalue())
+    return path
+
+
 def read_history(path: Path) -> dict[str, np.ndarray]:
     with open(path, newline="") as fh:
         rows = list(csv.reader(fh))

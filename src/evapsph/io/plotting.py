@@ -271,6 +271,30 @@ def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
     return lines
 
 
+def run_reference(run: RunData) -> dict[str, np.ndarray] | None:
+    """The 1D transient reference of a single-drop run (analysis/transient_drop.py) to the
+    run's last time, kept in the run's ``reference.csv``; None for a run it cannot represent
+    (two drops, a square drop, no evaporation, no round outer boundary)."""
+    from evapsph.analysis.transient_drop import COLUMNS, NotRepresentable, transient_drop
+    from evapsph.io.output import read_history, write_columns
+
+    h = run.history
+    if not h or "t" not in h or not len(h["t"]):
+        return None
+    t_end = float(h["t"][-1])
+    path = run.path / "reference.csv"
+    if path.exists():
+        ref = read_history(path)
+        if ref and len(ref.get("t", ())) and (ref["t"][-1] >= t_end * (1 - 1e-9) or ref["d2"][-1] < 0.01 * ref["d2"][0]):
+            return ref
+    try:
+        ref = transient_drop(run.config, t_end=t_end, times=h["t"])
+    except (NotRepresentable, RuntimeError):  # a figure never fails for its reference line
+        return None
+    write_columns(path, COLUMNS, ref)
+    return ref
+
+
 def d2_figure(run: RunData, path: Path) -> Path:
     """d^2/d0^2 with the theory lines (Fig. 13), and the liquid and surface temperatures
     with the wet-bulb limit."""
@@ -282,6 +306,9 @@ def d2_figure(run: RunData, path: Path) -> Path:
     t = h["t"]
     fig, (ax, axT) = plt.subplots(1, 2, figsize=(11.0, 4.0))
     ax.plot(t, h["d2"] / h["d2"][0], "k-", lw=2, label="SPH")
+    ref = run_reference(run)
+    if ref is not None:
+        ax.plot(ref["t"], ref["d2"] / ref["d2"][0], "C3-", lw=1.2, label="1D transient reference")
     tt = np.linspace(0, max(float(t[-1]), 1e-12), 200)
     for (label, y), style in zip(theory_lines(run, tt).items(), ("--", ":", "-.", (0, (1, 3)))):
         ax.plot(tt, y, linestyle=style, label=label)
@@ -297,6 +324,9 @@ def d2_figure(run: RunData, path: Path) -> Path:
     axT.plot(t, h["liquid_T_min"], "k:", label="liquid, min")
     if "interface_T_mean" in h:
         axT.plot(t, h["interface_T_mean"], "C1-", label="surface, mean")
+    if ref is not None:
+        axT.plot(ref["t"], ref["liquid_T_mean"], "C3-", lw=1.0, label="1D reference, liquid mean")
+        axT.plot(ref["t"], ref["interface_T_mean"], "C3--", lw=1.0, label="1D reference, surface")
     axT.axhline(T_wb, color="C0", ls="--", label=f"wet bulb {T_wb:.1f} K")
     axT.set_xlabel("t [s]")
     axT.set_ylabel("T [K]")
