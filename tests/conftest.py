@@ -28,6 +28,23 @@ import pytest
 from evapsph.config import load_config
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "slow: a long physics run (the slow tier, `pytest -m slow`); its fast twin "
+                                       "in the default tier says which slow test it stands for")
+
+
+def pytest_collection_modifyitems(config, items):
+    """The default tier: without a -m expression the slow tier is deselected (`pytest tests`
+    is what .ci/run runs); `pytest -m slow` runs the slow tier, `pytest -m "slow or not slow"`
+    everything."""
+    if config.option.markexpr:
+        return
+    slow = [it for it in items if it.get_closest_marker("slow")]
+    if slow:
+        config.hook.pytest_deselected(items=slow)
+        items[:] = [it for it in items if not it.get_closest_marker("slow")]
+
+
 def pytest_terminal_summary(terminalreporter):
     workers = getattr(terminalreporter.config.option, "numprocesses", None)
     threads = os.environ.get("NUMBA_NUM_THREADS") or (

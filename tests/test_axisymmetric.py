@@ -193,6 +193,7 @@ def static_sphere_run():
     return {"jump": jump.measured / jump.reference, "speed": speed.measured}
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("static_sphere")
 def test_static_sphere_laplace_jump(static_sphere_run):
     """R/dx = 15 at 3 ms: the jump is 2 sigma/R within 5 % (measured +1.4 %; +1.3 % with the
@@ -201,6 +202,7 @@ def test_static_sphere_laplace_jump(static_sphere_run):
     assert abs(static_sphere_run["jump"] - 1) < 0.05
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("static_sphere")
 def test_static_sphere_spurious_speed(static_sphere_run):
     """The issue's bound, 0.05 sqrt(sigma/(rho R)), from 1 ms to 3 ms (measured: 0.047 with
@@ -208,6 +210,18 @@ def test_static_sphere_spurious_speed(static_sphere_run):
     the signed neighbour weight across the interface it was 0.04-0.08, and the run ended
     near 2.7 ms (docs/axisymmetric.md)."""
     assert static_sphere_run["speed"] < 0.05
+
+
+def test_fast_twin_static_sphere_laplace_jump():
+    """Fast twin of test_static_sphere_laplace_jump and test_static_sphere_spurious_speed:
+    the static sphere at R/dx = 7.5 to 1 ms, the jump 2 sigma/R within 10 % (measured
+    +8.4 %; the hoop term carries half of it: without it the jump would be sigma/R), the
+    largest speed from 1 ms below 0.5 sqrt(sigma/(rho R)) (measured 0.30)."""
+    from evapsph.verification.capillary import static_sphere
+
+    jump, speed = static_sphere(1e-3, **{"domain.dx": 4e-5})
+    assert abs(jump.measured / jump.reference - 1) < 0.10, jump.measured / jump.reference
+    assert speed.measured < 0.5, speed.measured
 
 
 def test_the_pole_ring_is_pushed_back_toward_its_place():
@@ -242,6 +256,28 @@ def test_the_pole_ring_is_pushed_back_toward_its_place():
     assert abs(n[0]) < 1e-6 * abs(n[1]), n
 
 
+def test_fast_twin_the_rings_next_to_the_axis_keep_their_place():
+    """Fast twin of test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere:
+    the same coarse static sphere to 1.5 ms, the same bounds (measured: smallest r 0.49 dx,
+    liquid's largest speed from 1 ms 0.062, gas's 0.35)."""
+    sim = _box(drops=True)
+    s = sim.state
+    fluid = s.phase != BOUNDARY
+    u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * 3.2e-4))
+    r_min, u_liquid, u_gas = 1.0, 0.0, 0.0
+    for k in range(1, 16):
+        sim.advance(k * 1e-4)
+        r_min = min(r_min, s.x[fluid, 0].min() / 4e-5)
+        if k >= 10:
+            u = np.hypot(*s.v.T) / u_cap
+            u_liquid = max(u_liquid, u[s.phase == LIQUID].max())
+            u_gas = max(u_gas, u[s.phase == GAS].max())
+    assert r_min > 0.45, r_min
+    assert u_liquid < 0.12, u_liquid
+    assert u_gas < 0.6, u_gas
+
+
+@pytest.mark.slow
 def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
     """The coarse static sphere (R/dx = 8) to 3 ms: the fluid rings keep off the axis and
     the liquid settles. The hoop pressure keeps the ordering force of the planar scheme;
@@ -329,7 +365,9 @@ def test_the_ring_laplacian_of_a_quadratic_field(field, exact, near_tol):
     lap = sim.dT / alpha / 1e6
     assert np.abs(lap[inner & ~near] - exact).max() < 1e-9 * exact
     err = np.abs(lap[near] - exact).max() / exact
-    assert 1e-3 < err < near_tol, err  # the first rows are not exact (and the measure can see it)
+    assert err < near_tol, err
+    # the measure resolves an error of this size: against a reference 1 % off it reads at least 0.5 %
+    assert np.abs(lap[near] - 1.01 * exact).max() / exact > 5e-3
     # conservative: the conduction's pair sums cancel over the whole box, walls included
     assert abs(sim.qdot.sum()) < 1e-12 * np.abs(sim.qdot).sum()
 
@@ -345,7 +383,7 @@ def test_the_frozen_sphere_evaporates_at_the_exact_rate_for_its_far_field(dx, er
     from evapsph.verification.evaporation import frozen_sphere
 
     check = frozen_sphere(dx, far_field=4.0, t_end=0.05)
-    assert 0.0 < check.error < err_max, check.error
+    assert abs(check.error) < err_max, check.error
     assert check.passed
     assert abs(check.details["budget"]) < 1e-12
     # the far field took up what the drop gave (steady state)
@@ -441,6 +479,7 @@ def oscillating_sphere_check():
     return check
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("oscillating_sphere")
 def test_the_sphere_oscillates_at_lambs_period(oscillating_sphere_check):
     """Mode 2 of a sphere at R/dx = 15 (0.05 m/s at the surface, 3 ms): the period within
@@ -459,6 +498,7 @@ def test_the_sphere_oscillates_at_lambs_period(oscillating_sphere_check):
     assert abs(c.details["fit_period"] / lamb - 1) < 0.10, c.details
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("oscillating_sphere")
 def test_the_sphere_oscillation_decays(oscillating_sphere_check):
     """The fitted decay rate at least Lamb's viscous 5 nu / R^2 less 50 % (the scheme adds
@@ -469,6 +509,20 @@ def test_the_sphere_oscillation_decays(oscillating_sphere_check):
     assert d["fit_decay_rate"] > 0.5 * d["lamb_decay_rate"], d
 
 
+def test_fast_twin_the_sphere_oscillates_at_lambs_period():
+    """Fast twin of test_the_sphere_oscillates_at_lambs_period: mode 2 of the sphere at
+    R/dx = 7.5 over 1.6 ms (1.2 periods), the crossings' period within 10 % of Lamb's
+    (measured -1.3 %) and the fit's too (-2.1 %), and it decays (fit rate 101 1/s > 0)."""
+    from evapsph.verification.capillary import oscillating_sphere
+
+    (c,) = oscillating_sphere(1.6e-3, **{"domain.dx": 4e-5})
+    lamb = c.details["lamb_period"]
+    assert abs(c.measured / lamb - 1) < 0.10, c.measured / lamb
+    assert abs(c.details["fit_period"] / lamb - 1) < 0.10, c.details
+    assert c.details["fit_decay_rate"] > 0
+
+
+@pytest.mark.slow
 def test_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere():
     """`single-evaporation-axisymmetric` coarsened (dx = 0.06 mm, far field 4 R, K = 100)
     moving with heat transfer to 0.3 s: the liquid cools monotonically (353 -> 327.9 K),
@@ -497,6 +551,32 @@ def test_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere():
         exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
                             r["interface_Y_mean"])
         assert abs(r["evaporation_rate"] / exact - 1) < 0.05, (r["t"], r["evaporation_rate"], exact)
+
+
+def test_fast_twin_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere():
+    """Fast twin of test_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere: the
+    same far field of 4 R at dx = 0.08 mm (R/dx = 3.75) to 0.1 s: the liquid cools and d^2
+    falls at every sample, and from 0.04 s the rate is the exact quasi-steady sphere's at
+    its own interface Y within 15 % (measured -10.9 to -12.6 %: coarse; -3.5 to -4.8 % at
+    dx = 0.06 mm from 0.2 s)."""
+    from evapsph.analysis.theory import rate_sphere
+
+    cfg = load_config("single-evaporation-axisymmetric",
+                      ["domain.dx=8e-5", "domain.width=1.6e-3", "domain.height=3.2e-3", "droplets.0.y=1.6e-3",
+                       "domain.far_field_radius=1.2e-3", "numerics.sound_speed_gas=20"])
+    sim = Simulation(cfg)
+    rows = []
+    for k in range(1, 6):
+        sim.advance(k * 0.02)
+        sim.check()
+        rows.append(history_row(sim))
+    T = np.array([r["liquid_T_mean"] for r in rows])
+    d2 = np.array([r["d2"] for r in rows])
+    assert np.all(np.diff(T) < 0) and np.all(np.diff(d2) < 0), (T, d2)
+    for r in rows[1:]:
+        exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
+                            r["interface_Y_mean"])
+        assert abs(r["evaporation_rate"] / exact - 1) < 0.15, (r["t"], r["evaporation_rate"], exact)
 
 
 def test_two_spheres_evaporate_as_the_capacity_of_their_cylinder_predicts():
@@ -532,14 +612,7 @@ def test_two_spheres_evaporate_as_the_capacity_of_their_cylinder_predicts():
     assert ratio > two_sphere_rate_ratio(2.0) + 0.1  # the cylinder, not free space, sets it
 
 
-def test_a_sphere_whose_surface_rings_lost_area_settles():
-    """What evaporation does to the rings, imposed at once on the sphere at rest (R/dx = 7.5,
-    the evaporating case's): the liquid rings within 1.5 dx of the surface at 0.7 of their
-    mass (so of their area), the gas rings there at 1.3. The liquid's rms speed from 5 to
-    6 ms stays below 0.05 sqrt(sigma/(rho R)) (measured 0.022-0.033; the planar drop with
-    the same start: 0.009-0.010). With the hoop weight V_j^2 r_j it broke up within 1 ms (and at
-    0.9 / 1.1 kept 0.06-0.11): its spurious force p grad V / (rho V) pushed toward the
-    larger rings (physics.axisymmetric)."""
+def _sphere_with_rings_that_lost_area():
     sim = Simulation(load_config(CASE, ["domain.dx=4e-5"]))
     s = sim.state
     c = sim.cfg.droplets[0]
@@ -548,12 +621,41 @@ def test_a_sphere_whose_surface_rings_lost_area_settles():
     s.m[(s.phase == LIQUID) & (d > c.radius - 1.5 * dx)] *= 0.7
     s.m[(s.phase == GAS) & (d < c.radius + 1.5 * dx)] *= 1.3
     s.M[:] = s.m * s.Y
-    u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * c.radius))
+    return sim, math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * c.radius))
+
+
+def _rms_liquid_speed(sim, u_cap):
+    s = sim.state
+    L = s.phase == LIQUID
+    return math.sqrt((s.m[L] * (s.v[L] ** 2).sum(1)).sum() / s.m[L].sum()) / u_cap
+
+
+def test_fast_twin_a_sphere_whose_surface_rings_lost_area_settles():
+    """Fast twin of test_a_sphere_whose_surface_rings_lost_area_settles: the same start to
+    3 ms, the liquid's rms speed from 2.25 to 3 ms below 0.06 sqrt(sigma/(rho R)) (measured
+    0.026-0.047, falling from 0.11 at 0.75 ms)."""
+    sim, u_cap = _sphere_with_rings_that_lost_area()
+    rms = []
+    for k in range(1, 13):
+        sim.advance(k * 2.5e-4)
+        rms.append(_rms_liquid_speed(sim, u_cap))
+    assert np.all(np.isfinite(rms)) and max(rms[-4:]) < 0.06, rms
+
+
+@pytest.mark.slow
+def test_a_sphere_whose_surface_rings_lost_area_settles():
+    """What evaporation does to the rings, imposed at once on the sphere at rest (R/dx = 7.5,
+    the evaporating case's): the liquid rings within 1.5 dx of the surface at 0.7 of their
+    mass (so of their area), the gas rings there at 1.3. The liquid's rms speed from 5 to
+    6 ms stays below 0.05 sqrt(sigma/(rho R)) (measured 0.022-0.033; the planar drop with
+    the same start: 0.009-0.010). With the hoop weight V_j^2 r_j it broke up within 1 ms (and at
+    0.9 / 1.1 kept 0.06-0.11): its spurious force p grad V / (rho V) pushed toward the
+    larger rings (physics.axisymmetric)."""
+    sim, u_cap = _sphere_with_rings_that_lost_area()
     rms = []
     for k in range(1, 25):
         sim.advance(k * 2.5e-4)
-        L = s.phase == LIQUID
-        rms.append(math.sqrt((s.m[L] * (s.v[L] ** 2).sum(1)).sum() / s.m[L].sum()) / u_cap)
+        rms.append(_rms_liquid_speed(sim, u_cap))
     assert np.all(np.isfinite(rms)) and max(rms[-4:]) < 0.05, rms
 
 

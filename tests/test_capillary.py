@@ -24,6 +24,7 @@ def _assert(check):
                          f"error {check.error:.3g} > {check.tolerance}"
 
 
+@pytest.mark.slow
 def test_static_drop_laplace_jump_coarse():
     """R/dx = 7.5: jump within 10 % of sigma/R. Measured at 2 ms: +8.3 % (the paper's
     plain cross-phase pressure with the c_bar-gradient CSF and eps2 = 0.3: -17 %)."""
@@ -31,6 +32,7 @@ def test_static_drop_laplace_jump_coarse():
     _assert(jump)
 
 
+@pytest.mark.slow
 def test_static_drop_fine():
     """R/dx = 15: jump within 5 %, max speed below 5 % of sqrt(sigma/(rho R)).
     Measured at 2 ms: +2.7 % and 0.012 (plain: -18 % and 5.7, an unstable gas band)."""
@@ -39,6 +41,7 @@ def test_static_drop_fine():
     _assert(speed)
 
 
+@pytest.mark.slow
 def test_static_drop_plain_cross_pressure_is_unbalanced():
     """The paper's reading (plain cross-phase pressure, CSF on the c_bar gradient,
     eps2 = 0.3) keeps the Laplace jump well short of sigma/R: the imbalance the default
@@ -49,6 +52,72 @@ def test_static_drop_plain_cross_pressure_is_unbalanced():
     assert jump.measured < 0.9 * jump.reference
 
 
+# --- the default tier's fast twins (R/dx = 7.5, a 1 mm box, 1-2 ms): the same physics as the
+# slow checks above, coarser and shorter, with bounds set by what these runs measure
+
+def test_fast_twin_static_drop_laplace_jump_and_speed():
+    """Fast twin of test_static_drop_laplace_jump_coarse and test_static_drop_fine: R/dx = 7.5
+    in a 1 mm box to 1 ms, the jump within 10 % of sigma/R (measured +6.0 %) and the largest
+    speed at the end below 0.5 sqrt(sigma/(rho R)) (measured 0.23: the coarse drop still
+    settles; 0.012 at R/dx = 15 by 2 ms). A CSF of the wrong sign or strength moves the jump
+    by its whole size."""
+    jump, speed = V.static_drop(7.5, 1e-3, box=1e-3)
+    _assert(jump)
+    assert speed.measured < 0.5, speed.measured
+
+
+def test_fast_twin_plain_cross_pressure_is_unbalanced():
+    """Fast twin of test_static_drop_plain_cross_pressure_is_unbalanced: the paper's reading
+    in the same coarse drop keeps the jump short of sigma/R (measured -17.8 %)."""
+    jump, _ = V.static_drop(7.5, 1e-3, box=1e-3, **{"numerics.cross_phase_pressure": '"plain"',
+                                                      "numerics.csf_gradient": '"smoothed"',
+                                                      "numerics.artificial_stress_eps2": 0.3})
+    assert jump.measured < 0.9 * jump.reference
+
+
+def test_fast_twin_unlimited_capillary_cross_pressure():
+    """Fast twin of test_static_drop_unlimited_capillary_cross_pressure: the coarse drop with
+    cross_phase_pressure = "capillary", jump within 10 % (measured +8.9 %), speed below 0.6
+    (measured 0.45)."""
+    jump, speed = V.static_drop(7.5, 1e-3, box=1e-3, **{"numerics.cross_phase_pressure": '"capillary"'})
+    _assert(jump)
+    assert speed.measured < 0.6, speed.measured
+
+
+def test_fast_twin_mode2_period():
+    """Fast twin of test_mode2_oscillation_period: R/dx = 7.5 with h = 1.5 dx over 2 ms (1.3
+    periods) in a 1 mm box: the period within 10 % of Rayleigh's 1.56 ms (measured -0.5 %)."""
+    (period,) = V.oscillating_drop(7.5, 2e-3, box=1e-3, **{"domain.h_factor": 1.5})
+    _assert(period)
+
+
+def test_fast_twin_mode4_period():
+    """Fast twin of test_mode4_oscillation_period_default_h: mode 4 of the square drop's
+    R = 0.3385 mm at R/dx = 8.5 over 1.2 ms (two periods): within 10 % of Rayleigh's
+    0.592 ms (measured +8.4 %; +0.6 % at R/dx = 17)."""
+    (period,) = V.oscillating_drop(8.4625, 1.2e-3, 3.385e-4, mode=4, box=1e-3)
+    _assert(period)
+
+
+def test_fast_twin_square_drop_rounds():
+    """Fast twin of test_square_drop_rounds: the square drop at dx = 0.08 mm to 2 ms: max/min
+    interface radius <= 1.1 (measured 1.070), area within 2 % (0.08 %), no gas deeper than h
+    inside (0)."""
+    for c in V.square_drop("hyperbolic", 2e-3, dx=8e-5)[:3]:
+        _assert(c)
+
+
+def test_fast_twin_square_drop_quintic_rounds():
+    """Fast twin of test_square_drop_quintic_rounds: the quintic spline at dx = 0.08 mm to
+    2 ms: area within 2 % (measured 0.16 %), no gas inside (0), and rounding: max/min below
+    1.2 from the square's 1.41 (measured 1.130; 1.028 at the paper's dx by 5 ms)."""
+    shape, area, gas = V.square_drop("quintic", 2e-3, dx=8e-5)[:3]
+    _assert(area)
+    _assert(gas)
+    assert shape.measured < 1.2, shape.measured
+
+
+@pytest.mark.slow
 def test_mode2_oscillation_period():
     """R/dx = 15 with h = 1.5 dx: period within 10 % of the 2D Rayleigh value (1.56 ms).
     Measured over 2.5 ms: -3.1 %."""
@@ -56,6 +125,7 @@ def test_mode2_oscillation_period():
     _assert(period)
 
 
+@pytest.mark.slow
 def test_mode4_oscillation_period_default_h():
     """Mode 4 at the default h = 1.3 dx, R = 0.3385 mm (the square drop's) at R/dx = 17:
     period within 2 % of the 2D Rayleigh value 0.592 ms over 1.5 ms (measured +0.6 %;
@@ -65,6 +135,7 @@ def test_mode4_oscillation_period_default_h():
     assert abs(period.error) < 0.02, period.error
 
 
+@pytest.mark.slow
 def test_mode2_period_deficit_at_the_default_h_is_the_lattices():
     """The known deficit, kept by decision: with the default h = 1.3 dx on the default
     square lattice the period is short by a margin that does not shrink with R/dx
@@ -82,9 +153,19 @@ def test_mode2_period_deficit_at_the_default_h_is_the_lattices():
     measured = period.measured / period.reference - 1
     predicted = predicted_mode2_error(load_config("oscillating-droplet"), 3e-4)
     assert measured == pytest.approx(predicted, abs=0.02), (measured, predicted)
-    assert not period.passed  # outside the issue's 10 %: the deficit the decision keeps
 
 
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the mode-2 deficit at the default h = 1.3 dx (-10.8 % at R/dx = 10, the square "
+                                       "lattice's elasticity) is accepted and documented (docs/verification.md)")
+def test_mode2_period_within_ten_percent_at_the_default_h():
+    """The issue's 10 % at the default h: not met (measured -10.8 %, R/dx = 10, 3 ms). Were the
+    scheme to meet it, this strict xfail flips and docs/verification.md's deficit goes."""
+    (period,) = V.oscillating_drop(10, 3e-3)
+    _assert(period)
+
+
+@pytest.mark.slow
 def test_square_drop_rounds():
     """Paper resolution, 5 ms: round (max/min interface radius <= 1.1), area within 2 %,
     no gas deeper than h inside the liquid at any output time. Measured: 1.030, 0.05 %, 0.
@@ -95,6 +176,7 @@ def test_square_drop_rounds():
         _assert(c)
 
 
+@pytest.mark.slow
 def test_square_drop_quintic_rounds():
     """Fig. 4, the quintic spline at its case's h = 1.0 dx: measured 1.028 at 5 ms, area
     0.05 %, deepest gas 0.14 h (0.17 h by the radial measure; at h = 1.3 dx a liquid particle
@@ -114,6 +196,7 @@ def _ringing():
     return V.merged_drop_ringing(2e-2)
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("merged_drop")
 def test_merged_drop_keeps_area_and_phases():
     """Fig. 5 over 20 ms: area within 2 %, no gas deeper than h inside the liquid at any
@@ -122,6 +205,7 @@ def test_merged_drop_keeps_area_and_phases():
         _assert(c)
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("merged_drop")
 def test_merged_drop_rings_at_rayleighs_period():
     """The merged drop (R_m = sqrt(2) 0.3 mm) rings in mode 2, as water's must (decay time
@@ -133,6 +217,7 @@ def test_merged_drop_rings_at_rayleighs_period():
     assert c.details["roundness_at_5ms"] > 1.1  # still ringing at 5 ms, as the theory says
 
 
+@pytest.mark.slow
 @NOT_MET
 @pytest.mark.xdist_group("merged_drop")
 def test_merged_drop_decays_at_lambs_rate():
@@ -143,10 +228,29 @@ def test_merged_drop_decays_at_lambs_rate():
     _assert(_ringing()[3])
 
 
+@pytest.mark.slow
 def test_viscous_coalescence_rounds():
     """The same case with mu_l = 0.1 Pa s (mode-2 decay time 0.45 ms): round at 5 ms,
     area within 2 %, no gas deeper than h; measured 1.047, 0.23 %, 0.055 h."""
     for c in _coalescence(V.VISCOUS_MU)[:3]:
+        _assert(c)
+
+
+def test_fast_twin_coalescence_keeps_area_and_phases():
+    """Fast twin of test_merged_drop_keeps_area_and_phases and test_merged_drop_rings_at_rayleighs_period:
+    the two water drops at dx = 0.08 mm to 2 ms merge with the area within 2 % (measured
+    0.56 %) and no gas inside (0), and the merged drop is far from round (max/min 1.64,
+    above 1.1: it rings, as water's must; its period needs the slow run's 20 ms)."""
+    shape, area, gas = V.coalescence(2e-3, dx=8e-5)[:3]
+    _assert(area)
+    _assert(gas)
+    assert shape.measured > 1.1, shape.measured
+
+
+def test_fast_twin_viscous_coalescence_rounds():
+    """Fast twin of test_viscous_coalescence_rounds: mu_l = 0.1 Pa s at dx = 0.08 mm, round by
+    2 ms (max/min 1.037), area within 2 % (0.18 %), no gas inside (0)."""
+    for c in V.coalescence(2e-3, dx=8e-5, mu=V.VISCOUS_MU)[:3]:
         _assert(c)
 
 
@@ -179,6 +283,7 @@ def test_period_from_zero_crossings():
     assert abs(V.oscillation_period(t, 0.3 + np.cos(2 * np.pi * t / 1.3e-3)) / 1.3e-3 - 1) < 1e-3
 
 
+@pytest.mark.slow
 def test_static_drop_unlimited_capillary_cross_pressure():
     """cross_phase_pressure = "capillary" (the shift without the lower limit): R/dx = 15,
     2 ms, Laplace jump within 5 % and spurious speed below 0.05 (measured +3.8 %, 0.019)."""

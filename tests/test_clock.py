@@ -107,6 +107,7 @@ def test_the_clock_ramps_from_1_to_K_and_flow_time_sums_the_flow_steps():
     assert one.clock_factor() == 1.0 and one.flow_time == one.t
 
 
+@pytest.mark.slow
 def test_equivalence_bound_at_coarse_resolution():
     """K = 5 and K = 25 against K = 1 over 20 ms of the coarse drop's cooling transient:
     d^2 within 0.2 % of d0^2, mean liquid and interface T within 0.2 K (the interface mean
@@ -139,16 +140,45 @@ def test_equivalence_bound_at_coarse_resolution():
     assert deviations(hist[1.0], {**hist[25.0], "d2": hist[25.0]["d2"] * drift})["d2"] > D2_BOUND
 
 
+def test_fast_twin_equivalence_bound():
+    """Fast twin of test_equivalence_bound_at_coarse_resolution: dx = 0.1 mm, K = 25 against
+    K = 1 over 10 ms: d^2 within the clock study's bound of d0^2, liquid and interface T
+    within its bound (measured 7e-6, 0.004 K, 0.004 K), and the drop did evaporate and cool
+    (d^2/d0^2 0.9977, 1.23 K)."""
+    from evapsph.analysis.diagnostics import transfer_row
+
+    end, every = 1e-2, 1e-3
+    hist = {}
+    for K in (1.0, 25.0):
+        sim = Simulation(load_config("single-evaporation", ["domain.dx=1e-4", f"evaporation.acceleration={K!r}"]))
+        rows = {"t": [], "d2": [], "liquid_T_mean": [], "interface_T_mean": [], "interface_Y_mean": []}
+        for k in range(int(round(end / every)) + 1):
+            sim.advance(k * every)
+            r = transfer_row(sim, sim.state.phase == LIQUID)
+            rows["t"].append(sim.t)
+            for c in ("d2", "liquid_T_mean", "interface_T_mean", "interface_Y_mean"):
+                rows[c].append(r[c])
+        hist[K] = {c: np.array(v) for c, v in rows.items()}
+    assert hist[1.0]["d2"][-1] / hist[1.0]["d2"][0] < 0.999
+    assert hist[1.0]["liquid_T_mean"][0] - hist[1.0]["liquid_T_mean"][-1] > 1.0
+    dev = deviations(hist[1.0], hist[25.0])
+    assert dev["d2"] <= D2_BOUND and dev["liquid_T_mean"] <= T_BOUND and dev["interface_T_mean"] <= T_BOUND, dev
+
+
 K_CASE = ["run", "single-evaporation", "--set", "domain.dx=6e-5", "--set", "run.output_interval=5e-3",
           "--set", "output.figures=false", "--set", "evaporation.acceleration=20", "--end-time", "4e-2", "--quiet"]
+#: the default tier's twin: dx = 0.08 mm, the same K, frames and end
+K_FAST = [a if a != "domain.dx=6e-5" else "domain.dx=8e-5" for a in K_CASE]
 
 
-def test_resume_with_K_is_bit_identical(tmp_path):
+@pytest.mark.parametrize("case", [pytest.param(K_CASE, id="dx6e-5", marks=pytest.mark.slow),
+                                  pytest.param(K_FAST, id="dx8e-5")])
+def test_resume_with_K_is_bit_identical(tmp_path, case):
     ref = tmp_path / "ref"
-    p = _evapsph(*K_CASE, "--out", str(ref))
+    p = _evapsph(*case, "--out", str(ref))
     assert p.wait(HANG) == 0, p.stderr.read()
     out = tmp_path / "killed"
-    p = _evapsph(*K_CASE, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
+    p = _evapsph(*case, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
     _wait_for(out / "checkpoint.h5")
     p.send_signal(signal.SIGKILL)
     p.wait(30)
@@ -238,6 +268,7 @@ def test_bad_K_raises_config_error_from_python():
         load_config("single-evaporation", ["evaporation.acceleration=-1"])
 
 
+@pytest.mark.slow
 def test_the_ramp_holds_the_start_where_the_full_clock_at_t0_does_not():
     """At full K from t = 0 the start's vapour burst throws a corner gas particle out of the
     box (K = 50 at dx = 0.05 mm: step 350, t = 11 ms). The cases' default clock, ramped

@@ -96,6 +96,7 @@ def _run_budget(steps, overrides=()):
     return sim
 
 
+@pytest.mark.slow
 def test_budgets_to_round_off_over_thousands_of_steps():
     sim = _run_budget(0)
     n0 = sim.state.n
@@ -144,6 +145,7 @@ def test_frozen_needs_something_to_evolve():
                                                    "evaporation.mass_transfer=false"])
 
 
+@pytest.mark.slow
 def test_moving_drop_evaporates_between_the_2d_law_bounds():
     """Moving drop, heat transfer on (R/dx = 5, 30 ms): d^2 falls, T_l falls toward the wet
     bulb, and the lifetime extrapolated from the late rate lies between the 2D-law
@@ -154,6 +156,7 @@ def test_moving_drop_evaporates_between_the_2d_law_bounds():
     assert hist["liquid_T_mean"][-1] < 353.0 - 1.0
 
 
+@pytest.mark.slow
 def test_resolution_study_evaporated_mass_agrees():
     """The four resolutions of Figs. 7-8 (frozen transport, heat on, 5 ms): the evaporated
     masses agree within 5 % (the liquid-mass curves then agree to ~1e-5)."""
@@ -168,6 +171,7 @@ def test_resolution_study_evaporated_mass_agrees():
     assert (lost.max() - lost.min()) / lost.mean() < 0.05, lost
 
 
+@pytest.mark.slow
 def test_interacting_drops_trend_and_budget():
     """Neighbours shield each other: per-drop evaporation grows with C toward the single
     drop's (frozen transport, dx = 0.05 mm, 20 ms), and every run's budget closes."""
@@ -177,6 +181,65 @@ def test_interacting_drops_trend_and_budget():
         cfg = evapsph.load_config("interacting-evaporation", [EXACT, "evaporation.frozen=true", "domain.dx=5e-05"] + sets)
         sim = evapsph.Simulation(cfg)
         sim.advance(0.02)
+        assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
+        per_drop[label] = sim.evaporated_mass / len(cfg.droplets)
+    assert per_drop["C=2"] < per_drop["C=4"] < per_drop["single"], per_drop
+
+
+def test_fast_twin_budgets_to_round_off():
+    """Fast twin of test_budgets_to_round_off_over_thousands_of_steps: the moving drop at
+    dx = 0.08 mm, 1000 steps at K = 1: mass, vapour and energy (latent heat included) to
+    1e-12 (measured 7e-16), momentum with the transferred mass's, pairwise antisymmetry."""
+    cfg = evapsph.load_config("single-evaporation", [EXACT, "domain.dx=8e-5"])
+    sim = evapsph.Simulation(cfg)
+    worst = [0.0, 0.0, 0.0]
+    for _ in range(10):
+        sim.advance(sim.t + 1e9, max_steps=100)
+        e = abs(sim.energy_total() / sim.energy0 - 1)
+        worst = [max(worst[0], abs(sim.mass_error())), max(worst[1], abs(sim.vapour_error())), max(worst[2], e)]
+    assert sim.step_count == 1000 and sim.evaporated_mass > 0
+    assert max(worst) < 1e-12, worst
+    assert np.abs(sim.momentum_error()).max() < 1e-12 * float((sim.state.m * np.abs(sim.state.v).max()).sum())
+    assert abs(sim.mdot.sum()) < 1e-12 * np.abs(sim.mdot).sum()
+    assert abs(sim.qdot.sum()) < 1e-12 * np.abs(sim.qdot).sum()
+
+
+def test_fast_twin_moving_drop_evaporates_between_the_2d_law_bounds():
+    """Fast twin of test_moving_drop_evaporates_between_the_2d_law_bounds: the moving drop at
+    dx = 0.08 mm (R/dx = 3.75) with the evaporation clock K = 50 (ramped over 20 ms) to 20 ms:
+    d^2 falls, T_l falls every sample toward the wet bulb (353 -> 350.9 K), the extrapolated
+    lifetime between the 2D-law lifetimes at the extreme surface temperatures (9.34 s), the
+    mass budget to 1e-12."""
+    checks, hist = ve.moving_drop(8e-5, 0.02, samples=10, overrides=["evaporation.acceleration=50"])
+    for c in checks:
+        assert c.passed, (c.name, c.measured, c.reference, c.details)
+    assert hist["liquid_T_mean"][-1] < 353.0 - 1.0
+
+
+def test_fast_twin_resolution_study_evaporated_mass_agrees():
+    """Fast twin of test_resolution_study_evaporated_mass_agrees: dx = 0.08 and 0.06 mm,
+    frozen transport with heat, 2 ms: evaporated masses within 5 % (measured 1.0 %)."""
+    lost = []
+    for dx in (8e-5, 6e-5):
+        cfg = evapsph.load_config("single-evaporation", [EXACT, "evaporation.frozen=true", f"domain.dx={dx!r}"])
+        sim = evapsph.Simulation(cfg)
+        sim.advance(2e-3)
+        lost.append(sim.evaporated_mass)
+        assert abs(sim.mass_error()) < 1e-12
+    lost = np.array(lost)
+    assert (lost.max() - lost.min()) / lost.mean() < 0.05, lost
+
+
+def test_fast_twin_interacting_drops_trend_and_budget():
+    """Fast twin of test_interacting_drops_trend_and_budget: dx = 0.08 mm, 10 ms, frozen
+    transport: per-drop evaporation at C = 2 < C = 4 < the single drop (measured 4.53, 5.21,
+    5.25e-7 kg/m), every budget to 1e-12."""
+    per_drop = {}
+    for label, sets in (("C=2", ["drop_row.spacing_ratio=2"]), ("C=4", ["drop_row.spacing_ratio=4"]),
+                        ("single", ["drop_row.count=1", "drop_row.spacing_ratio=4"])):
+        cfg = evapsph.load_config("interacting-evaporation", [EXACT, "evaporation.frozen=true", "domain.dx=8e-05"] + sets)
+        sim = evapsph.Simulation(cfg)
+        sim.advance(0.01)
         assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
         per_drop[label] = sim.evaporated_mass / len(cfg.droplets)
     assert per_drop["C=2"] < per_drop["C=4"] < per_drop["single"], per_drop

@@ -13,11 +13,14 @@ COLUMNS = ("liquid_T_mean liquid_T_min liquid_T_max interface_T_mean interface_Y
            "absorbed_vapour_mass energy_total").split()
 
 
-@pytest.fixture(scope="module")
-def evap_runs(tmp_path_factory):
+@pytest.fixture(scope="module", params=[pytest.param(("6e-5", "4e-5"), id="dx6e-5,4e-5", marks=pytest.mark.slow),
+                                        pytest.param(("1e-4", "8e-5"), id="dx1e-4,8e-5")])
+def evap_runs(request, tmp_path_factory):
+    """Two runs of the single drop at K = 1 to 1 ms: the slow tier's resolutions and the
+    default tier's twin, coarser."""
     root = tmp_path_factory.mktemp("evap")
     runs = []
-    for dx in ("6e-5", "4e-5"):
+    for dx in request.param:
         runs.append(evapsph.run("single-evaporation", root / f"dx{dx}",
                                 overrides=[f"domain.dx={dx}", "run.output_interval=2.5e-4", "output.vtk=false",
                                            "evaporation.acceleration=1"],

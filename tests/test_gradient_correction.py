@@ -87,6 +87,7 @@ def test_corrected_pair_pressure_has_no_lattice_shear_modulus(angle):
     assert abs(dev[True, 0.005] - dev[True, -0.005]) < 1e-12
 
 
+@pytest.mark.slow
 def test_corrected_pair_pressure_restores_the_mode2_period():
     """The default square lattice at h = 1.3 dx, R/dx = 10, 3 ms: the period within 5 % of
     the 2D Rayleigh value with the correction (measured -1.9 %; -2.0 % at R/dx = 15 over
@@ -97,3 +98,12 @@ def test_corrected_pair_pressure_restores_the_mode2_period():
     (corrected,) = V.oscillating_drop(10, 3e-3, **{"numerics.gradient_correction": "true"})
     assert abs(corrected.measured / corrected.reference - 1) < 0.05, corrected.measured / corrected.reference - 1
     assert corrected.details["fit_decay_rate"] < 0, corrected.details["fit_decay_rate"]
+
+
+def test_fast_twin_corrected_pair_pressure_mode2_period():
+    """Fast twin of test_corrected_pair_pressure_restores_the_mode2_period: R/dx = 7.5 in a
+    1 mm box over 2 ms, the corrected pair pressure's period within 7 % of Rayleigh's
+    (measured -4.5 %), where eq. 4 as printed is short by 12.3 % on the same run
+    (tests/test_lattice.py's twin)."""
+    (corrected,) = V.oscillating_drop(7.5, 2e-3, box=1e-3, **{"numerics.gradient_correction": "true"})
+    assert abs(corrected.measured / corrected.reference - 1) < 0.07, corrected.measured / corrected.reference - 1

@@ -66,6 +66,7 @@ def _square_axes():
 
 @pytest.mark.parametrize("variant", [{"angle": 45.0}, {"lattice": "hexagonal"}, {"p_ref": 300.0},
                                      {"h_factor": 1.35}])
+@pytest.mark.slow
 @pytest.mark.xdist_group("lattice_square_axes")
 def test_mode2_period_change_follows_the_lattice_modulus(variant):
     """Changing the lattice's stiffness changes the mode-2 period as the liquid lattice's
@@ -82,6 +83,22 @@ def test_mode2_period_change_follows_the_lattice_modulus(variant):
     measured, predicted = _period_error(**variant)
     change, expected = measured - base_measured, predicted - base_predicted
     assert change == pytest.approx(expected, abs=0.02), f"change {change:+.4f}, predicted {expected:+.4f}"
+
+
+def test_fast_twin_the_mode2_deficit_and_its_change_follow_the_lattice():
+    """Fast twin of test_mode2_period_change_follows_the_lattice_modulus and
+    test_mode2_period_deficit_at_the_default_h_is_the_lattices: R/dx = 7.5 in a 1 mm box over
+    2 ms, the square lattice at h = 1.3 dx is short by its modulus's prediction within 2.5
+    points (measured -12.3 % against -10.7 %) and the hexagonal lattice's change from it is
+    the predicted one within 2 points."""
+    def error(lattice):
+        (c,) = V.oscillating_drop(7.5, 2e-3, box=1e-3, **{"domain.lattice": f'"{lattice}"'})
+        return c.measured / c.reference - 1, predicted_mode2_error(load_config("oscillating-droplet"), 3e-4, 0.0,
+                                                                     lattice, 150.0)
+    square, square_pred = error("square")
+    hexa, hexa_pred = error("hexagonal")
+    assert square == pytest.approx(square_pred, abs=0.025), (square, square_pred)
+    assert hexa - square == pytest.approx(hexa_pred - square_pred, abs=0.02), (hexa - square, hexa_pred - square_pred)
 
 
 def test_hexagonal_layout_fills_the_box_with_dx2_per_particle():
@@ -115,6 +132,7 @@ def test_hexagonal_layout_fills_the_box_with_dx2_per_particle():
     assert np.all(layout.lo < parts.x.min(axis=0)) and np.all(layout.hi > parts.x.max(axis=0))
 
 
+@pytest.mark.slow
 def test_the_lattice_yields_at_large_amplitude_and_the_period_returns_to_rayleighs():
     """The deficit is the elasticity of an arrangement that keeps its neighbours: started at
     0.025 m/s (surface strain 0.02) the liquid's non-affine displacement D^2_min stays far

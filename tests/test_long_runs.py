@@ -15,6 +15,9 @@ HANG = 1800
 
 CASE = ["run", "single-evaporation", "--set", "evaporation.acceleration=1", "--set", "domain.dx=6e-5", "--set", "run.output_interval=2.5e-4",
         "--set", "output.figures=false", "--end-time", "2e-3", "--quiet"]
+#: the default tier's twin of CASE: the same run at dx = 0.08 mm (a third of the particles), the
+#: same frames and end, so a kill or a signal still lands mid-run
+FAST_CASE = [a if a != "domain.dx=6e-5" else "domain.dx=8e-5" for a in CASE]
 
 
 def _evapsph(*args, **kw):
@@ -44,18 +47,21 @@ def _same_run(a, b):
         assert np.array_equal(ra.history[c], rb.history[c], equal_nan=True), c
 
 
-@pytest.fixture(scope="module")
-def reference(tmp_path_factory):
+@pytest.fixture(scope="module", params=[pytest.param(CASE, id="dx6e-5", marks=pytest.mark.slow),
+                                        pytest.param(FAST_CASE, id="dx8e-5")])
+def reference(request, tmp_path_factory):
+    """(the run's command line, its uninterrupted run): the slow tier's case and its fast twin."""
     out = tmp_path_factory.mktemp("ref") / "run"
-    p = _evapsph(*CASE, "--out", str(out))
+    p = _evapsph(*request.param, "--out", str(out))
     assert p.wait(HANG) == 0, p.stderr.read()
-    return out
+    return request.param, out
 
 
 @pytest.mark.xdist_group("long_runs_reference")
 def test_resume_after_sigkill_is_bit_identical(reference, tmp_path):
+    case, reference = reference
     out = tmp_path / "killed"
-    p = _evapsph(*CASE, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
+    p = _evapsph(*case, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
     _wait_for(out / "checkpoint.h5")
     time.sleep(0.3)
     p.send_signal(signal.SIGKILL)
@@ -73,8 +79,9 @@ def test_resume_after_sigkill_is_bit_identical(reference, tmp_path):
 @pytest.mark.xdist_group("long_runs_reference")
 @pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_signal_writes_a_checkpoint_and_says_how_to_resume(reference, tmp_path, sig, code):
+    case, reference = reference
     out = tmp_path / "sig"
-    p = _evapsph(*CASE, "--out", str(out))
+    p = _evapsph(*case, "--out", str(out))
     _wait_for(out / "frames" / "frame_00001.h5")
     p.send_signal(sig)
     assert p.wait(60) == code

@@ -1,4 +1,6 @@
 """`evapsph paper --quick`, shrunk further: every figure file and the report are written."""
+import pytest
+
 import evapsph.studies.paper as paper_mod
 from figures import assert_figure
 
@@ -10,6 +12,7 @@ FIGS = ["fig03_square-droplet.png", "fig04_square-droplet-quintic.png", "fig05_d
         "spheres_d2_against_time.png", "spheres_temperature.png"]
 
 
+@pytest.mark.slow
 def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
     monkeypatch.setattr(paper_mod, "QUICK", {"capillary": 1e-4, "evaporation": 2e-4, "interacting": 2e-3})
     monkeypatch.setattr(paper_mod, "RESOLUTIONS", {2401: 6e-5, 3721: 4e-5})
@@ -39,12 +42,11 @@ def test_paper_writes_every_figure_and_the_report(tmp_path, monkeypatch):
     assert (tmp_path / "study_spacing" / "completions.log").read_text().split() == log
 
 
+@pytest.mark.slow
 def test_a_stopped_paper_run_leaves_the_sections_it_finished(tmp_path, monkeypatch):
     """report.md is rewritten as each section completes: stopped in the spheres' C study
     (which runs before the resolution study), it has the capillary, single-drop and
     interacting sections and names what is left."""
-    import pytest
-
     import evapsph.studies.sweep as sw
 
     monkeypatch.setattr(paper_mod, "QUICK", {"capillary": 1e-4, "evaporation": 2e-4, "interacting": 2e-3})

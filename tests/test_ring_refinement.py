@@ -122,11 +122,22 @@ def test_a_refined_run_resumes_bit_for_bit():
     assert fresh.refinements == sim.refinements and fresh.t == sim.t
 
 
+def test_fast_twin_two_spheres_merge_and_keep_their_volume_and_phases():
+    """Fast twin of test_two_spheres_merge_head_on_and_keep_their_volume_and_phases: the
+    merging spheres at dx = 0.06 mm (R/dx = 5) to 1 ms: the volume within 2 % (measured
+    0.28 %), no gas deeper than h inside (0.08 h), rings refined on the way (2)."""
+    vol, pen, period = V.merged_sphere_ringing(1e-3, t_fit=5e-4, **{"domain.dx": 6e-5})
+    for c in (vol, pen):
+        assert c.passed, (c.name, c.measured, c.tolerance)
+    assert period.details["refinements"] > 0
+
+
 @lru_cache(maxsize=None)
 def _merged_sphere():
     return V.merged_sphere_ringing(5e-3)
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("merged_sphere")
 def test_two_spheres_merge_head_on_and_keep_their_volume_and_phases():
     """droplet-coalescence-axisymmetric to 5 ms: the liquid volume within 2 % (measured
@@ -139,6 +150,7 @@ def test_two_spheres_merge_head_on_and_keep_their_volume_and_phases():
     assert period.details["refinements"] > 0
 
 
+@pytest.mark.slow
 @pytest.mark.xdist_group("merged_sphere")
 def test_the_merged_sphere_rings_at_lambs_period():
     """The merged sphere (R_m = 2^(1/3) 0.3 mm) rings in its mode 2: the damped-sine fit

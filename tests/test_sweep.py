@@ -42,6 +42,7 @@ def test_local_sweep_runs_skips_and_tabulates(tmp_path):
     assert sorted((tmp_path / "completions.log").read_text().split()) == ["cfl-0.1", "cfl-0.2"]
 
 
+@pytest.mark.slow
 def test_dask_sweep_survives_a_killed_worker(tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     values = "0.1,0.12,0.15,0.2"

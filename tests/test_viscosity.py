@@ -58,6 +58,7 @@ def test_decay_rate_of_a_damped_cosine():
     assert V.decay_rate(t, np.exp(-lam * t) * np.cos(2 * np.pi * t / 1.5e-3 + 0.3)) == pytest.approx(lam, rel=0.01)
 
 
+@pytest.mark.slow
 def test_viscous_decay_of_mode2():
     """Mode 2 at R/dx = 10, mu_l = 0.01 Pa s, 4 ms, h = 1.3 dx. The two pair terms share the
     numerical damping, so their difference in decay rate should be half Lamb's rate
@@ -67,6 +68,16 @@ def test_viscous_decay_of_mode2():
     full, laplacian, difference = V.viscous_decay(10, 4e-3)
     for c in (full, difference):
         assert c.passed, f"{c.name}: measured {c.measured:.4g}, reference {c.reference:.4g}"
+    assert laplacian.measured < 0.75 * laplacian.reference
+
+
+def test_fast_twin_viscous_decay_of_mode2():
+    """Fast twin of test_viscous_decay_of_mode2: R/dx = 5, mu_l = 0.01 Pa s, 3 ms: the full
+    term's rate (numerical damping included) within 20 % of Lamb's 444 1/s (measured 393),
+    the Laplacian term's (the default) below 0.75 of it (measured 221: it misses half the
+    dissipation, the tests above)."""
+    full, laplacian, _ = V.viscous_decay(5, 3e-3)
+    assert full.passed, f"{full.name}: measured {full.measured:.4g}, reference {full.reference:.4g}"
     assert laplacian.measured < 0.75 * laplacian.reference
 
 

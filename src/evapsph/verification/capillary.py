@@ -33,10 +33,12 @@ def _at_rest(centre, radius: float, margin: float):
     return sample
 
 
-def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4, **over) -> list[Check]:
-    """A drop at rest: Laplace jump sigma/R and spurious currents (validation.md)."""
+def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4, box: float = 1.6e-3,
+                **over) -> list[Check]:
+    """A drop at rest in a square box of side ``box`` (rounded to whole dx): Laplace jump
+    sigma/R and spurious currents (validation.md)."""
     dx = radius / r_over_dx
-    box = 2 * round(0.8e-3 / dx) * dx
+    box = 2 * round(0.5 * box / dx) * dx
     sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
             f"droplets.0.x={box / 2!r}", f"droplets.0.y={box / 2!r}", f"droplets.0.radius={radius!r}"]
     sets += [f"{k}={v}" for k, v in over.items()]
@@ -59,13 +61,13 @@ def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3
     ]
 
 
-def _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle=0.0):
+def _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle=0.0, box=1.6e-3):
     """Run a drop started with the potential flow of surface mode ``mode`` with a crest at
     ``angle`` degrees; returns the resolved config and the sampled (t, m r^n cos(n (theta -
     angle)) moment, and the mean non-affine displacement D^2_min (dx^2) at the end of the
     liquid that starts 3 dx or more inside the surface (diagnostics.nonaffine_displacement)."""
     dx = radius / r_over_dx
-    box = 2 * round(0.8e-3 / dx) * dx
+    box = 2 * round(0.5 * box / dx) * dx
     sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
             f"droplets.0.x={box / 2!r}", f"droplets.0.y={box / 2!r}", f"droplets.0.radius={radius!r}",
             f"droplets.0.amplitude={amplitude!r}", f"droplets.0.mode={mode}",
@@ -82,12 +84,13 @@ def _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle=0.0):
 
 
 def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4,
-                     amplitude: float = 0.1, mode: int = 2, angle: float = 0.0, **over) -> list[Check]:
+                     amplitude: float = 0.1, mode: int = 2, angle: float = 0.0, box: float = 1.6e-3,
+                     **over) -> list[Check]:
     """A drop started with the potential flow of surface mode ``mode`` (amplitude in m/s
     at the surface, a crest at ``angle`` degrees from the lattice's x axis): its period from
     the zero crossings of the moment sum m r^n cos(n (theta - angle)) against the 2D
-    Rayleigh value."""
-    cfg, t, d, d2 = _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle)
+    Rayleigh value (``box``: the square box's side, rounded to whole dx)."""
+    cfg, t, d, d2 = _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle, box)
     T = oscillation_period(t, d)
     ref = rayleigh_period(mode, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
     key = "Ixx-Iyy" if mode == 2 else f"mode-{mode} moment"
