@@ -14,7 +14,7 @@ COLUMNS = ("liquid_T_mean liquid_T_min liquid_T_max interface_T_mean interface_Y
 
 
 @pytest.fixture(scope="module", params=[pytest.param(("6e-5", "4e-5"), id="dx6e-5,4e-5", marks=pytest.mark.slow),
-                                        pytest.param(("1e-4", "8e-5"), id="dx1e-4,8e-5")])
+                                        pytest.param(("6e-5", "8e-5"), id="dx6e-5,8e-5")])
 def evap_runs(request, tmp_path_factory):
     """Two runs of the single drop at K = 1 to 1 ms: the slow tier's resolutions and the
     default tier's twin, coarser."""

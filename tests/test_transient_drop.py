@@ -100,8 +100,9 @@ def test_early_flux_is_the_transient_stefan_diffusion_of_a_flat_interface():
 @pytest.mark.parametrize("n", [1, 2])
 def test_the_reference_converges_at_second_order(n):
     """The paper's water drop with heat transfer to 0.05 s at 10/30, 20/60 and 40/120 cells:
-    d^2 and the surface temperature converge at order 2 (measured 1.96-2.0 for d^2 at
-    0.3 s and 2.0 for T_s; here within 1.7-2.5)."""
+    d^2 and the surface temperature converge at second order or better (the observed order
+    from the three grids above 1.8; measured at 0.05 s 2.1 for d^2, 2.6-2.8 for T_s, which is
+    not yet asymptotic on the coarsest grid; at 0.3 s with a fourth grid 1.96-2.0 and 2.0)."""
     p = _problem(n)
     vals = []
     for N in (1, 2, 4):
@@ -111,7 +112,7 @@ def test_the_reference_converges_at_second_order(n):
     for k in range(2):
         e1, e2 = vals[0, k] - vals[1, k], vals[1, k] - vals[2, k]
         order = math.log2(abs(e1 / e2))
-        assert 1.7 < order < 2.5, (k, order, vals[:, k])
+        assert order > 1.8, (k, order, vals[:, k])
 
 
 @pytest.mark.parametrize("case", ["single-evaporation", "single-evaporation-axisymmetric"])
