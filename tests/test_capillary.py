@@ -3,20 +3,11 @@
 model does not meet yet are marked as strict expected failures, with the figures
 measured when they were written, so that they flip to errors when the physics is fixed.
 """
-from functools import lru_cache
-
 import pytest
 
 from evapsph.verification import capillary as V
 
 NOT_MET = pytest.mark.xfail(strict=True, reason="capillary targets not met yet (see docs/verification.md)")
-
-
-@lru_cache(maxsize=None)
-def _square_drop(kernel="hyperbolic"):
-    """The paper's square drop to 5 ms (Fig. 3; Fig. 4 with the quintic kernel), run once
-    for the tests that read it."""
-    return V.square_drop(kernel, 5e-3)
 
 
 def _assert(check):
@@ -172,7 +163,7 @@ def test_square_drop_rounds():
     (The outermost-particle measure read 1.114 on the previous build; it scatters by dx/R,
     1.095-1.148 on a lattice-cut circle of this size. Linear theory: the mode-4
     oscillation, period 0.59 ms, decays in R^2/(24 nu) = 4.8 ms.)"""
-    for c in _square_drop()[:3]:
+    for c in V.square_drop("hyperbolic", 5e-3)[:3]:
         _assert(c)
 
 
@@ -181,38 +172,34 @@ def test_square_drop_quintic_rounds():
     """Fig. 4, the quintic spline at its case's h = 1.0 dx: measured 1.028 at 5 ms, area
     0.05 %, deepest gas 0.14 h (0.17 h by the radial measure; at h = 1.3 dx a liquid particle
     stood 4 h out of the surface)."""
-    for c in _square_drop("quintic")[:3]:
+    for c in V.square_drop("quintic", 5e-3)[:3]:
         _assert(c)
 
 
-@lru_cache(maxsize=None)
-def _coalescence(mu=None):
-    return V.coalescence(5e-3, mu=mu)
-
-
-@lru_cache(maxsize=None)
-def _ringing():
-    """The water coalescence over 20 ms (the merged drop's mode 2 and its decay)."""
+@pytest.fixture(scope="module")
+def ringing():
+    """The water coalescence over 20 ms (the merged drop's mode 2 and its decay), shared by
+    the merged_drop group."""
     return V.merged_drop_ringing(2e-2)
 
 
 @pytest.mark.slow
 @pytest.mark.xdist_group("merged_drop")
-def test_merged_drop_keeps_area_and_phases():
+def test_merged_drop_keeps_area_and_phases(ringing):
     """Fig. 5 over 20 ms: area within 2 %, no gas deeper than h inside the liquid at any
     output time (measured 0.47 %, 0.11 h)."""
-    for c in _ringing()[:2]:
+    for c in ringing[:2]:
         _assert(c)
 
 
 @pytest.mark.slow
 @pytest.mark.xdist_group("merged_drop")
-def test_merged_drop_rings_at_rayleighs_period():
+def test_merged_drop_rings_at_rayleighs_period(ringing):
     """The merged drop (R_m = sqrt(2) 0.3 mm) rings in mode 2, as water's must (decay time
     R_m^2 / (4 nu) = 45 ms; it cannot be round at 5 ms, where the paper says "round after a
     slight oscillation"): the fitted period within 10 % of Rayleigh's 2.63 ms (measured
     2.79 ms, +6.3 %: the amplitude's lengthening outweighs the lattice's -12 %)."""
-    c = _ringing()[2]
+    c = ringing[2]
     _assert(c)
     assert c.details["roundness_at_5ms"] > 1.1  # still ringing at 5 ms, as the theory says
 
@@ -220,19 +207,19 @@ def test_merged_drop_rings_at_rayleighs_period():
 @pytest.mark.slow
 @NOT_MET
 @pytest.mark.xdist_group("merged_drop")
-def test_merged_drop_decays_at_lambs_rate():
+def test_merged_drop_decays_at_lambs_rate(ringing):
     """The ringing's decay rate against Lamb's 2 n (n - 1) nu / R_m^2 = 22.2 1/s, within
     20 % (the bound of the oscillating-drop decay check): measured 62.9 1/s (2.8 x) with the
     default viscous term, 81.8 1/s with `viscosity = "full"`. The scheme's own damping of a
     mode-2 drop (about 100 1/s at R/dx = 15, docs/verification.md) dominates water's."""
-    _assert(_ringing()[3])
+    _assert(ringing[3])
 
 
 @pytest.mark.slow
 def test_viscous_coalescence_rounds():
     """The same case with mu_l = 0.1 Pa s (mode-2 decay time 0.45 ms): round at 5 ms,
     area within 2 %, no gas deeper than h; measured 1.047, 0.23 %, 0.055 h."""
-    for c in _coalescence(V.VISCOUS_MU)[:3]:
+    for c in V.coalescence(5e-3, mu=V.VISCOUS_MU)[:3]:
         _assert(c)
 
 

@@ -53,6 +53,24 @@ def test_K_multiplies_the_transport_per_flow_step():
     np.testing.assert_array_equal(a.mdot, b.mdot)  # history shows physical rates
 
 
+@pytest.mark.parametrize("K", [1.0, 20.0])
+def test_the_flow_runs_on_flow_time_whatever_the_clock(K):
+    """The clock speeds up the transport only: a drop launched at 5 cm/s moves by U times the
+    flow time (t / K), not the transport time t. Measured over 200 steps at dx = 0.08 mm:
+    0.990 (K = 1) and 0.995 (K = 20) of U t_flow (the gas's drag takes the rest); a clock
+    applied to the flow too would give K x that."""
+    from evapsph.analysis.diagnostics import liquid_centroid
+
+    sim = _sim(K, NO_RAMP, "droplets.0.velocity=[0.05, 0.0]")
+    s = sim.state
+    c0 = liquid_centroid(s.x, s.phase, s.m)
+    for _ in range(200):
+        sim.step()
+    moved = liquid_centroid(s.x, s.phase, s.m)[0] - c0[0]
+    assert sim.t == pytest.approx(K * sim.flow_time, rel=1e-12)
+    assert moved / (0.05 * sim.flow_time) == pytest.approx(1.0, abs=0.02)
+
+
 def test_subcycling_past_the_conduction_limit_keeps_every_budget():
     """K = 60 at dx = 0.08 mm: K dt is past the conduction limit, the transport runs in
     sub-steps; mass, vapour and energy to 1e-12 with merging and splitting (made early

@@ -139,6 +139,30 @@ def test_merging_and_splitting_in_the_step_conserve_everything():
     assert np.abs(sim.momentum_error()).max() < 1e-12 * max(np.abs(mom0).max(), 1e-12) + 1e-15
 
 
+@pytest.mark.parametrize("K, ratio_max", [(1.0, 1e-6), (100.0, 0.1)])
+def test_the_mass_source_of_continuity_keeps_each_particles_volume(K, ratio_max):
+    """Eq. (3)'s source rho mdot/m: a particle's density follows the mass it gains or loses,
+    so its volume m/rho is the flow's alone. The drop at rest without surface tension and at
+    the uniform reference pressure (no flow in the first step): after one step every particle
+    whose mass changed keeps its volume, to 2e-16 against a mass change of 0.36 % in the single
+    pass (K = 1; ratio of the relative changes 3e-10), and to 6 % of its 27 % mass change in
+    K = 100's three sub-steps (the source is integrated step by step, the mass ratio exactly).
+    Without the source the volume would change by the whole mass change (ratio 1)."""
+    cfg = evapsph.load_config("single-evaporation", [f"evaporation.acceleration={K!r}", "domain.dx=8e-5",
+                                                     "evaporation.merge_split=false", "evaporation.acceleration_ramp=0",
+                                                     "numerics.surface_tension=false",
+                                                     'numerics.initial_pressure="reference"'])
+    sim = evapsph.Simulation(cfg)
+    s = sim.state
+    m0, V0 = s.m.copy(), s.m / s.rho
+    sim.step()
+    changed = (s.phase != BOUNDARY) & (s.m != m0)
+    assert changed.sum() > 50
+    dm = np.abs(s.m / m0 - 1)[changed]
+    dV = np.abs(s.m / s.rho / V0 - 1)[changed]
+    assert (dV / dm).max() < ratio_max, (dV / dm).max()
+
+
 def test_frozen_needs_something_to_evolve():
     with pytest.raises(evapsph.ConfigError, match="nothing"):
         evapsph.load_config("single-evaporation", [EXACT, "evaporation.frozen=true", "evaporation.heat_transfer=false",

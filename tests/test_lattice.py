@@ -1,7 +1,5 @@
 """The elasticity of a particle lattice under the pair pressure (evapsph.analysis.lattice), and
 the mode-2 period it predicts against the simulated one."""
-from functools import lru_cache
-
 import pytest
 
 from evapsph.verification import capillary as V
@@ -59,8 +57,9 @@ def _period_error(lattice="square", angle=0.0, p_ref=150.0, h_factor=1.3):
     return c.measured / c.reference - 1, predicted_mode2_error(cfg, 3e-4, angle, lattice, p_ref)
 
 
-@lru_cache(maxsize=None)
-def _square_axes():
+@pytest.fixture(scope="module")
+def square_axes():
+    """The square lattice strained along its axes: the base of the variants' changes."""
     return _period_error()
 
 
@@ -68,7 +67,7 @@ def _square_axes():
                                      {"h_factor": 1.35}])
 @pytest.mark.slow
 @pytest.mark.xdist_group("lattice_square_axes")
-def test_mode2_period_change_follows_the_lattice_modulus(variant):
+def test_mode2_period_change_follows_the_lattice_modulus(square_axes, variant):
     """Changing the lattice's stiffness changes the mode-2 period as the liquid lattice's
     shear modulus predicts: against the square lattice strained along its axes at
     p_r = 150 Pa and h = 1.3 dx, the mode along its diagonal, the hexagonal lattice,
@@ -79,7 +78,7 @@ def test_mode2_period_change_follows_the_lattice_modulus(variant):
     -10.7 %), -5.0 % (-3.5 %), -2.2 % (-1.6 %), -15.5 % (-14.0 %); at R/dx = 7.5 all are
     about 3.5 points shorter still. This is the background-pressure dependence of the
     default's deficit, and why it does not converge with R/dx."""
-    base_measured, base_predicted = _square_axes()
+    base_measured, base_predicted = square_axes
     measured, predicted = _period_error(**variant)
     change, expected = measured - base_measured, predicted - base_predicted
     assert change == pytest.approx(expected, abs=0.02), f"change {change:+.4f}, predicted {expected:+.4f}"

@@ -2,8 +2,6 @@
 makes run: two spheres merging head-on (droplet-coalescence-axisymmetric)."""
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
 import pytest
 
@@ -132,19 +130,20 @@ def test_fast_twin_two_spheres_merge_and_keep_their_volume_and_phases():
     assert period.details["refinements"] > 0
 
 
-@lru_cache(maxsize=None)
-def _merged_sphere():
+@pytest.fixture(scope="module")
+def merged_sphere():
+    """droplet-coalescence-axisymmetric to 5 ms, shared by the merged_sphere group."""
     return V.merged_sphere_ringing(5e-3)
 
 
 @pytest.mark.slow
 @pytest.mark.xdist_group("merged_sphere")
-def test_two_spheres_merge_head_on_and_keep_their_volume_and_phases():
+def test_two_spheres_merge_head_on_and_keep_their_volume_and_phases(merged_sphere):
     """droplet-coalescence-axisymmetric to 5 ms: the liquid volume within 2 % (measured
     0.59 %), no gas deeper than h inside the liquid at any 0.05 ms sample (measured 0), rings
     refined on the way (measured 58). Without refinement the touching spheres went
     non-finite at 1.9 ms (docs/axisymmetric.md)."""
-    vol, pen, period = _merged_sphere()
+    vol, pen, period = merged_sphere
     for c in (vol, pen):
         assert c.passed, (c.name, c.measured, c.tolerance)
     assert period.details["refinements"] > 0
@@ -152,9 +151,9 @@ def test_two_spheres_merge_head_on_and_keep_their_volume_and_phases():
 
 @pytest.mark.slow
 @pytest.mark.xdist_group("merged_sphere")
-def test_the_merged_sphere_rings_at_lambs_period():
+def test_the_merged_sphere_rings_at_lambs_period(merged_sphere):
     """The merged sphere (R_m = 2^(1/3) 0.3 mm) rings in its mode 2: the damped-sine fit
     from 1 ms within 10 % of Lamb's 1.914 ms (measured 2.053 ms, +7.2 %; crossings +7.4 %)."""
-    c = _merged_sphere()[2]
+    c = merged_sphere[2]
     assert c.passed, (c.measured, c.reference, c.error)
     assert c.details["fit"]["amplitude"] > 0

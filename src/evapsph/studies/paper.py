@@ -110,7 +110,20 @@ def statements(single) -> list[str]:
         f"(lifetime {PAPER_LIFETIMES_3D[0]:g} s) and {max(0.0, 1 - t_end / PAPER_LIFETIMES_3D[1]):.3f} "
         f"({PAPER_LIFETIMES_3D[1]:g} s) | {d2[-1]:.4f} |",
         f"{life_row} {life[0]:.2f} s at {T_hi:.1f} K, {life[1]:.2f} s at {T_lo:.1f} K; our d^2 extrapolated "
-        f"linearly from the last half: {_extrapolated_lifetime(t, d2):.2f} s |", ""]
+        f"linearly from the last half: {_extrapolated_lifetime(t, d2):.2f} s |", *_reference_row(single, d2), ""]
+
+
+def _reference_row(single, d2) -> list[str]:
+    """The 1D transient reference of the same drop (docs/theory.md) beside our d^2 at the end."""
+    from evapsph.io.plotting import run_reference
+
+    ref = run_reference(single)
+    if ref is None:
+        return []
+    r2 = ref["d2"] / ref["d2"][0]
+    return [f"| the 1D transient reference of this drop (`evapsph reference`) at {ref['t'][-1]:g} s | - | "
+            f"d^2/d0^2 {r2[-1]:.4f} ({d2[-1] - r2[-1]:+.4f} of d0^2 ours less its), surface T "
+            f"{ref['interface_T_mean'][-1]:.1f} K, liquid {ref['liquid_T_mean'][-1]:.1f} K |"]
 
 
 def _extrapolated_lifetime(t: np.ndarray, d2: np.ndarray) -> float:
