@@ -256,30 +256,11 @@ def test_the_pole_ring_is_pushed_back_toward_its_place():
     assert abs(n[0]) < 1e-6 * abs(n[1]), n
 
 
-def test_fast_twin_the_rings_next_to_the_axis_keep_their_place():
-    """Fast twin of test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere:
-    the same coarse static sphere to 1.5 ms, the same bounds (measured: smallest r 0.49 dx,
-    liquid's largest speed from 1 ms 0.062, gas's 0.35)."""
-    sim = _box(drops=True)
-    s = sim.state
-    fluid = s.phase != BOUNDARY
-    u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * 3.2e-4))
-    r_min, u_liquid, u_gas = 1.0, 0.0, 0.0
-    for k in range(1, 16):
-        sim.advance(k * 1e-4)
-        r_min = min(r_min, s.x[fluid, 0].min() / 4e-5)
-        if k >= 10:
-            u = np.hypot(*s.v.T) / u_cap
-            u_liquid = max(u_liquid, u[s.phase == LIQUID].max())
-            u_gas = max(u_gas, u[s.phase == GAS].max())
-    assert r_min > 0.45, r_min
-    assert u_liquid < 0.12, u_liquid
-    assert u_gas < 0.6, u_gas
-
-
-@pytest.mark.slow
-def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
-    """The coarse static sphere (R/dx = 8) to 3 ms: the fluid rings keep off the axis and
+@pytest.mark.parametrize("samples", [pytest.param(30, id="3ms", marks=pytest.mark.slow),
+                                     pytest.param(15, id="1.5ms")])
+def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere(samples):
+    """The coarse static sphere (R/dx = 8) to 3 ms (the default tier's twin: to 1.5 ms, the
+    same bounds; measured 0.49 dx, 0.062 and 0.35): the fluid rings keep off the axis and
     the liquid settles. The hoop pressure keeps the ordering force of the planar scheme;
     with the hoop over both members' weights the first rings drifted to the axis (the
     smallest r from 0.5 dx to 0.30 dx by 0.6 ms, 0.18 dx by 1.8 ms, speeds up to 1.5
@@ -294,7 +275,7 @@ def test_the_rings_next_to_the_axis_keep_their_place_in_the_static_sphere():
     fluid = s.phase != BOUNDARY
     u_cap = math.sqrt(sim.cfg.liquid.sigma / (sim.cfg.liquid.rho * 3.2e-4))
     r_min, u_liquid, u_gas = 1.0, 0.0, 0.0
-    for k in range(1, 31):
+    for k in range(1, samples + 1):
         sim.advance(k * 1e-4)
         r_min = min(r_min, s.x[fluid, 0].min() / 4e-5)
         if k >= 10:
@@ -533,24 +514,14 @@ def test_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere():
     1.3 % from 0.75 s). At c_g = 20 m/s: in this 4 R far field at the case's 30 m/s a gas
     ring next to the axis is pushed through the far field's wall within 4 ms (the vapour
     raises the gas's pressure above the wall's p_r; a known deficit, docs/axisymmetric.md)."""
-    from evapsph.analysis.theory import rate_sphere
+    from moving_sphere import assert_cools_shrinks_and_follows_the_sphere, sphere_rows
 
     cfg = load_config("single-evaporation-axisymmetric",
                       ["domain.dx=6e-5", "domain.width=1.62e-3", "domain.height=3.24e-3", "droplets.0.y=1.62e-3",
                        "domain.far_field_radius=1.2e-3", "numerics.sound_speed_gas=20"])
-    sim = Simulation(cfg)
-    rows = []
-    for k in range(1, 13):
-        sim.advance(k * 0.025)
-        rows.append(history_row(sim))
-    T = np.array([r["liquid_T_mean"] for r in rows])
-    d2 = np.array([r["d2"] for r in rows])
-    assert np.all(np.diff(T) < 0) and T[-1] < 330.0, T
-    assert np.all(np.diff(d2) < 0), d2
-    for r in rows[7:]:
-        exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
-                            r["interface_Y_mean"])
-        assert abs(r["evaporation_rate"] / exact - 1) < 0.05, (r["t"], r["evaporation_rate"], exact)
+    rows = sphere_rows(cfg, 12, 0.025)
+    assert rows[-1]["liquid_T_mean"] < 330.0
+    assert_cools_shrinks_and_follows_the_sphere(cfg, rows, 7, 0.05)
 
 
 def test_fast_twin_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere():
@@ -559,24 +530,12 @@ def test_fast_twin_the_moving_evaporating_sphere_follows_the_quasi_steady_sphere
     falls at every sample, and from 0.04 s the rate is the exact quasi-steady sphere's at
     its own interface Y within 15 % (measured -10.9 to -12.6 %: coarse; -3.5 to -4.8 % at
     dx = 0.06 mm from 0.2 s)."""
-    from evapsph.analysis.theory import rate_sphere
+    from moving_sphere import assert_cools_shrinks_and_follows_the_sphere, sphere_rows
 
     cfg = load_config("single-evaporation-axisymmetric",
                       ["domain.dx=8e-5", "domain.width=1.6e-3", "domain.height=3.2e-3", "droplets.0.y=1.6e-3",
                        "domain.far_field_radius=1.2e-3", "numerics.sound_speed_gas=20"])
-    sim = Simulation(cfg)
-    rows = []
-    for k in range(1, 6):
-        sim.advance(k * 0.02)
-        sim.check()
-        rows.append(history_row(sim))
-    T = np.array([r["liquid_T_mean"] for r in rows])
-    d2 = np.array([r["d2"] for r in rows])
-    assert np.all(np.diff(T) < 0) and np.all(np.diff(d2) < 0), (T, d2)
-    for r in rows[1:]:
-        exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
-                            r["interface_Y_mean"])
-        assert abs(r["evaporation_rate"] / exact - 1) < 0.15, (r["t"], r["evaporation_rate"], exact)
+    assert_cools_shrinks_and_follows_the_sphere(cfg, sphere_rows(cfg, 5, 0.02), 1, 0.15)
 
 
 def test_two_spheres_evaporate_as_the_capacity_of_their_cylinder_predicts():
@@ -630,33 +589,24 @@ def _rms_liquid_speed(sim, u_cap):
     return math.sqrt((s.m[L] * (s.v[L] ** 2).sum(1)).sum() / s.m[L].sum()) / u_cap
 
 
-def test_fast_twin_a_sphere_whose_surface_rings_lost_area_settles():
-    """Fast twin of test_a_sphere_whose_surface_rings_lost_area_settles: the same start to
-    3 ms, the liquid's rms speed from 2.25 to 3 ms below 0.06 sqrt(sigma/(rho R)) (measured
-    0.026-0.047, falling from 0.11 at 0.75 ms)."""
-    sim, u_cap = _sphere_with_rings_that_lost_area()
-    rms = []
-    for k in range(1, 13):
-        sim.advance(k * 2.5e-4)
-        rms.append(_rms_liquid_speed(sim, u_cap))
-    assert np.all(np.isfinite(rms)) and max(rms[-4:]) < 0.06, rms
-
-
-@pytest.mark.slow
-def test_a_sphere_whose_surface_rings_lost_area_settles():
+@pytest.mark.parametrize("samples, bound", [pytest.param(24, 0.05, id="6ms", marks=pytest.mark.slow),
+                                            pytest.param(12, 0.06, id="3ms")])
+def test_a_sphere_whose_surface_rings_lost_area_settles(samples, bound):
     """What evaporation does to the rings, imposed at once on the sphere at rest (R/dx = 7.5,
     the evaporating case's): the liquid rings within 1.5 dx of the surface at 0.7 of their
-    mass (so of their area), the gas rings there at 1.3. The liquid's rms speed from 5 to
-    6 ms stays below 0.05 sqrt(sigma/(rho R)) (measured 0.022-0.033; the planar drop with
+    mass (so of their area), the gas rings there at 1.3. The liquid's rms speed over the last
+    four samples stays below the bound (the default tier's twin: to 3 ms, below 0.06, measured
+    0.026-0.047, falling from 0.11 at 0.75 ms); from 5 to 6 ms below 0.05 sqrt(sigma/(rho R))
+    (measured 0.022-0.033; the planar drop with
     the same start: 0.009-0.010). With the hoop weight V_j^2 r_j it broke up within 1 ms (and at
     0.9 / 1.1 kept 0.06-0.11): its spurious force p grad V / (rho V) pushed toward the
     larger rings (physics.axisymmetric)."""
     sim, u_cap = _sphere_with_rings_that_lost_area()
     rms = []
-    for k in range(1, 25):
+    for k in range(1, samples + 1):
         sim.advance(k * 2.5e-4)
         rms.append(_rms_liquid_speed(sim, u_cap))
-    assert np.all(np.isfinite(rms)) and max(rms[-4:]) < 0.05, rms
+    assert np.all(np.isfinite(rms)) and max(rms[-4:]) < bound, rms
 
 
 @pytest.mark.parametrize("geometry", ["axisymmetric", "planar"])

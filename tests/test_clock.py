@@ -125,19 +125,14 @@ def test_the_clock_ramps_from_1_to_K_and_flow_time_sums_the_flow_steps():
     assert one.clock_factor() == 1.0 and one.flow_time == one.t
 
 
-@pytest.mark.slow
-def test_equivalence_bound_at_coarse_resolution():
-    """K = 5 and K = 25 against K = 1 over 20 ms of the coarse drop's cooling transient:
-    d^2 within 0.2 % of d0^2, mean liquid and interface T within 0.2 K (the interface mean
-    as a 5 ms running mean: row by row it scatters by 0.3 K at K = 1 itself). Measured:
-    d^2 3e-5 / 1.2e-4, liquid T 0.017 / 0.064 K, interface T 0.13 / 0.16 K."""
-    end, every = 2e-2, 1e-3
-    hist = {}
-    for K in (1.0, 5.0, 25.0):
-        sim = _sim(K)
-        rows = {"t": [], "d2": [], "liquid_T_mean": [], "interface_T_mean": [], "interface_Y_mean": []}
-        from evapsph.analysis.diagnostics import transfer_row
+def _clock_histories(Ks, end: float, every: float, *sets) -> dict:
+    """The coarse drop at each clock factor: d^2 and the temperatures every ``every`` to ``end``."""
+    from evapsph.analysis.diagnostics import transfer_row
 
+    hist = {}
+    for K in Ks:
+        sim = _sim(K, *sets)
+        rows = {"t": [], "d2": [], "liquid_T_mean": [], "interface_T_mean": [], "interface_Y_mean": []}
         for k in range(int(round(end / every)) + 1):
             sim.advance(k * every)
             r = transfer_row(sim, sim.state.phase == LIQUID)
@@ -145,6 +140,17 @@ def test_equivalence_bound_at_coarse_resolution():
             for c in ("d2", "liquid_T_mean", "interface_T_mean", "interface_Y_mean"):
                 rows[c].append(r[c])
         hist[K] = {c: np.array(v) for c, v in rows.items()}
+    return hist
+
+
+@pytest.mark.slow
+def test_equivalence_bound_at_coarse_resolution():
+    """K = 5 and K = 25 against K = 1 over 20 ms of the coarse drop's cooling transient:
+    d^2 within 0.2 % of d0^2, mean liquid and interface T within 0.2 K (the interface mean
+    as a 5 ms running mean: row by row it scatters by 0.3 K at K = 1 itself). Measured:
+    d^2 3e-5 / 1.2e-4, liquid T 0.017 / 0.064 K, interface T 0.13 / 0.16 K."""
+    end = 2e-2
+    hist = _clock_histories((1.0, 5.0, 25.0), end, 1e-3)
     assert hist[1.0]["d2"][-1] / hist[1.0]["d2"][0] < 0.998  # the drop did evaporate (0.4 %)
     assert hist[1.0]["liquid_T_mean"][0] - hist[1.0]["liquid_T_mean"][-1] > 1.0  # and cool
     for K in (5.0, 25.0):
@@ -163,20 +169,7 @@ def test_fast_twin_equivalence_bound():
     K = 1 over 10 ms: d^2 within the clock study's bound of d0^2, liquid and interface T
     within its bound (measured 7e-6, 0.004 K, 0.004 K), and the drop did evaporate and cool
     (d^2/d0^2 0.9977, 1.23 K)."""
-    from evapsph.analysis.diagnostics import transfer_row
-
-    end, every = 1e-2, 1e-3
-    hist = {}
-    for K in (1.0, 25.0):
-        sim = Simulation(load_config("single-evaporation", ["domain.dx=1e-4", f"evaporation.acceleration={K!r}"]))
-        rows = {"t": [], "d2": [], "liquid_T_mean": [], "interface_T_mean": [], "interface_Y_mean": []}
-        for k in range(int(round(end / every)) + 1):
-            sim.advance(k * every)
-            r = transfer_row(sim, sim.state.phase == LIQUID)
-            rows["t"].append(sim.t)
-            for c in ("d2", "liquid_T_mean", "interface_T_mean", "interface_Y_mean"):
-                rows[c].append(r[c])
-        hist[K] = {c: np.array(v) for c, v in rows.items()}
+    hist = _clock_histories((1.0, 25.0), 1e-2, 1e-3, "domain.dx=1e-4")
     assert hist[1.0]["d2"][-1] / hist[1.0]["d2"][0] < 0.999
     assert hist[1.0]["liquid_T_mean"][0] - hist[1.0]["liquid_T_mean"][-1] > 1.0
     dev = deviations(hist[1.0], hist[25.0])

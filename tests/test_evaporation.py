@@ -180,15 +180,14 @@ def test_moving_drop_evaporates_between_the_2d_law_bounds():
     assert hist["liquid_T_mean"][-1] < 353.0 - 1.0
 
 
-@pytest.mark.slow
-def test_resolution_study_evaporated_mass_agrees():
-    """The four resolutions of Figs. 7-8 (frozen transport, heat on, 5 ms): the evaporated
-    masses agree within 5 % (the liquid-mass curves then agree to ~1e-5)."""
+def _assert_resolutions_agree(dxs, end: float) -> None:
+    """The single drop at each dx, frozen transport with heat, to ``end``: the evaporated
+    masses within 5 % of their mean, the mass budget to 1e-12."""
     lost = []
-    for dx in (5e-5, 4e-5, 3e-5, 2e-5):
+    for dx in dxs:
         cfg = evapsph.load_config("single-evaporation", [EXACT, "evaporation.frozen=true", f"domain.dx={dx!r}"])
         sim = evapsph.Simulation(cfg)
-        sim.advance(5e-3)
+        sim.advance(end)
         lost.append(sim.evaporated_mass)
         assert abs(sim.mass_error()) < 1e-12
     lost = np.array(lost)
@@ -196,17 +195,31 @@ def test_resolution_study_evaporated_mass_agrees():
 
 
 @pytest.mark.slow
-def test_interacting_drops_trend_and_budget():
-    """Neighbours shield each other: per-drop evaporation grows with C toward the single
-    drop's (frozen transport, dx = 0.05 mm, 20 ms), and every run's budget closes."""
+def test_resolution_study_evaporated_mass_agrees():
+    """The four resolutions of Figs. 7-8 (frozen transport, heat on, 5 ms): the evaporated
+    masses agree within 5 % (the liquid-mass curves then agree to ~1e-5)."""
+    _assert_resolutions_agree((5e-5, 4e-5, 3e-5, 2e-5), 5e-3)
+
+
+def _per_drop_evaporation(dx: str, end: float) -> dict:
+    """The interacting drops at C = 2 and 4 and the single drop (frozen transport): each
+    run's evaporated mass per drop, every budget checked to 1e-12."""
     per_drop = {}
     for label, sets in (("C=2", ["drop_row.spacing_ratio=2"]), ("C=4", ["drop_row.spacing_ratio=4"]),
                         ("single", ["drop_row.count=1", "drop_row.spacing_ratio=4"])):
-        cfg = evapsph.load_config("interacting-evaporation", [EXACT, "evaporation.frozen=true", "domain.dx=5e-05"] + sets)
+        cfg = evapsph.load_config("interacting-evaporation", [EXACT, "evaporation.frozen=true", f"domain.dx={dx}"] + sets)
         sim = evapsph.Simulation(cfg)
-        sim.advance(0.02)
+        sim.advance(end)
         assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
         per_drop[label] = sim.evaporated_mass / len(cfg.droplets)
+    return per_drop
+
+
+@pytest.mark.slow
+def test_interacting_drops_trend_and_budget():
+    """Neighbours shield each other: per-drop evaporation grows with C toward the single
+    drop's (frozen transport, dx = 0.05 mm, 20 ms), and every run's budget closes."""
+    per_drop = _per_drop_evaporation("5e-05", 0.02)
     assert per_drop["C=2"] < per_drop["C=4"] < per_drop["single"], per_drop
 
 
@@ -243,29 +256,14 @@ def test_fast_twin_moving_drop_evaporates_between_the_2d_law_bounds():
 def test_fast_twin_resolution_study_evaporated_mass_agrees():
     """Fast twin of test_resolution_study_evaporated_mass_agrees: dx = 0.08 and 0.06 mm,
     frozen transport with heat, 2 ms: evaporated masses within 5 % (measured 1.0 %)."""
-    lost = []
-    for dx in (8e-5, 6e-5):
-        cfg = evapsph.load_config("single-evaporation", [EXACT, "evaporation.frozen=true", f"domain.dx={dx!r}"])
-        sim = evapsph.Simulation(cfg)
-        sim.advance(2e-3)
-        lost.append(sim.evaporated_mass)
-        assert abs(sim.mass_error()) < 1e-12
-    lost = np.array(lost)
-    assert (lost.max() - lost.min()) / lost.mean() < 0.05, lost
+    _assert_resolutions_agree((8e-5, 6e-5), 2e-3)
 
 
 def test_fast_twin_interacting_drops_trend_and_budget():
     """Fast twin of test_interacting_drops_trend_and_budget: dx = 0.08 mm, 10 ms, frozen
     transport: per-drop evaporation at C = 2 < C = 4 < the single drop (measured 4.53, 5.21,
     5.25e-7 kg/m), every budget to 1e-12."""
-    per_drop = {}
-    for label, sets in (("C=2", ["drop_row.spacing_ratio=2"]), ("C=4", ["drop_row.spacing_ratio=4"]),
-                        ("single", ["drop_row.count=1", "drop_row.spacing_ratio=4"])):
-        cfg = evapsph.load_config("interacting-evaporation", [EXACT, "evaporation.frozen=true", "domain.dx=8e-05"] + sets)
-        sim = evapsph.Simulation(cfg)
-        sim.advance(0.01)
-        assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
-        per_drop[label] = sim.evaporated_mass / len(cfg.droplets)
+    per_drop = _per_drop_evaporation("8e-05", 0.01)
     assert per_drop["C=2"] < per_drop["C=4"] < per_drop["single"], per_drop
 
 

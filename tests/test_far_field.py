@@ -132,7 +132,7 @@ def test_the_moving_sphere_with_the_matched_far_field_follows_the_quasi_steady_s
     R_inf = 10 R at its own interface Y within 5 % (measured -3.1 to -2.0 %); the walls
     take up 5-7 % more than the drop gives, the vapour the cooling drop's gas gives back.
     The mass budget to 1e-12."""
-    from evapsph.analysis.theory import rate_sphere
+    from moving_sphere import assert_cools_shrinks_and_follows_the_sphere, sphere_rows
 
     cfg = load_config("single-evaporation-axisymmetric-matched", ["domain.dx=6e-5"])
     sim = Simulation(cfg)
@@ -141,16 +141,10 @@ def test_the_moving_sphere_with_the_matched_far_field_follows_the_quasi_steady_s
         sim.advance(k * 0.025)
         sim.check()
         rows.append(history_row(sim))
-    T = np.array([r["liquid_T_mean"] for r in rows])
-    d2 = np.array([r["d2"] for r in rows])
-    assert np.all(np.diff(T) < 0) and T[-1] < 331.0, T
-    assert np.all(np.diff(d2) < 0), d2
+    assert rows[-1]["liquid_T_mean"] < 331.0
     assert max(r["max_speed"] for r in rows) < 0.2
     assert max(abs(r["mass_error"]) for r in rows) < 1e-12
-    for r in rows[7:]:
-        exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
-                            r["interface_Y_mean"])
-        assert abs(r["evaporation_rate"] / exact - 1) < 0.05, (r["t"], r["evaporation_rate"], exact)
+    assert_cools_shrinks_and_follows_the_sphere(cfg, rows, 7, 0.05)
     assert 1.0 < sim.matched.Q / rows[-1]["evaporation_rate"] < 1.1
 
 
@@ -160,24 +154,13 @@ def test_fast_twin_the_moving_sphere_with_the_matched_far_field():
     and d^2 falls at every sample, the gas below 0.2 m/s (measured 0.09), and from 0.04 s
     the rate is the exact sphere's for R_inf = 10 R at its own interface Y within 10 %
     (measured -7.1 to -8.0 %: coarse); mass to 1e-12."""
-    from evapsph.analysis.theory import rate_sphere
+    from moving_sphere import assert_cools_shrinks_and_follows_the_sphere, sphere_rows
 
     cfg = load_config("single-evaporation-axisymmetric-matched", ["domain.dx=8e-5"])
-    sim = Simulation(cfg)
-    rows = []
-    for k in range(1, 6):
-        sim.advance(k * 0.02)
-        sim.check()
-        rows.append(history_row(sim))
-    T = np.array([r["liquid_T_mean"] for r in rows])
-    d2 = np.array([r["d2"] for r in rows])
-    assert np.all(np.diff(T) < 0) and np.all(np.diff(d2) < 0), (T, d2)
+    rows = sphere_rows(cfg, 5, 0.02)
     assert max(r["max_speed"] for r in rows) < 0.2
     assert max(abs(r["mass_error"]) for r in rows) < 1e-12
-    for r in rows[1:]:
-        exact = rate_sphere(r["equivalent_radius"], cfg.domain.far_field_radius, cfg.gas.rho, cfg.gas.D,
-                            r["interface_Y_mean"])
-        assert abs(r["evaporation_rate"] / exact - 1) < 0.10, (r["t"], r["evaporation_rate"], exact)
+    assert_cools_shrinks_and_follows_the_sphere(cfg, rows, 1, 0.10)
 
 
 def test_the_planar_frozen_drop_with_the_matched_far_field_evaporates_at_the_2d_rate():
