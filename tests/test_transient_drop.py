@@ -138,6 +138,23 @@ def test_the_paper_drop_as_a_sphere_heats_toward_its_wet_bulb():
     assert 0.86 < h["d2"][-1] / h["d2"][0] < 0.88
 
 
+@pytest.mark.parametrize("case", ["single-evaporation", "single-evaporation-axisymmetric",
+                                  "single-evaporation-axisymmetric-matched", "frozen-evaporation-axisymmetric"])
+def test_every_single_drop_case_of_the_package_has_its_reference(case):
+    """Planar and axisymmetric, with and without heat transfer, moving and frozen: each
+    built-in single-drop case's reference over 20 ms loses liquid, keeps its budgets, and
+    holds the interface where the case is frozen."""
+    cfg = load_config(case)
+    h = evapsph.reference(cfg, end_time=0.02)
+    assert h["t"][-1] == pytest.approx(0.02)
+    assert h["d2"][-1] < h["d2"][0] and h["evaporation_rate"][-1] > 0
+    assert max(h["mass_error"].max(), h["vapour_error"].max(), h["energy_error"].max()) < 1e-10
+    if not cfg.evaporation.heat_transfer:
+        assert np.all(h["interface_T_mean"] == cfg.liquid.T0)
+    else:
+        assert h["liquid_T_mean"][-1] < cfg.liquid.T0
+
+
 def test_cases_it_cannot_represent_are_refused_in_one_line():
     for case, needle in (("interacting-evaporation", "2 drops"), ("square-droplet", "no evaporation")):
         with pytest.raises(NotRepresentable, match=needle):

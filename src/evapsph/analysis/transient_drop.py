@@ -402,6 +402,8 @@ class TransientDrop:
             Rm = self.radius(M)  # the mass-equivalent radius, as the SPH model measures it
             b = self.budgets(y)
             Vl = f["Vl"]
+            start = t == 0.0  # the contact's instant: the interface flux is singular (t^-1/2), its values undefined
+            nan = float("nan")
             rows.append({
                 "t": t,
                 "liquid_mass": ring * M,
@@ -410,10 +412,10 @@ class TransientDrop:
                 "liquid_T_mean": float((Vl * f["Tl"]).sum() / Vl.sum()),
                 "liquid_T_min": float(f["Tl"].min()),
                 "liquid_T_max": float(f["Tl"].max()),
-                "interface_T_mean": f["T_s"],
-                "interface_Y_mean": f["Y_s"],
-                "evaporation_rate": ring * f["mdot"] * f["R"] ** p.n,
-                "mass_flux": f["mdot"],
+                "interface_T_mean": nan if start and p.heat_transfer else f["T_s"],
+                "interface_Y_mean": nan if start and p.heat_transfer else f["Y_s"],
+                "evaporation_rate": nan if start else ring * f["mdot"] * f["R"] ** p.n,
+                "mass_flux": nan if start else f["mdot"],
                 "gas_vapour_mass": ring * p.rho_g * float(y[self.i_qg].sum()),
                 "absorbed_vapour_mass": ring * acc[1],
                 "evaporated_mass": ring * acc[0],
