@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.sparse import lil_matrix
+from scipy.sparse import csc_matrix, lil_matrix
 
 from evapsph.physics.saturation import Saturation, mass_fraction
 
@@ -288,7 +288,6 @@ class TransientDrop:
             # closes rho_l c_l V T + rho_g c_g V T (the latent heat, and the enthalpy reference of each phase)
             acc[2] = p.rho_g * p.cp_g * FT[-1]
             acc[3] = m * An * (p.h_v - (p.cp_g - p.cp_l) * f["T_s"])
-            # the liquid's outflow at R and the gas's inflow must carry the same m c T_s: check by construction
         dy[self.i_acc] = acc
         return dy
 
@@ -356,7 +355,6 @@ class TransientDrop:
                 df = (self.rhs(t, y + h) - f0)
                 sel = col_group[c_of] == k
                 vals[sel] = df[r_of[sel]] / h[c_of[sel]]
-            from scipy.sparse import csc_matrix
             return csc_matrix((vals, (r_of, c_of)), shape=(self.size, self.size))
         return jac
 
