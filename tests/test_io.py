@@ -92,3 +92,21 @@ def test_refuses_to_overwrite_a_run(run_dir):
 def test_load_of_a_non_run_directory(tmp_path):
     with pytest.raises(ConfigError, match="not an evapsph run directory"):
         evapsph.load(tmp_path)
+
+
+def test_resume_clears_what_a_kill_left_half_written(tmp_path):
+    """A SIGKILL while a frame or its ParaView file is written leaves a temporary behind
+    (``frame_00001.h5.tmp``, ``frame_00001.tmp.vtu``); going back to a checkpoint removes it
+    with the frames after the checkpoint and keeps the frames before."""
+    from evapsph.io.output import RunWriter
+
+    cfg = evapsph.load_config("static-droplet")
+    assert cfg.output.vtk
+    for folder, names in {"frames": ("frame_00000.h5", "frame_00001.h5", "frame_00002.h5.tmp"),
+                          "paraview": ("frame_00000.vtu", "frame_00001.tmp.vtu", "frame_00001.vtu")}.items():
+        (tmp_path / folder).mkdir()
+        for name in names:
+            (tmp_path / folder / name).write_bytes(b"")
+    RunWriter(tmp_path, cfg, resume={"history_rows": 0, "n_frames": 1, "frame_times": [0.0]})
+    assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == ["frame_00000.h5"]
+    assert sorted(p.name for p in (tmp_path / "paraview").iterdir()) == ["frame_00000.vtu"]

@@ -22,6 +22,7 @@ from __future__ import annotations
 import csv
 import io
 import os
+import re
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -150,6 +151,17 @@ def prepare_directory(out: Path, force: bool = False) -> None:
                     f.unlink()
 
 
+_FRAME_NAME = re.compile(r"frame_(\d+)\.(h5|vtu)")
+
+
+def _drop_frames_from(folder: Path, n_frames: int) -> None:
+    """Delete the frames numbered ``n_frames`` on and any temporary a kill left behind."""
+    for f in folder.glob("frame_*"):
+        named = _FRAME_NAME.fullmatch(f.name)
+        if named is None or int(named.group(1)) >= n_frames:
+            f.unlink()
+
+
 class RunWriter:
     """Writes a run directory; every file goes through a temporary name and a rename.
 
@@ -190,13 +202,9 @@ class RunWriter:
                 self._columns, self._rows = rows[0], rows[1:1 + n_rows]
         self._frame_times = [float(t) for t in mark["frame_times"][:n_frames]]
         self.n_frames = n_frames
-        for f in (self.out / "frames").glob("frame_*.h5"):
-            if int(f.stem.split("_")[1]) >= n_frames:
-                f.unlink()
+        _drop_frames_from(self.out / "frames", n_frames)
         if self.cfg.output.vtk:
-            for f in (self.out / "paraview").glob("frame_*.vtu"):
-                if int(f.stem.split("_")[1]) >= n_frames:
-                    f.unlink()
+            _drop_frames_from(self.out / "paraview", n_frames)
             self._pvd = [(t, f"paraview/frame_{k:05d}.vtu") for k, t in enumerate(self._frame_times)]
             self._write_pvd()
         self._write_master()
