@@ -390,7 +390,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
                         f"`evapsph paper{' --quick' if quick else ''}`. Our numbers beside the paper's "
                         "(Xiao et al. 2023); every number of ours was measured by this run. Each evaporation "
                         "experiment states its evaporation clock K (docs/user-guide.md, \"The evaporation clock\"; "
-                        f"the cases' default is now K = {K:g}); every time below is physical time. Wall times are "
+                        f"the cases' default is K = {K:g}); every time below is physical time. Wall times are "
                         "this machine's, summed over a run's segments.", ""])
     ends = QUICK if quick else FULL
     cap_end = ends["capillary"]
