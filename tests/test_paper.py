@@ -1,4 +1,7 @@
 """`evapsph paper --quick`, shrunk further: every figure file and the report are written."""
+import os
+from pathlib import Path
+
 import pytest
 
 import evapsph.studies.paper as paper_mod
@@ -83,3 +86,34 @@ def test_an_unfinished_resolution_study_shows_its_curves_so_far(tmp_path):
     assert "% of the evaporated mass" in lines[0]
     assert_figure(tmp_path / "fig08_resolution_liquid_mass_so_far.png")
     assert paper_mod._resolution_so_far(runs[:1], tmp_path) == []  # one run is no study
+
+
+def test_the_longest_run_takes_its_cores_without_touching_numba_num_threads(tmp_path, monkeypatch):
+    """With two workers the finest run starts in its own process and the sweeps beside it get
+    the other cores. That bound is passed to the sweeps, not written to NUMBA_NUM_THREADS of
+    this process: Numba re-reads the variable at each compilation and stops when it differs
+    from the thread count it launched ("Cannot set NUMBA_NUM_THREADS ...")."""
+    import numba
+
+    import evapsph.studies.sweep as sw
+
+    started = []
+
+    def fake_task(case, sets, out, end_time=None, threads=None):
+        started.append(threads)
+        Path(out).mkdir(parents=True)
+        (Path(out) / "status.txt").write_text("complete\n")
+        return {"run": Path(out).name, "status": "failed"}
+
+    monkeypatch.setattr(sw, "run_task", fake_task)
+    monkeypatch.setenv("NUMBA_NUM_THREADS", "4")
+    threads = numba.get_num_threads()
+    longest = paper_mod._start_longest("single-evaporation", tmp_path / "finest", [], 1e-4, 2)
+    assert os.environ["NUMBA_NUM_THREADS"] == "4" and started == [2] and longest[2] == 2
+    paper_mod._finish_longest(longest)
+    assert numba.get_num_threads() == threads and os.environ["NUMBA_NUM_THREADS"] == "4"
+    # the sweeps share the cores they are given
+    started.clear()
+    sw.sweep("static-droplet", ["run.end_time=1e-4,2e-4"], tmp_path / "sweep", workers=2, cores=6,
+             log=lambda msg: None)
+    assert started == [3, 3]

@@ -135,7 +135,7 @@ def _extrapolated_lifetime(t: np.ndarray, d2: np.ndarray) -> float:
     return float(-icpt / slope) if slope < 0 else float("inf")
 
 
-def _spacing_study(case: str, out: Path, study: str, base: list[str], end: float, workers: int, quiet: bool,
+def _spacing_study(case: str, out: Path, study: str, base: list[str], end: float, pool: dict, quiet: bool,
                    rep: "_Report", tag: str) -> dict:
     """The paper's C study of ``case`` (a [drop_row] case): a sweep over SPACINGS in
     ``out/study`` and the single drop in the C = 10 box; the evaporated mass per drop over
@@ -145,7 +145,7 @@ def _spacing_study(case: str, out: Path, study: str, base: list[str], end: float
     from evapsph.studies.sweep import run_name, sweep
 
     sweep(case, ["drop_row.spacing_ratio=" + ",".join(str(C) for C in SPACINGS)], out / study, base=base,
-          end_time=end, workers=workers, log=lambda msg: None)
+          end_time=end, **pool, log=lambda msg: None)
     runs = [load(out / study / run_name([("drop_row.spacing_ratio", str(C))])) for C in SPACINGS]
     rep.walls += [(f"two {tag}drops, C = {C}", _wall(r)) for C, r in zip(SPACINGS, runs)]
     failed = _not_complete([(f"C = {C}", r) for C, r in zip(SPACINGS, runs)])
@@ -175,7 +175,7 @@ def _spacing_study(case: str, out: Path, study: str, base: list[str], end: float
             "K": runs[0].config.evaporation.acceleration}
 
 
-def _spheres(out: Path, rep: "_Report", ends: dict, quick: bool, quiet: bool, workers: int, planar: dict) -> None:
+def _spheres(out: Path, rep: "_Report", ends: dict, quick: bool, quiet: bool, pool: dict, planar: dict) -> None:
     """The paper's evaporation experiments with the drops as spheres (the axisymmetric
     mode): the C study beside the planar one, then the single sphere over the paper's
     3 s against the 3D D^2 law."""
@@ -187,7 +187,7 @@ def _spheres(out: Path, rep: "_Report", ends: dict, quick: bool, quiet: bool, wo
              "The same experiments in the axisymmetric mode (`[domain] geometry = \"axisymmetric\"`): each drop "
              "is a sphere on the axis, so its evaporation follows the 3D law the paper compares with.", ""]
     study = _spacing_study("interacting-evaporation-axisymmetric", out, "study_spacing_spheres", frozen, inter_end,
-                           workers, quiet, rep, "spherical ")
+                           pool, quiet, rep, "spherical ")
     if study["failed"]:
         lines += ["### Interacting spheres", "", *study["failed"], ""]
     else:
@@ -289,7 +289,11 @@ def _start_longest(case: str, path: Path, sets: list[str], end: float, workers: 
     """With ``workers`` >= 2, start the paper's longest run (the finest resolution) at once
     in its own process on cores / workers threads, and take those threads from this
     process's runs; the resolution study finds it running (it waits for it last) or done.
-    Returns (thread, (this process's threads, NUMBA_NUM_THREADS) before) or None.""" 
+    Returns (thread, this process's threads before, the cores left to the sweeps) or None.
+
+    The sweeps' bound goes to :func:`sweep` as ``cores``, not through NUMBA_NUM_THREADS:
+    Numba re-reads that variable at every compilation and refuses a value other than the
+    thread count it launched with."""
     import threading
 
     import numba
@@ -306,28 +310,23 @@ def _start_longest(case: str, path: Path, sets: list[str], end: float, workers: 
     task.start()
     while task.is_alive() and not run_in_use(path) and _status(path) != "complete":
         time.sleep(0.2)  # until the run holds its directory: nothing else may start there
-    before = numba.get_num_threads(), os.environ.get("NUMBA_NUM_THREADS")
-    numba.set_num_threads(max(1, before[0] - take))
-    os.environ["NUMBA_NUM_THREADS"] = str(max(1, cores - take))  # the sweeps' bound on cores (sweep.py)
-    return task, before
+    before = numba.get_num_threads()
+    numba.set_num_threads(max(1, before - take))
+    return task, before, max(1, cores - take)
 
 
 def _finish_longest(longest, wait: bool = True) -> None:
-    """Give this process its threads (and NUMBA_NUM_THREADS) back, however the paper ended,
+    """Give this process its threads back, however the paper ended,
     after waiting for the longest run started by :func:`_start_longest` if ``wait`` (not
     on an error or a stop: that run then ends with this process, resumable)."""
     if longest is None:
         return
     import numba
 
-    task, (threads, env) = longest
+    task, threads, _ = longest
     if wait:
         task.join()
     numba.set_num_threads(threads)
-    if env is None:
-        os.environ.pop("NUMBA_NUM_THREADS", None)
-    else:
-        os.environ["NUMBA_NUM_THREADS"] = env
 
 
 class _Report:
@@ -400,7 +399,8 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
     finest = min(dxs, key=float)
     longest = _start_longest("single-evaporation", study_dir / run_name([("domain.dx", finest)]),
                              [f"domain.dx={finest}"], ev_end, workers)
-    free = workers - 1 if longest is not None else workers  # the sweeps' workers beside it
+    # the sweeps' workers and cores beside it
+    pool = {"workers": workers} if longest is None else {"workers": workers - 1, "cores": longest[2]}
     try:
         # --- section 4.1: capillary cases
         lines = ["## Section 4.1: surface tension", "", "| figure | case | max/min radius at end | paper |",
@@ -438,7 +438,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
         # --- interacting drops
         inter_end = ends["interacting"]
         frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
-        planar = _spacing_study("interacting-evaporation", out, "study_spacing", frozen, inter_end, free, quiet, rep,
+        planar = _spacing_study("interacting-evaporation", out, "study_spacing", frozen, inter_end, pool, quiet, rep,
                                 "")
         if planar["failed"]:
             rep.add("interacting", ["## Section 4.2: interacting drops", "", *planar["failed"], ""])
@@ -457,10 +457,10 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
                 f"the paper: C > {PAPER_SMALLEST_C}. Note that in 2D the box matters: every run keeps 2 mm "
                 "to the walls, so the box grows with C.", ""])
         # --- beyond the paper: the same experiments with spheres (axisymmetric)
-        _spheres(out, rep, ends, quick, quiet, free, planar)
+        _spheres(out, rep, ends, quick, quiet, pool, planar)
         # --- the resolution study (Figs. 7, 8): the finest first, it is the longest
         order = sorted(dxs, key=float)
-        sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, workers=free,
+        sweep("single-evaporation", ["domain.dx=" + ",".join(order)], study_dir, end_time=ev_end, **pool,
               log=lambda msg: None)
         study = [(n, load(study_dir / run_name([("domain.dx", d)]))) for n, d in zip(RESOLUTIONS, dxs)]
         rep.walls += [(f"single drop, n = {n}", _wall(d)) for n, d in study if n != 3721]

@@ -130,8 +130,12 @@ def summary(out: Path) -> dict:
 
 
 def sweep(case: str, vary: list[str], out: "str | Path", *, workers: int = 1, scheduler: str | None = None,
-          base: list[str] | None = None, end_time: float | None = None, log=print) -> Path:
-    """Run the product of ``vary`` and write ``out/sweep.csv`` and ``out/comparison/``."""
+          base: list[str] | None = None, end_time: float | None = None, cores: int | None = None,
+          log=print) -> Path:
+    """Run the product of ``vary`` and write ``out/sweep.csv`` and ``out/comparison/``.
+
+    Locally the ``workers`` runs share ``cores`` (default: NUMBA_NUM_THREADS if set, else
+    every core), each on ``cores // workers`` threads."""
     out = Path(out)
     varied = parse_vary(vary)
     runs = plan(case, varied, base)
@@ -145,7 +149,8 @@ def sweep(case: str, vary: list[str], out: "str | Path", *, workers: int = 1, sc
                        for i, (a, r) in enumerate(zip(args, runs))]
             rows = client.gather(futures)
     else:
-        cores = int(os.environ.get("NUMBA_NUM_THREADS", 0)) or os.cpu_count() or 1  # the user's bound, if set
+        if cores is None:
+            cores = int(os.environ.get("NUMBA_NUM_THREADS", 0)) or os.cpu_count() or 1  # the user's bound, if set
         threads = max(1, cores // max(workers, 1))
         # runs going on elsewhere (another sweep, a user's `evapsph run`) are waited for last,
         # so the others do not queue behind them
