@@ -27,7 +27,7 @@ import sys as _sys
 
 from evapsph.config import Config, ConfigError, builtin_cases, load_config, to_toml
 from evapsph.io.output import RunData, load
-from evapsph.studies.runner import run
+from evapsph.studies.runner import RunFailed, run
 from evapsph.physics.saturation import Saturation
 from evapsph.engine.solver import Simulation, SimulationUnstable
 from evapsph.studies.sweep import sweep
@@ -38,5 +38,5 @@ from evapsph.analysis import diagnostics
 _sys.modules.setdefault("evapsph.analysis.diagnostics", diagnostics)
 
 __version__ = "0.1.0"
-__all__ = ["Config", "ConfigError", "RunData", "Saturation", "Simulation", "SimulationUnstable", "builtin_cases",
+__all__ = ["Config", "ConfigError", "RunData", "RunFailed", "Saturation", "Simulation", "SimulationUnstable", "builtin_cases",
            "diagnostics", "load", "load_config", "reference", "run", "sweep", "to_toml", "__version__"]

@@ -2,7 +2,8 @@
 
 Errors in the input (unknown keys, wrong types, unphysical values, missing files) print
 one line naming the key and the fix and exit with status 2, before anything is written.
-A run that goes unstable exits with status 3 and keeps what it had written.
+A run that goes unstable, or fails on an error it did not foresee, exits with status 3
+and keeps what it had written.
 """
 from __future__ import annotations
 
@@ -117,7 +118,7 @@ def _dispatch(args) -> int:
         print(to_toml(load_config(args.case, args.set)))
         return 0
     if args.command == "run":
-        from evapsph.studies.runner import run
+        from evapsph.studies.runner import RunFailed, run
         from evapsph.engine.solver import SimulationUnstable
 
         if args.resume:
@@ -131,6 +132,9 @@ def _dispatch(args) -> int:
                        max_steps=args.max_steps, progress=not args.quiet, force=args.force, resume=bool(args.resume))
         except SimulationUnstable as err:
             print(f"evapsph: unstable: {err}", file=sys.stderr)
+            return 3
+        except RunFailed as err:
+            print(f"evapsph: failed: {err}", file=sys.stderr)
             return 3
         except KeyboardInterrupt as err:
             print(f"evapsph: {err}", file=sys.stderr)

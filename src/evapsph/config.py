@@ -173,6 +173,9 @@ class Numerics(_Section):
     ring_split_above: float = _f(1.8, "-", "areal mass m / (r rho_ref dx^2) above which a ring splits in two", gt=1, le=10)
     ring_merge_below: float = _f(0.4, "-", "areal mass below which a ring merges into its nearest ring of its phase",
                                  ge=0, lt=1)
+    max_particle_growth: float = _f(
+        4.0, "-", "the most particles a run may hold, as a multiple of its initial count (ring refinement adds "
+        "particles); past it the run stops", ge=1, le=1000)
     initial_pressure: Literal["laplace", "reference"] = _f(
         "laplace", "-", "initial liquid pressure: p_r + sigma/R_eq (at rest) or p_r")
 

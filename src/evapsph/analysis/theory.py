@@ -167,10 +167,24 @@ def radius_sphere(t, R0, R_inf, rho_l, rho_g, D, Y_s, Y_inf=0.0):
 
 # --- surface temperature ---------------------------------------------------------------
 def wet_bulb(T_inf, cp_g, h_v, Le, Y_s_of_T, Y_inf=0.0) -> tuple[float, float]:
-    """(T_s, Y_s) solving ln(1 + cp_g (T_inf - T_s)/h_v) = ln(1 + B(T_s)) / Le."""
+    """(T_s, Y_s) solving ln(1 + cp_g (T_inf - T_s)/h_v) = ln(1 + B(T_s)) / Le.
+
+    The root is bracketed from T_inf downward in doubling spans (at a small Lewis number
+    it lies far below T_inf); ValueError where there is none above 1 K, or where the gas
+    is saturated at T_inf (no evaporation to cool the drop)."""
     def f(T):
         return math.log1p(cp_g * (T_inf - T) / h_v) - math.log1p(spalding(Y_s_of_T(T), Y_inf)) / Le
-    T_s = brentq(f, 200.0, T_inf - 1e-9)
+
+    hi = T_inf - 1e-9
+    if f(hi) >= 0.0:
+        raise ValueError(f"no wet bulb: the gas at T_inf = {T_inf:g} K is saturated (Y_inf = {Y_inf:g})")
+    lo, span = hi, 1.0
+    while f(lo) <= 0.0:
+        if lo <= 1.0:
+            raise ValueError(f"no wet-bulb temperature between 1 K and T_inf = {T_inf:g} K")
+        span *= 2.0
+        lo = max(T_inf - span, 1.0)
+    T_s = brentq(f, lo, hi)
     return T_s, float(Y_s_of_T(T_s))
 
 

@@ -26,7 +26,9 @@ R_inf is ``[domain] far_field_radius`` where it is set; otherwise the inner conf
 radius of the square box (planar) or the distance from the drop to the nearest wall
 (axisymmetric).
 
-Past either bound the run warns (it still runs). The accepted maximum is
+Past either bound the run warns (it still runs). At K = 1 there is no clock to lower:
+the lifetime is the drop's own, and only the Mach bound warns, naming the gas sound
+speed that meets it. The accepted maximum is
 :data:`evapsph.config.ACCELERATION_MAX`.
 """
 from __future__ import annotations
@@ -49,8 +51,17 @@ class ClockAssessment:
     lifetime_ratio: float     # (t_life / K) / t_capillary
     lifetime: float           # quasi-steady lifetime at the initial state (2D or sphere) [s]
 
+    sound_speed_gas: float = math.inf  # c_g the assessment used [m/s]
+
     @property
     def warning(self) -> str | None:
+        if self.K == 1.0:
+            # no clock: the lifetime is the physical one; only the gas's compressibility can be wrong
+            if self.stefan_mach <= MACH_BOUND:
+                return None
+            return (f"the Stefan flow's Mach number u_s/c_g = {self.stefan_mach:.3g} exceeds {MACH_BOUND:g}: "
+                    f"raise numerics.sound_speed_gas to at least "
+                    f"{self.sound_speed_gas * self.stefan_mach / MACH_BOUND:.3g} m/s")
         bad = []
         if self.stefan_mach > MACH_BOUND:
             bad.append(f"the Stefan flow's Mach number K u_s/c_g = {self.stefan_mach:.3g} exceeds {MACH_BOUND:g}")
@@ -95,4 +106,4 @@ def assess(cfg) -> ClockAssessment | None:
     mach = K * u_s / cfg.numerics.sound_speed_gas
     t_cap = math.sqrt(liq.rho * R**3 / liq.sigma) if liq.sigma > 0 else 0.0
     ratio = (life / K) / t_cap if t_cap > 0 else math.inf
-    return ClockAssessment(K, mach, ratio, life)
+    return ClockAssessment(K, mach, ratio, life, cfg.numerics.sound_speed_gas)

@@ -31,6 +31,12 @@ from numba import njit, prange
 from evapsph.physics.axisymmetric import image
 from evapsph.physics.gradient_correction import correction_matrix
 from evapsph.physics.kernels import w_and_dwdr
+from evapsph.engine.guard import SimulationUnstable
+
+#: the longest row a rebuild accepts, as a multiple of the first stride (1.6 times the
+#: lattice's count): past it particles have crowded together and the run stops, rather
+#: than growing the list without bound
+ROW_GROWTH_MAX = 8
 
 
 @njit(cache=True)
@@ -224,6 +230,8 @@ class NeighbourList:
         self.ncx = max(int(np.ceil(span[0] / self.list_radius)), 1)
         self.ncy = max(int(np.ceil(span[1] / self.list_radius)), 1)
         self.stride = int(1.6 * math.pi * (self.list_radius / dx) ** 2) + 8
+        self.stride0 = self.stride
+        self.stride_max = ROW_GROWTH_MAX * self.stride
         self.n = -1
         self.rebuilds = 0
         self.w0 = w_and_dwdr(self.kernel_id, 0.0, self.h, self.norm)[0]
@@ -250,6 +258,10 @@ class NeighbourList:
                                    self.origin[0], self.list_radius)
             if most <= self.stride:
                 break
+            if most > self.stride_max:
+                raise SimulationUnstable(
+                    f"a particle has {most} neighbours within the list radius, over {ROW_GROWTH_MAX} times the "
+                    f"{self.stride0} of the initial lattice: the particles crowded together; reduce numerics.cfl")
             self.stride = int(most * 1.25) + 4
             self._allocate(n)
         self.x_ref = x.copy()

@@ -56,6 +56,7 @@ from evapsph.config import Config, ConfigError
 from evapsph.physics.equation_of_state import update_pressure
 from evapsph.physics.far_field import MatchedFarField
 from evapsph.engine.geometry import Layout, build_particles
+from evapsph.engine.guard import PROBLEMS, SimulationUnstable, first_bad_particle, particle_bound
 from evapsph.engine.neighbours import NeighbourList
 from evapsph.physics.momentum import pair_table
 from evapsph.physics.energy import conductivity_table
@@ -77,8 +78,6 @@ from evapsph.engine.supersteps import rkl1_stages, rkl1_weights, rkl2_stages, rk
 SUBSTEPS_MAX = 1000
 
 
-class SimulationUnstable(RuntimeError):
-    """The state went non-finite or left its physical range; the message names where."""
 
 
 @njit(cache=True)
@@ -235,6 +234,7 @@ class Simulation:
         self.momentum0 = self.fluid_momentum()
         self.refine = self.axis and bool(num.ring_refinement)
         self.refinements = 0  # rings split plus rings merged by refine_rings
+        self.max_particles = particle_bound(n, num.max_particle_growth)
         self._init_transfer()
 
     def _init_transfer(self):
@@ -466,6 +466,7 @@ class Simulation:
         self.flow_t += dt
         self.t += dt_max if dt == dt_max / K else K * dt  # land on dt_max exactly
         self.dt = K * dt
+        self.guard()
         if num.shepard_every and self.step_count % num.shepard_every == 0:
             nl = self.neighbours
             shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.mu, s.rho, s.phase, self.w0, self._rho_tmp)
@@ -610,6 +611,12 @@ class Simulation:
             num.ring_split_above, num.ring_merge_below, 0.5 * dx, (0.4 * dx) ** 2)
         if not (splits.size or merges.size):
             return 0
+        if s.n + splits.size - merges.shape[0] > self.max_particles:
+            raise SimulationUnstable(
+                f"step {self.step_count} (t = {self.t:.6g} s): ring refinement would raise the particle count to "
+                f"{s.n + splits.size - merges.shape[0]}, past {self.max_particles} "
+                f"(numerics.max_particle_growth = {num.max_particle_growth:g} times the initial count): "
+                "a runaway refinement; reduce numerics.cfl")
         fields, src = ring_refinement.apply(s, splits, sites, merges)
         self._reindex(fields, src)
         self.refinements += splits.size + merges.shape[0]
@@ -735,6 +742,25 @@ class Simulation:
     def momentum_error(self) -> np.ndarray:
         """P_fluid + wall impulse - CSF impulse - P_0: zero to round-off."""
         return self.fluid_momentum() + self.wall_impulse - self.csf_impulse - self.momentum0
+
+    def guard(self) -> None:
+        """The check of every step (:mod:`evapsph.engine.guard`): a non-finite field, a mass
+        that is not positive or a particle outside the domain stops the run in the step
+        where it appeared, before the Shepard filter, merging or refinement spread it."""
+        s = self.state
+        lo, hi = self.layout.lo, self.layout.hi
+        i, code = first_bad_particle(s.x, s.v, s.rho, s.m, s.T, s.Y, s.M, s.phase, lo[0], lo[1], hi[0], hi[1])
+        if i < 0:
+            return
+        if code == 3:
+            self.check()  # names the particle that left the domain
+        name = {LIQUID: "liquid", GAS: "gas"}[int(s.phase[i])]
+        fields = ", ".join(f"{k} {np.asarray(a[i]).round(12).tolist()}" for k, a in
+                           (("x", s.x), ("v", s.v), ("rho", s.rho), ("m", s.m), ("T", s.T), ("Y", s.Y)))
+        how = ("reduce numerics.cfl or raise the sound speeds" if code == 1 else
+               "the particle lost its mass faster than merging could take it; reduce numerics.cfl")
+        raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): {name} particle {i} has "
+                                 f"{PROBLEMS[code]} ({fields}); {how}")
 
     def check(self) -> None:
         """Raise :class:`SimulationUnstable` naming the step, quantity and particle."""

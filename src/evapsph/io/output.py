@@ -425,6 +425,15 @@ def write_checkpoint(out: Path, sim, extra: dict) -> Path:
     return path
 
 
+def checkpoint_time(out: Path) -> float | None:
+    """Time of the run's checkpoint in ``out`` (None without one)."""
+    path = Path(out) / "checkpoint.h5"
+    if not path.is_file():
+        return None
+    with h5py.File(path, "r") as f:
+        return float(f.attrs["t"])
+
+
 def read_checkpoint(out: Path) -> tuple[dict, dict]:
     path = Path(out) / "checkpoint.h5"
     if not path.is_file():

@@ -318,8 +318,13 @@ def d2_figure(run: RunData, path: Path) -> Path:
     ax.legend(fontsize=7)
     cfg = run.config
     liq, gas = cfg.liquid, cfg.gas
-    T_wb, _ = th.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D),
-                          Saturation.from_config(cfg), gas.Y0)
+    T_wb = None
+    if cfg.evaporation.heat_transfer:  # without heat transfer the liquid keeps its temperature
+        try:
+            T_wb, _ = th.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D),
+                                  Saturation.from_config(cfg), gas.Y0)
+        except ValueError:  # no wet bulb (a saturated gas): no line
+            T_wb = None
     axT.plot(t, h["liquid_T_mean"], "k-", label="liquid, mean")
     axT.plot(t, h["liquid_T_min"], "k:", label="liquid, min")
     if "interface_T_mean" in h:
@@ -327,7 +332,8 @@ def d2_figure(run: RunData, path: Path) -> Path:
     if ref is not None:
         axT.plot(ref["t"], ref["liquid_T_mean"], "C3-", lw=1.0, label="1D reference, liquid mean")
         axT.plot(ref["t"], ref["interface_T_mean"], "C3--", lw=1.0, label="1D reference, surface")
-    axT.axhline(T_wb, color="C0", ls="--", label=f"wet bulb {T_wb:.1f} K")
+    if T_wb is not None:
+        axT.axhline(T_wb, color="C0", ls="--", label=f"wet bulb {T_wb:.1f} K")
     axT.set_xlabel("t [s]")
     axT.set_ylabel("T [K]")
     axT.set_title("liquid temperature and its quasi-steady limit", fontsize=9)

@@ -133,8 +133,10 @@ def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_belo
         if best < 0:
             continue
         mt = m[a] + m[best]
+        if not mt > 0.0:
+            continue  # massless rings (the step's check stops the run on them) have no mean radius
         r = (m[a] * x[a, 0] + m[best] * x[best, 0]) / mt
-        if mt / (r * rho_ref[phase[a]] * area) >= split_above:
+        if not r > 0.0 or mt / (r * rho_ref[phase[a]] * area) >= split_above:
             continue
         merges[nm, 0] = a
         merges[nm, 1] = best

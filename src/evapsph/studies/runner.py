@@ -22,8 +22,8 @@ from pathlib import Path
 
 from evapsph.config import Config, ConfigError, from_dict, load_config, read_toml, to_toml
 from evapsph.analysis.diagnostics import history_row
-from evapsph.io.output import (RunData, RunLock, RunWriter, atomic_write_text, load, prepare_directory, read_checkpoint,
-                     write_checkpoint, write_status)
+from evapsph.io.output import (RunData, RunLock, RunWriter, atomic_write_text, checkpoint_time, load, prepare_directory,
+                               read_checkpoint, write_checkpoint, write_status)
 from evapsph.engine.solver import Simulation, SimulationUnstable
 
 
@@ -78,6 +78,10 @@ class Progress:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
+
+
+class RunFailed(RuntimeError):
+    """A run ended on an error it did not foresee (status "failed"); what it wrote is kept."""
 
 
 class Stop(Exception):
@@ -176,24 +180,36 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
         loop.save_last_good()
     except (Stop, KeyboardInterrupt) as err:
         name = str(err) or "SIGINT"
-        if loop.last_checkpoint_step != sim.step_count:
-            loop.checkpoint()
         status, message = "interrupted", (f"{name} at step {sim.step_count}, t = {sim.t:.6g} s; checkpoint written: "
                                           f"continue with `evapsph run --resume {out}`")
+        try:
+            if loop.last_checkpoint_step != sim.step_count:
+                loop.checkpoint()
+        except SimulationUnstable as bad:  # the state fails its check: no checkpoint of it
+            status, message = "unstable", f"{name} received; no checkpoint written, the state fails its check: {bad}"
+    except Exception as err:  # anything unforeseen: the run ends "failed", what it wrote is kept
+        import traceback
+
+        status, message = "failed", (f"step {sim.step_count} (t = {sim.t:.6g} s): {type(err).__name__}: {err}; "
+                                     f"the traceback is in {out / 'run.log'}")
+        with open(out / "run.log", "a") as fh:
+            fh.write(f"failed: {traceback.format_exc()}")
     finally:
         bar.sample(sim.step_count)
         bar.close()
         writer.close()
         write_status(out, status, message)
         _write_timing(out, bar.rates(), resume)
-    if cfg.output.figures and writer.n_frames and status != "interrupted":
+    if cfg.output.figures and writer.n_frames and status not in ("interrupted", "failed"):
         from evapsph.io.plotting import run_figures
 
         run_figures(out)
     data = load(out)
-    if status == "unstable":
+    if status in ("unstable", "failed"):
         kept = f"frames up to t = {data.times[-1]:.6g} s kept in {out}" if data.n_frames else "no frame was written"
-        raise SimulationUnstable(f"{message} ({kept})")
+        if checkpoint_time(out) is not None:
+            kept += f", the last checkpoint at t = {checkpoint_time(out):.6g} s"
+        raise (SimulationUnstable if status == "unstable" else RunFailed)(f"{message} ({kept})")
     if status == "interrupted":
         raise KeyboardInterrupt(message)
     return data
@@ -269,6 +285,9 @@ class _Loop:
         self.last_good = None
 
     def checkpoint(self) -> None:
+        """Write the restart point; a state that fails its check is never written."""
+        self.sim.guard()
+        self.sim.check()
         extra = dict(self.writer.mark(), k_out=self.k_out, k_hist=self.k_hist)
         self.writer.flush_history()
         write_checkpoint(self.out, self.sim, extra)
