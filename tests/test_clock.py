@@ -257,7 +257,7 @@ def test_the_clock_bounds_of_a_sphere_use_the_spheres_outflow_and_lifetime():
                                                                           "droplets.0.x=3e-3", "domain.width=6e-3"]))
     # the same drop, far field and gas: the outflows differ by ln(R_inf/R) / (1 - R/R_inf)
     assert a.stefan_mach / planar.stefan_mach == pytest.approx(math.log(R_inf / R) / (1 - R / R_inf), rel=1e-12)
-    Y_s = float(clock.Saturation.from_config(cfg)(cfg.liquid.T0))
+    Y_s = float(Saturation.from_config(cfg)(cfg.liquid.T0))
     assert a.lifetime == pytest.approx(theory.lifetime_sphere(R, R_inf, cfg.liquid.rho, cfg.gas.rho, cfg.gas.D, Y_s),
                                        rel=1e-12)
     assert a.stefan_mach == pytest.approx(0.108, abs=5e-4) and a.warning is not None

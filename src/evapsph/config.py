@@ -30,6 +30,8 @@ def _f(default, unit: str, desc: str, **kw):
 # Numbers are strict (a TOML true or "3" where a number belongs is an error, not 1.0 or
 # 3.0); a pair may come as a TOML array, its two entries strict numbers.
 Pair = Annotated[tuple[float, float], Strict(False)]
+#: a sound speed [m/s] or "auto"
+SoundSpeed = Annotated[float, Field(ge=0.01, le=1e4)] | Literal["auto"]
 
 
 class _Section(BaseModel):
@@ -134,9 +136,11 @@ class Numerics(_Section):
     # at most 1e4 m/s, above any real fluid's: a larger one only shrinks the time step
     # (and past 1e154 m/s its square overflows); at least 1 cm/s, below which no drop's flow
     # stays weakly compressible (and a tiny one's square underflows to 0)
-    sound_speed_liquid: float = _f(5.0, "m/s", "numerical sound speed of the liquid", ge=0.01, le=1e4)
-    sound_speed_gas: float = _f(20.0, "m/s", "numerical sound speed of the gas; stable only if rho_g c_g^2 > 2 p_r",
-                                ge=0.01, le=1e4)
+    # "auto": Mach 0.1 at the case's capillary, initial and (gas) Stefan speeds, and in the
+    # gas rho_g c_g^2 > 2 p_r (engine/sound_speeds.py)
+    sound_speed_liquid: SoundSpeed = _f("auto", "m/s", "numerical sound speed of the liquid, or \"auto\"")
+    sound_speed_gas: SoundSpeed = _f(
+        "auto", "m/s", "numerical sound speed of the gas, or \"auto\"; stable only if rho_g c_g^2 > 2 p_r")
     p_ref: float = _f(150.0, "Pa", "background pressure p_r of eq. 8", ge=0)
     shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
@@ -389,7 +393,8 @@ def builtin_cases() -> dict[str, Path]:
 
 
 def _loc_text(loc) -> str:
-    parts = [p for p in loc if not (isinstance(p, str) and p in ("function-after", "tuple"))]
+    parts = [p for p in loc if not (isinstance(p, str) and p in ("function-after", "tuple", "constrained-float",
+                                                                  "literal['auto']"))]
     if not parts:
         return "config"
     head = parts[0]
@@ -427,6 +432,8 @@ def _first_error(err: ValidationError, data: dict) -> str:
         return text if text.startswith("[") or where == "config" else f"{where}: {text}"
     inp = e.get("input")
     got = f" (got {inp!r})" if not isinstance(inp, dict | list) else ""
+    if "constrained-float" in loc and kind in ("float_type", "float_parsing", "literal_error"):
+        msg = 'input should be a number or "auto"'  # a sound speed
     fix = "; see `evapsph show-config` for the expected value and unit"
     return f"{where}: {msg.lower()}{got}{fix}"
 

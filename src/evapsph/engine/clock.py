@@ -22,9 +22,7 @@ Where K breaks the physics, two numbers say it (:func:`assess`):
   initial surface state), over the capillary time sqrt(rho_l R^3 / sigma): the drop must
   relax its shape many times while it shrinks; bound 100.
 
-R_inf is ``[domain] far_field_radius`` where it is set; otherwise the inner conformal
-radius of the square box (planar) or the distance from the drop to the nearest wall
-(axisymmetric).
+R_inf is as :func:`evapsph.engine.sound_speeds.stefan_outflow` takes it.
 
 Past either bound the run warns (it still runs). At K = 1 there is no clock to lower:
 the lifetime is the drop's own, and only the Mach bound warns, naming the gas sound
@@ -36,8 +34,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from evapsph.analysis import theory
-from evapsph.physics.saturation import Saturation
+from evapsph.engine.sound_speeds import sound_speeds, stefan_outflow
 
 #: bounds of :func:`assess`
 MACH_BOUND = 0.1
@@ -76,34 +73,15 @@ class ClockAssessment:
 
 def assess(cfg) -> ClockAssessment | None:
     """The clock's two bounds for this case (None without evaporation or drops)."""
-    ev = cfg.evaporation
-    if not ev.enabled or not cfg.droplets:
+    out = stefan_outflow(cfg)
+    if out is None:
         return None
-    K = float(ev.acceleration)
-    liq, gas = cfg.liquid, cfg.gas
-    R = min(d.equivalent_radius for d in cfg.droplets)
-    dom = cfg.domain
-    sphere = dom.geometry == "axisymmetric"
-    if dom.far_field_radius:
-        R_inf = dom.far_field_radius
-    elif sphere:
-        d = cfg.droplets[0]
-        R_inf = min(dom.width, d.y, dom.height - d.y)
-    else:
-        R_inf = theory.conformal_radius_square(min(dom.width, dom.height))
-    R_inf = max(R_inf, 1.5 * R)
-    Y_s = float(Saturation.from_config(cfg)(liq.T0))
-    Y_inf = gas.Y0
-    if Y_s <= Y_inf or gas.D <= 0:
-        return ClockAssessment(K, 0.0, math.inf, math.inf)
-    lnB = math.log1p(theory.spalding(Y_s, Y_inf))
-    if sphere:
-        u_s = gas.D * lnB / (R * (1.0 - R / R_inf))
-        life = theory.lifetime_sphere(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
-    else:
-        u_s = gas.D * lnB / (R * math.log(R_inf / R))
-        life = theory.lifetime_2d(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
-    mach = K * u_s / cfg.numerics.sound_speed_gas
-    t_cap = math.sqrt(liq.rho * R**3 / liq.sigma) if liq.sigma > 0 else 0.0
-    ratio = (life / K) / t_cap if t_cap > 0 else math.inf
-    return ClockAssessment(K, mach, ratio, life, cfg.numerics.sound_speed_gas)
+    K = float(cfg.evaporation.acceleration)
+    c_g = sound_speeds(cfg).gas
+    if out.u_s == 0.0:
+        return ClockAssessment(K, 0.0, math.inf, math.inf, c_g)
+    liq = cfg.liquid
+    mach = K * out.u_s / c_g
+    t_cap = math.sqrt(liq.rho * out.R**3 / liq.sigma) if liq.sigma > 0 else 0.0
+    ratio = (out.lifetime / K) / t_cap if t_cap > 0 else math.inf
+    return ClockAssessment(K, mach, ratio, out.lifetime, c_g)

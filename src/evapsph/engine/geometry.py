@@ -30,6 +30,7 @@ from evapsph.config import Config, Droplet
 from evapsph.physics.equation_of_state import density_for_pressure
 from evapsph.physics.kernels import KERNEL_IDS, SUPPORT
 from evapsph.analysis.lattice import hexagonal_spacing
+from evapsph.engine.sound_speeds import sound_speeds
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles
 
 
@@ -143,13 +144,14 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     rho = np.full(n, cfg.gas.rho)
     v = np.zeros((n, 2))
     num = cfg.numerics
+    speeds = sound_speeds(cfg)
     for drop in cfg.droplets:
         sel = in_box & inside(drop, pts) & (phase != LIQUID)
         phase[sel] = LIQUID
         p0 = num.p_ref
         if num.initial_pressure == "laplace" and num.surface_tension:
             p0 += (2.0 if axis else 1.0) * cfg.liquid.sigma / drop.equivalent_radius  # 2 sigma / R for a sphere
-        rho[sel] = density_for_pressure(p0, cfg.liquid.rho, num.sound_speed_liquid, num.p_ref)
+        rho[sel] = density_for_pressure(p0, cfg.liquid.rho, speeds.liquid, num.p_ref)
         v[sel] = drop.velocity
         if drop.mode > 0 and drop.amplitude > 0:
             v[sel] += mode2_velocity_axisymmetric(drop, pts[sel]) if axis else mode_velocity(drop, pts[sel])
@@ -165,7 +167,7 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     T = np.where(phase == LIQUID, cfg.liquid.T0, cfg.gas.T0).astype(np.float64)
     Y = np.where(phase == LIQUID, 0.0, cfg.gas.Y0).astype(np.float64)
     p = np.empty(n)
-    for ph, rref, c in ((GAS, cfg.gas.rho, num.sound_speed_gas), (LIQUID, cfg.liquid.rho, num.sound_speed_liquid)):
+    for ph, rref, c in ((GAS, cfg.gas.rho, speeds.gas), (LIQUID, cfg.liquid.rho, speeds.liquid)):
         sel = phase == ph
         p[sel] = c * c * (rho[sel] - rref) + num.p_ref
     p[phase == BOUNDARY] = num.p_ref

@@ -13,6 +13,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID, PHASE_NAMES  # noqa: F401 (re-exported)
+from evapsph.engine.sound_speeds import sound_speeds
 
 
 @dataclass
@@ -57,14 +58,15 @@ class PhaseTable:
 
     @classmethod
     def from_config(cls, cfg) -> "PhaseTable":
-        liq, gas, num = cfg.liquid, cfg.gas, cfg.numerics
+        liq, gas = cfg.liquid, cfg.gas
+        speeds = sound_speeds(cfg)
 
         def table(g, l):
             return np.array([g, l, g], dtype=np.float64)
 
         return cls(
             rho_ref=table(gas.rho, liq.rho),
-            c=table(num.sound_speed_gas, num.sound_speed_liquid),
+            c=table(speeds.gas, speeds.liquid),
             mu=table(gas.mu, liq.mu),
             k=table(gas.k, liq.k),
             cp=table(gas.cp, liq.cp),

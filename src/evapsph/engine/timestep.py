@@ -13,6 +13,8 @@ import math
 
 from numba import njit
 
+from evapsph.engine.sound_speeds import sound_speeds
+
 from evapsph.physics.phases import BOUNDARY
 
 
@@ -23,7 +25,8 @@ TRANSPORT_LIMITS = ("conduction", "diffusion")
 def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[str, float]:
     """The limits that do not change during a run, by name."""
     liq, gas, num = cfg.liquid, cfg.gas, cfg.numerics
-    c_max = max(num.sound_speed_liquid, num.sound_speed_gas)
+    speeds = sound_speeds(cfg)
+    c_max = max(speeds.liquid, speeds.gas)
     lim = {"acoustic": num.cfl * h / c_max}
     nu = max(liq.mu / liq.rho, gas.mu / gas.rho)
     if nu > 0:

@@ -256,8 +256,9 @@ def _announce(sim: Simulation, out: Path, progress: bool) -> None:
     import sys
 
     from evapsph.engine.clock import assess
+    from evapsph.engine.sound_speeds import sound_speeds
 
-    line = f"flow step {sim.choose_dt():.3g} s, bound by the {sim.binding_limit()} limit"
+    line = f"flow step {sim.choose_dt():.3g} s, bound by the {sim.binding_limit()} limit; {sound_speeds(sim.cfg).note}"
     note = assess(sim.cfg)
     if note is not None:
         ramp = sim.cfg.evaporation.acceleration_ramp if not sim.frozen else 0.0

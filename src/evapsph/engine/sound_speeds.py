@@ -1,0 +1,142 @@
+"""The numerical sound speeds: given, or chosen from the case's flow speeds (``"auto"``).
+
+A weakly-compressible model must keep its Mach numbers small: the density error goes as
+Ma^2. ``numerics.sound_speed_liquid = "auto"`` and ``sound_speed_gas = "auto"`` (the
+defaults) take the speeds a case's physical properties set, at the start:
+
+* the capillary speed u_c = sqrt(sigma / (rho_l R)) of the smallest drop (R its
+  equivalent radius), in both phases;
+* the drops' initial speed, |velocity| + the mode's amplitude, in both phases;
+* the Stefan outflow at the surface, K u_s, in the gas (:func:`stefan_outflow`; K the
+  evaporation clock), which a drop near boiling or in a fast-diffusing gas makes the
+  largest speed of the run;
+
+and give each phase c = 10 u_max (Mach 0.1), rounded up to two significant digits.
+
+The gas also needs rho_g c_g^2 > 2 p_r: in the volume-weighted momentum form the background
+pressure acts with a stiffness -2 p_r / rho (:mod:`evapsph.physics.momentum`), so below it
+the gas is unstable. The bound is needed, not sufficient, and "auto" keeps the margins that
+were measured to hold (docs/model.md, docs/axisymmetric.md): rho_g c_g^2 >= 1.6 x 2 p_r in
+planar runs (c_g = 20 m/s in air at p_r = 150 Pa: a mode-2 drop was stable there, marginal
+at 15 m/s) and 3.6 x 2 p_r in axisymmetric ones (30 m/s: at 20 m/s the gas rings next to a
+sphere's poles went unstable). A case with no speed at all keeps a floor of 1 m/s. What was
+chosen and why goes to ``run.log``.
+
+The paper's water drop, for scale: u_c = 0.49 m/s gives c_l = 5.0 m/s (the paper's 5), and
+K u_s = 2.0 m/s at K = 100 gives c_g = 20 m/s (the paper's 20). The built-in cases give
+their numbers.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from evapsph.analysis import theory
+from evapsph.physics.saturation import Saturation
+
+#: the largest Mach number "auto" allows
+MACH = 0.1
+#: a case without any flow speed gets this sound speed [m/s]
+FLOOR = 1.0
+#: rho_g c_g^2 over 2 p_r that "auto" keeps in the gas, by geometry (measured, see above)
+STIFFNESS_MARGIN = {"planar": 1.6, "axisymmetric": 3.6}
+
+
+@dataclass(frozen=True)
+class Outflow:
+    """The quasi-steady Stefan outflow of a case's smallest drop, without the clock."""
+    u_s: float       # surface outflow D ln(1+B) / (R ln(R_inf/R)) (planar) or / (R (1 - R/R_inf)) [m/s]
+    R: float         # the drop's equivalent radius [m]
+    R_inf: float     # the outer radius the laws use [m]
+    Y_s: float       # the surface mass fraction at the liquid's initial temperature
+    lifetime: float  # the quasi-steady lifetime (2D law or sphere) [s]
+
+
+def stefan_outflow(cfg) -> Outflow | None:
+    """The outflow at the initial surface state (None without evaporation or drops).
+
+    R_inf is ``[domain] far_field_radius`` where it is set; otherwise the inner conformal
+    radius of the square box (planar) or the distance from the drop to the nearest wall
+    (axisymmetric)."""
+    ev = cfg.evaporation
+    if not ev.enabled or not cfg.droplets:
+        return None
+    liq, gas, dom = cfg.liquid, cfg.gas, cfg.domain
+    R = min(d.equivalent_radius for d in cfg.droplets)
+    sphere = dom.geometry == "axisymmetric"
+    if dom.far_field_radius:
+        R_inf = dom.far_field_radius
+    elif sphere:
+        d = cfg.droplets[0]
+        R_inf = min(dom.width, d.y, dom.height - d.y)
+    else:
+        R_inf = theory.conformal_radius_square(min(dom.width, dom.height))
+    R_inf = max(R_inf, 1.5 * R)
+    Y_s = float(Saturation.from_config(cfg)(liq.T0))
+    Y_inf = gas.Y0
+    if Y_s <= Y_inf or gas.D <= 0:
+        return Outflow(0.0, R, R_inf, Y_s, math.inf)
+    lnB = math.log1p(theory.spalding(Y_s, Y_inf))
+    if sphere:
+        u_s = gas.D * lnB / (R * (1.0 - R / R_inf))
+        life = theory.lifetime_sphere(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
+    else:
+        u_s = gas.D * lnB / (R * math.log(R_inf / R))
+        life = theory.lifetime_2d(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
+    return Outflow(u_s, R, R_inf, Y_s, life)
+
+
+@dataclass(frozen=True)
+class SoundSpeeds:
+    liquid: float
+    gas: float
+    why_liquid: str  # "given", or the speed that set it
+    why_gas: str
+
+    @property
+    def note(self) -> str:
+        """The line ``run.log`` gets."""
+        def one(name, c, why):
+            return f"{name} {c:.3g} m/s ({why})"
+
+        return "sound speeds: " + one("liquid", self.liquid, self.why_liquid) + ", " + one("gas", self.gas, self.why_gas)
+
+
+def _round_up(c: float) -> float:
+    """c rounded up to two significant digits."""
+    e = math.floor(math.log10(c)) - 1
+    return math.ceil(c / 10.0**e - 1e-9) * 10.0**e
+
+
+def sound_speeds(cfg) -> SoundSpeeds:
+    """The liquid's and the gas's sound speed for ``cfg`` (numbers as given; "auto" chosen)."""
+    num, liq, gas = cfg.numerics, cfg.liquid, cfg.gas
+    speeds = {}
+    if cfg.droplets:
+        R = min(d.equivalent_radius for d in cfg.droplets)
+        if liq.sigma > 0 and num.surface_tension:
+            speeds["capillary speed"] = math.sqrt(liq.sigma / (liq.rho * R))
+        moving = max(math.hypot(*d.velocity) + (d.amplitude if d.mode else 0.0) for d in cfg.droplets)
+        if moving > 0:
+            speeds["initial speed"] = moving
+    gas_speeds = dict(speeds)
+    out = stefan_outflow(cfg)
+    if out is not None and out.u_s > 0:
+        K = float(cfg.evaporation.acceleration)
+        gas_speeds["Stefan outflow" + (f" x K = {K:g}" if K != 1 else "")] = K * out.u_s
+
+    def choose(given, table, least=0.0, least_why=""):
+        if given != "auto":
+            return float(given), "given"
+        name, u = max(table.items(), key=lambda kv: kv[1]) if table else ("", 0.0)
+        c, why = (_round_up(u / MACH), f"Mach {MACH:g} at the {name} {u:.3g} m/s") if u > 0 else (
+            FLOOR, "no flow speed: the floor")
+        if least > c:
+            c, why = _round_up(least), least_why
+        return c, why
+
+    c_l, why_l = choose(num.sound_speed_liquid, speeds)
+    margin = STIFFNESS_MARGIN[cfg.domain.geometry]
+    c_g, why_g = choose(num.sound_speed_gas, gas_speeds, math.sqrt(margin * 2.0 * num.p_ref / gas.rho),
+                        f"rho_g c_g^2 >= {margin:g} x 2 p_r = {margin * 2 * num.p_ref:g} Pa")
+    return SoundSpeeds(c_l, c_g, why_l, why_g)

@@ -1,0 +1,85 @@
+"""numerics.sound_speed_* = "auto" (the default): Mach 0.1 at the case's own speeds and the
+gas's measured stiffness margin over 2 p_r; the built-in cases keep the numbers they give."""
+import math
+
+import pytest
+
+import evapsph
+from evapsph.engine import clock
+from evapsph.engine.sound_speeds import STIFFNESS_MARGIN, sound_speeds
+
+AUTO = ['numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"']
+
+#: the sound speeds every built-in case ran with before "auto" (planar 5 / 20, spheres 5 / 30)
+GIVEN = {name: (5.0, 30.0 if "axisymmetric" in name else 20.0) for name in evapsph.builtin_cases()}
+GIVEN["frozen-evaporation-axisymmetric"] = (5.0, 20.0)  # nothing moves in the frozen mode
+
+#: the new user's strong-evaporation drop: planar, isothermal, Y_s = 2/3 (h_v M_v / R_u = 1000 K,
+#: T_b = 400 K, M_v = M_a, T = 344.24 K), D = 2e-3 m^2/s
+STRONG = ["domain.width=2.4e-3", "domain.height=2.4e-3", "domain.dx=2e-5", "domain.far_field_radius=8e-4",
+          "droplets.0.x=1.2e-3", "droplets.0.y=1.2e-3", "droplets.0.radius=2e-4",
+          "liquid.rho=10", "gas.rho=1", "gas.D=2e-3", "liquid.T0=344.24", "gas.T0=344.24",
+          "liquid.molar_mass=0.029", f"liquid.latent_heat={1000 * 8.314 / 0.029!r}", "liquid.boiling_point=400",
+          "evaporation.heat_transfer=false", "evaporation.acceleration=1"]
+
+
+def test_the_built_in_cases_run_with_the_speeds_they_always_had():
+    for name, (c_l, c_g) in GIVEN.items():
+        s = sound_speeds(evapsph.load_config(name))
+        assert (s.liquid, s.gas, s.why_liquid, s.why_gas) == (c_l, c_g, "given", "given"), name
+
+
+def test_auto_gives_the_paper_drop_the_papers_speeds():
+    """u_c = sqrt(sigma / (rho_l R)) = 0.49 m/s and K u_s = 2.0 m/s at K = 100: 5 and 20 m/s."""
+    s = sound_speeds(evapsph.load_config("single-evaporation", AUTO))
+    assert (s.liquid, s.gas) == (5.0, 20.0)
+    assert "capillary speed 0.493 m/s" in s.why_liquid and "Stefan outflow x K = 100" in s.why_gas
+
+
+@pytest.mark.parametrize("case, sets", [
+    ("single-evaporation", STRONG),
+    ("single-evaporation", ["gas.D=2e-4", "evaporation.acceleration=1"]),
+    ("single-evaporation-axisymmetric", ["gas.rho=17.5", "liquid.rho=626.7", "evaporation.acceleration=1"]),
+    ("oscillating-droplet", ["droplets.0.amplitude=2.0"]),
+    ("static-droplet-axisymmetric", ["numerics.p_ref=2000"]),
+])
+def test_auto_keeps_every_mach_number_at_most_0_1_and_the_gas_stiff(case, sets):
+    cfg = evapsph.load_config(case, sets + AUTO)
+    s = sound_speeds(cfg)
+    liq, R = cfg.liquid, min(d.equivalent_radius for d in cfg.droplets)
+    u_c = math.sqrt(liq.sigma / (liq.rho * R))
+    u_0 = max(math.hypot(*d.velocity) + d.amplitude for d in cfg.droplets)
+    assert max(u_c, u_0) / s.liquid <= 0.1 and max(u_c, u_0) / s.gas <= 0.1
+    a = clock.assess(cfg)
+    assert a is None or a.stefan_mach <= 0.1
+    assert cfg.gas.rho * s.gas**2 >= STIFFNESS_MARGIN[cfg.domain.geometry] * 2 * cfg.numerics.p_ref * (1 - 1e-12)
+    # not more than the rounding to two digits above what the largest bound asks
+    need = max(10 * max(u_c, u_0), 10 * (a.K * a.stefan_mach * s.gas if a else 0.0),
+               math.sqrt(STIFFNESS_MARGIN[cfg.domain.geometry] * 2 * cfg.numerics.p_ref / cfg.gas.rho))
+    assert s.gas <= need * 1.1 + 1e-9
+
+
+def test_the_strong_drop_gets_the_speeds_a_user_had_to_guess():
+    """The Stefan outflow D ln(1+B) / (R ln(R_inf/R)) = 7.9 m/s of the strong drop sets c_g
+    = 80 m/s, the 80 m/s that a user had chosen by hand; the liquid's capillary speed
+    sqrt(sigma / (rho_l R)) = 6.03 m/s sets c_l = 61 m/s."""
+    s = sound_speeds(evapsph.load_config("single-evaporation", STRONG + AUTO))
+    u_s = 2e-3 * math.log(3.0) / (2e-4 * math.log(4.0))
+    assert s.gas == math.ceil(u_s / 0.1 - 1e-9) == 80.0
+    assert s.liquid == 61.0 and "Stefan outflow 7.9" in s.why_gas
+
+
+def test_a_run_says_its_sound_speeds_in_run_log(tmp_path):
+    evapsph.run("static-droplet", tmp_path / "r", overrides=["domain.dx=8e-5", "output.figures=false",
+                                                           'numerics.sound_speed_gas="auto"'], max_steps=2)
+    line = (tmp_path / "r" / "run.log").read_text()
+    assert "sound speeds: liquid 5 m/s (given), gas 20 m/s (rho_g c_g^2 >= 1.6 x 2 p_r = 480 Pa)" in line
+
+
+@pytest.mark.parametrize("value, message", [
+    ("'fast'", 'sound_speed_gas: input should be a number or "auto"'),
+    ("0.001", "sound_speed_gas: input should be greater than or equal to 0.01"),
+])
+def test_a_sound_speed_is_a_number_or_auto(value, message):
+    with pytest.raises(evapsph.ConfigError, match=message):
+        evapsph.load_config("static-droplet", [f"numerics.sound_speed_gas={value}"])
