@@ -203,3 +203,33 @@ def test_at_K_1_the_clock_warns_only_of_the_stefan_mach_number():
     c = float(f"{need * 1.01:.3g}")
     assert clock.assess(evapsph.load_config("single-evaporation", [
         "evaporation.acceleration=1", "gas.D=6e-3", f"numerics.sound_speed_gas={c}"])).warning is None
+
+
+def test_a_figure_that_fails_leaves_the_run_complete_and_says_so(tmp_path, monkeypatch, capsys):
+    import evapsph.io.plotting as plotting
+
+    def broken(out):
+        raise ValueError("injected")
+
+    monkeypatch.setattr(plotting, "run_figures", broken)
+    data = evapsph.run("static-droplet", tmp_path / "r", overrides=["domain.dx=8e-5", "output.vtk=false"],
+                       max_steps=3)
+    assert data.status == "stopped"
+    err = capsys.readouterr().err
+    assert "the figures failed (ValueError: injected); redraw them with `evapsph plot" in err
+    assert "Traceback" in (tmp_path / "r" / "run.log").read_text()
+
+
+def test_a_run_unstable_before_its_first_row_draws_no_reference(tmp_path):
+    """Only the t = 0 row: the 1D reference has no time to run to (it used to raise
+    "first_step must be positive" from scipy after the run)."""
+    from evapsph.io.plotting import run_reference
+
+    from test_sound_speeds import AUTO, STRONG  # the strong drop: unstable at step 8, 1 us, at dx = 0.04 mm
+
+    with pytest.raises(evapsph.SimulationUnstable, match="step 8 "):
+        evapsph.run("single-evaporation", tmp_path / "r", overrides=STRONG + AUTO + [
+            "domain.dx=4e-5", "output.vtk=false", "output.history_interval=1e-6"], end_time=2e-4)
+    data = evapsph.load(tmp_path / "r")
+    assert list(data.history["t"]) == [0.0]
+    assert run_reference(data) is None and (tmp_path / "r" / "figures" / "d2.png").exists()

@@ -360,6 +360,8 @@ class TransientDrop:
 
     def solve(self, t_end: float, times=None, rtol: float = 1e-6, d2_stop: float = 1e-3):
         """Integrate to t_end (or until d^2/d0^2 falls to d2_stop); the solution at ``times``."""
+        if not t_end > 0.0:
+            raise ValueError(f"the 1D reference needs an end time after the start, not {t_end!r} s")
         p = self.p
         y0 = self.initial_state()
         scale = np.abs(y0).copy()

@@ -282,6 +282,8 @@ def run_reference(run: RunData) -> dict[str, np.ndarray] | None:
     if not h or "t" not in h or not len(h["t"]):
         return None
     t_end = float(h["t"][-1])
+    if not t_end > 0.0:  # a run that stopped before its first row after the start
+        return None
     path = run.path / "reference.csv"
     if path.exists():
         ref = read_history(path)

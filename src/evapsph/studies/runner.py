@@ -201,9 +201,7 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
         write_status(out, status, message)
         _write_timing(out, bar.rates(), resume)
     if cfg.output.figures and writer.n_frames and status not in ("interrupted", "failed"):
-        from evapsph.io.plotting import run_figures
-
-        run_figures(out)
+        _figures(out)
     data = load(out)
     if status in ("unstable", "failed"):
         kept = f"frames up to t = {data.times[-1]:.6g} s kept in {out}" if data.n_frames else "no frame was written"
@@ -213,6 +211,23 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
     if status == "interrupted":
         raise KeyboardInterrupt(message)
     return data
+
+
+def _figures(out: Path) -> None:
+    """The run's figures; one that fails leaves the run as it ended and says so (stderr and
+    ``run.log``, with the traceback there): the data are whole, ``evapsph plot`` redraws."""
+    import sys
+    import traceback
+
+    from evapsph.io.plotting import run_figures
+
+    try:
+        run_figures(out)
+    except Exception as err:  # a figure never costs the run
+        line = f"warning: the figures failed ({type(err).__name__}: {err}); redraw them with `evapsph plot {out}`"
+        with open(out / "run.log", "a") as fh:
+            fh.write(line + "\n" + traceback.format_exc())
+        print(f"evapsph: {line}", file=sys.stderr)
 
 
 def _write_timing(out: Path, rates: dict, resume: bool) -> None:
