@@ -90,6 +90,26 @@ def test_frozen_drop_rate_converges_to_the_2d_law():
     assert paper.details["absorbed_rate"] == pytest.approx(paper.measured, rel=0.01)
 
 
+@pytest.mark.parametrize("case", ["single-evaporation", "frozen-evaporation-axisymmetric"])
+def test_frozen_particles_keep_their_volume(case):
+    """Frozen, each particle's density follows its mass (V = m / rho stays put). The Shepard
+    filter had gone on every 20 steps in the frozen mode too, moving volume from the
+    surface's drained liquid particles to the interior: the frozen sphere at Y_s = 0.68
+    then fell from +1.2 % to -2.8 % of the exact rate by 0.15 s (R/dx = 5) and to -17.7 %
+    by 0.3 s (R/dx = 8), while a liquid 100 times denser, which drains nothing, held +1.2 %."""
+    cfg = evapsph.load_config(case, [EXACT, "evaporation.frozen=true", "evaporation.heat_transfer=false",
+                                     "domain.dx=1e-4", "liquid.T0=366"])
+    sim = evapsph.Simulation(cfg)
+    s = sim.state
+    fluid = s.phase != 2
+    V0 = s.m[fluid] / s.rho[fluid]
+    m0 = s.m[fluid].copy()
+    for _ in range(45):
+        sim.step()
+    assert (s.m[fluid] != m0).any()  # the liquid drained
+    assert np.abs(s.m[fluid] / s.rho[fluid] / V0 - 1).max() < 1e-12
+
+
 def _run_budget(steps, overrides=()):
     cfg = evapsph.load_config("single-evaporation", [EXACT, *overrides])
     sim = evapsph.Simulation(cfg)

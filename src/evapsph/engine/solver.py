@@ -467,7 +467,9 @@ class Simulation:
         self.t += dt_max if dt == dt_max / K else K * dt  # land on dt_max exactly
         self.dt = K * dt
         self.guard()
-        if num.shepard_every and self.step_count % num.shepard_every == 0:
+        if num.shepard_every and self.step_count % num.shepard_every == 0 and not self.frozen:
+            # (frozen: the density follows the transferred mass, each particle keeping its
+            # volume; the filter would move volume from the surface's drained particles inward)
             nl = self.neighbours
             shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.mu, s.rho, s.phase, self.w0, self._rho_tmp)
             s.rho[:] = self._rho_tmp

@@ -3,7 +3,8 @@
 dt = min( CFL h / c_max,                       acoustic (the paper's only limit)
           0.125 h^2 / nu_max,                  viscous
           0.125 h^2 / alpha_max,               conduction  (when heat transfer is on)
-          0.125 h^2 / D,                       vapour diffusion (when transfer is on)
+          0.125 h^2 (1 - Y_top) / D,           vapour diffusion (when transfer is on; Y_top the
+                                               largest surface Y: the Stefan factor 1/(1 - Y))
           0.25 sqrt(rho_bar h^3 / (2 pi sigma)),  capillary, rho_bar = (rho_l + rho_g)/2
           0.25 sqrt(h / |a|_max) )             body force
 """
@@ -13,13 +14,31 @@ import math
 
 from numba import njit
 
+from evapsph.analysis.theory import wet_bulb
 from evapsph.engine.sound_speeds import sound_speeds
+from evapsph.physics.saturation import Saturation
 
 from evapsph.physics.phases import BOUNDARY
 
 
 #: the limits of the transport (they bound K dt under the evaporation clock)
 TRANSPORT_LIMITS = ("conduction", "diffusion")
+
+
+def surface_bound(cfg, heat: bool) -> float:
+    """The largest vapour mass fraction the gas can hold in a run: the saturation at the
+    liquid's initial temperature, at its wet bulb (with heat transfer, where a cold drop
+    heats to) and the gas's own Y0. It sets the Stefan factor of the diffusion limit."""
+    sat = Saturation.from_config(cfg)
+    top = max(float(sat(cfg.liquid.T0)), cfg.gas.Y0)
+    if heat:
+        liq, gas = cfg.liquid, cfg.gas
+        try:
+            top = max(top, wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D), sat,
+                                    gas.Y0)[1])
+        except ValueError:  # no wet bulb (a saturated gas)
+            pass
+    return top
 
 
 def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[str, float]:
@@ -36,7 +55,8 @@ def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[
         lim["conduction"] = 0.125 * h * h / alpha
     if mass:
         if gas.D > 0:
-            lim["diffusion"] = 0.125 * h * h / gas.D
+            # the Stefan factor 1/(1 - Y) of eqs. 10, 12 multiplies the diffusivity
+            lim["diffusion"] = 0.125 * h * h * (1.0 - surface_bound(cfg, heat)) / gas.D
     if num.surface_tension and liq.sigma > 0:
         rho_bar = 0.5 * (liq.rho + gas.rho)
         lim["capillary"] = 0.25 * math.sqrt(rho_bar * h**3 / (2 * math.pi * liq.sigma))
