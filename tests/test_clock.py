@@ -190,7 +190,7 @@ def test_resume_with_K_is_bit_identical(tmp_path, case):
     assert p.wait(HANG) == 0, p.stderr.read()
     out = tmp_path / "killed"
     p = _evapsph(*case, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
-    _wait_for(out / "checkpoint.h5")
+    _wait_for(out / "checkpoint.h5", p)
     p.send_signal(signal.SIGKILL)
     p.wait(30)
     assert evapsph.load(out).status == "running"

@@ -26,9 +26,12 @@ def _evapsph(*args, **kw):
                             stderr=subprocess.PIPE, text=True, **kw)
 
 
-def _wait_for(path, timeout=HANG):
+def _wait_for(path, process, timeout=HANG):
+    """Until ``path`` exists; a ``process`` that ended first fails the test with its stderr."""
     t0 = time.time()
     while not path.exists():
+        if process.poll() is not None:
+            raise AssertionError(f"the run ended ({process.returncode}) before {path.name}: {process.stderr.read()}")
         if time.time() - t0 > timeout:
             raise TimeoutError(path)
         time.sleep(0.05)
@@ -62,7 +65,7 @@ def test_resume_after_sigkill_is_bit_identical(reference, tmp_path):
     case, reference = reference
     out = tmp_path / "killed"
     p = _evapsph(*case, "--out", str(out), "--set", "run.checkpoint_interval=0.2")
-    _wait_for(out / "checkpoint.h5")
+    _wait_for(out / "checkpoint.h5", p)
     time.sleep(0.3)
     p.send_signal(signal.SIGKILL)
     p.wait(30)
@@ -82,7 +85,7 @@ def test_signal_writes_a_checkpoint_and_says_how_to_resume(reference, tmp_path, 
     case, reference = reference
     out = tmp_path / "sig"
     p = _evapsph(*case, "--out", str(out))
-    _wait_for(out / "frames" / "frame_00001.h5")
+    _wait_for(out / "frames" / "frame_00001.h5", p)
     p.send_signal(sig)
     assert p.wait(60) == code
     err = p.stderr.read()

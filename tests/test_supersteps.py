@@ -81,8 +81,11 @@ def test_rkl2_diffuses_a_sine_at_second_order():
 
 
 def _drop(stepping, *sets):
+    """K = 300 from the start. The gas holds Y = 0.2 to begin with: against dry gas the
+    start's vapour burst, times K, threw the corner gas particle out of the box at 36 ms
+    (unnoticed before the step's check came in; the budgets held)."""
     return Simulation(load_config("single-evaporation", [
-        "domain.dx=8e-5", "evaporation.acceleration=300", "evaporation.acceleration_ramp=0",
+        "domain.dx=8e-5", "evaporation.acceleration=300", "evaporation.acceleration_ramp=0", "gas.Y0=0.2",
         f"evaporation.transport_stepping={stepping}", *sets]))
 
 
@@ -91,8 +94,8 @@ def test_the_superstep_takes_fewer_passes_keeps_every_budget_and_matches_the_sub
     Euler sub-cycling takes 9. Mass, vapour, energy and momentum budgets to 1e-12 with
     merging and splitting (made early by merging below 0.98 m_ref), and at 60 ms
     the two schemes agree on the liquid's mass and mean T far inside what the clock's
-    equivalence bound allows (docs/user-guide.md): measured 0.41 % of the evaporated mass
-    and 0.018 K (tolerances 1 % and 0.02 K, a tenth of the clock's 0.2 K)."""
+    equivalence bound allows (docs/user-guide.md): measured 0.092 % of the evaporated mass
+    and 0.0014 K (tolerances 1 % and 0.02 K, a tenth of the clock's 0.2 K)."""
     a, b = _drop("euler", "evaporation.merge_ratio=0.98"), _drop("rkl2", "evaporation.merge_ratio=0.98")
     for sim in (a, b):
         for _ in range(50):
@@ -133,8 +136,8 @@ def test_rkl2_is_bit_identical_to_euler_where_it_would_not_save_a_pass():
 def test_rkl1_takes_fewer_passes_still_and_keeps_every_budget():
     """The same drop with RKL1: ~9 explicit limits a step in 4 passes (RKL2: 6, Euler: 9),
     the budgets to 1e-12, and the liquid within the same bounds of the Euler sub-steps at
-    60 ms as RKL2 (1 % of the evaporated mass, 0.02 K; measured 0.035 % and 0.0015 K, closer
-    than RKL2's 0.41 % and 0.018 K: both first order, like the sub-steps)."""
+    60 ms as RKL2 (1 % of the evaporated mass, 0.02 K; measured 2.7e-4 % and 1.9e-5 K, closer
+    than RKL2's 0.092 % and 0.0014 K: both first order, like the sub-steps)."""
     a, c = _drop("euler"), _drop("rkl1")
     for sim in (a, c):
         for _ in range(50):
