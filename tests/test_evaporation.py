@@ -96,17 +96,22 @@ def test_frozen_particles_keep_their_volume(case):
     filter had gone on every 20 steps in the frozen mode too, moving volume from the
     surface's drained liquid particles to the interior: the frozen sphere at Y_s = 0.68
     then fell from +1.2 % to -2.8 % of the exact rate by 0.15 s (R/dx = 5) and to -17.7 %
-    by 0.3 s (R/dx = 8), while a liquid 100 times denser, which drains nothing, held +1.2 %."""
+    by 0.3 s (R/dx = 8), while a liquid 100 times denser, which drains nothing, held +1.2 %.
+    Nor does a drained particle merge or a ring refine: nothing moves (merged, the sphere at
+    Y_s = 0.89 fell from +0.8 % to -2.6 % by 80 ms). Here the merge threshold is set just
+    below the start's mass, so that merging would begin at once."""
     cfg = evapsph.load_config(case, [EXACT, "evaporation.frozen=true", "evaporation.heat_transfer=false",
-                                     "domain.dx=1e-4", "liquid.T0=366"])
+                                     "domain.dx=1e-4", "liquid.T0=366", "evaporation.merge_ratio=0.999",
+                                     "numerics.initial_pressure=\"reference\""])  # m = m_ref at the start
     sim = evapsph.Simulation(cfg)
     s = sim.state
     fluid = s.phase != 2
     V0 = s.m[fluid] / s.rho[fluid]
-    m0 = s.m[fluid].copy()
+    m0, x0, n0 = s.m[fluid].copy(), s.x.copy(), s.n
     for _ in range(45):
         sim.step()
-    assert (s.m[fluid] != m0).any()  # the liquid drained
+    assert (s.m[fluid] < 0.999 * m0).any()  # the liquid drained past the merge threshold
+    assert s.n == n0 and np.array_equal(s.x, x0) and sim.merges == 0 and sim.refinements == 0
     assert np.abs(s.m[fluid] / s.rho[fluid] / V0 - 1).max() < 1e-12
 
 

@@ -473,9 +473,9 @@ class Simulation:
             nl = self.neighbours
             shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.mu, s.rho, s.phase, self.w0, self._rho_tmp)
             s.rho[:] = self._rho_tmp
-        if self.evaporation and self.cfg.evaporation.merge_split:
-            self.merge_split()
-        if self.refine:
+        if self.evaporation and self.cfg.evaporation.merge_split and not self.frozen:
+            self.merge_split()  # (frozen, nothing moves: a drained particle keeps its place)
+        if self.refine and not self.frozen:
             self.refine_rings()
         update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
         return dt

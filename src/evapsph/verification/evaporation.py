@@ -119,7 +119,7 @@ def stefan_tube(dx: float = 4e-5, n_gas: int = 40, t_end: float = 0.1) -> list[C
     return [Check(f"Stefan tube L = {n_gas} dx: steady vapour flux", flux, ref, 0.05, "kg/(m^2 s)")]
 
 
-def frozen_drop(dx: float = 4e-5, t_end: float = 0.05, overrides=()) -> Check:
+def frozen_drop(dx: float = 4e-5, t_end: float = 0.05, overrides=(), tolerance: float = 0.05) -> Check:
     """A frozen drop at fixed T in the Dirichlet box: steady rate against the 2D law;
     ``overrides``: further config overrides ("section.key=value")."""
     cfg = load_config("single-evaporation", [EXACT, "evaporation.frozen=true", "evaporation.heat_transfer=false",
@@ -135,11 +135,12 @@ def frozen_drop(dx: float = 4e-5, t_end: float = 0.05, overrides=()) -> Check:
     sim.advance(t_end)
     rate = float(-sim.mdot[liq].sum())
     absorbed = float(sim.mdot[s.phase == BOUNDARY].sum())
-    return Check(f"frozen drop dx={dx * 1e3:g} mm: steady rate vs 2D law", rate, ref, 0.05, "kg/(m s)",
-                 details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count})
+    return Check(f"frozen drop dx={dx * 1e3:g} mm: steady rate vs 2D law", rate, ref, tolerance, "kg/(m s)",
+                 details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count, "Y_s": Y_s})
 
 
-def frozen_sphere(dx: float = 4e-5, far_field: float = 10.0, t_end: float = 0.15, overrides=()) -> Check:
+def frozen_sphere(dx: float = 4e-5, far_field: float = 10.0, t_end: float = 0.15, overrides=(),
+                  tolerance: float = 0.03) -> Check:
     """The frozen drop as a sphere (axisymmetric) inside a Dirichlet far field at R_inf =
     ``far_field`` R: its steady rate against 4 pi rho_g D ln(1+B) / (1/R - 1/R_inf), with R
     the radius of the sphere of the liquid's lattice volume. Measured with R_inf = 10 R at
@@ -161,10 +162,28 @@ def frozen_sphere(dx: float = 4e-5, far_field: float = 10.0, t_end: float = 0.15
     rate = 2.0 * math.pi * float(-sim.mdot[liq].sum())
     absorbed = 2.0 * math.pi * float(sim.mdot[s.phase == BOUNDARY].sum())
     return Check(f"frozen sphere dx={dx * 1e3:g} mm, R_inf = {far_field:g} R: steady rate vs the exact sphere",
-                 rate, ref, 0.03, "kg/s",
-                 details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count, "particles": s.n,
+                 rate, ref, tolerance, "kg/s",
+                 details={"absorbed_rate": absorbed, "R_eq": R, "steps": sim.step_count, "particles": s.n, "Y_s": Y_s,
                           "budget": sim.vapour_error(),
                           "closure_flow": sim.matched.Q if sim.matched is not None else math.nan})
+
+
+#: liquid temperatures of the frozen drops near boiling and the surface Y_s of water there
+#: (Clausius-Clapeyron, T_b = 373 K): 0.45, 0.68, 0.89
+NEAR_BOILING_T = (358.0, 366.0, 371.0)
+
+
+def near_boiling(geometry: str, T0: float, R_over_dx: float = 8.0, t_end: float = 0.15) -> Check:
+    """The frozen paper drop held at T0 near its boiling point (strong evaporation: Y_s up
+    to 0.9, B up to 8), planar in its box against the 2D law, or as a sphere in a far field
+    of 5 R against 4 pi rho_g D ln(1+B) / (1/R - 1/R_inf); within 1 % at R/dx = 8."""
+    dx = 3e-4 / R_over_dx
+    sets = [f"liquid.T0={T0!r}"]
+    c = (frozen_sphere(dx, 5.0, t_end, sets, tolerance=0.01) if geometry == "axisymmetric"
+         else frozen_drop(dx, t_end, sets, tolerance=0.01))
+    c.name = f"{'sphere' if geometry == 'axisymmetric' else 'planar drop'} at Y_s = {c.details['Y_s']:.2f}: " + \
+        c.name.split(": ", 1)[1]
+    return c
 
 
 def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,

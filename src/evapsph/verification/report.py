@@ -199,6 +199,20 @@ def _evaporation_groups(quick: bool) -> list:
             checks[-1].details["panel"] = f"{name}: against dx"  # the panel holds every dx, not the last
         return checks
 
+    def near_boiling(quick):
+        temps = ve.NEAR_BOILING_T[1:2] if quick else ve.NEAR_BOILING_T
+        checks = []
+        for geometry in ("planar", "axisymmetric"):
+            row = [c for T0 in temps for c in _guard(f"near boiling {geometry} {T0:g} K",
+                                                      lambda T0=T0: [ve.near_boiling(geometry, T0)])]
+            ran = [c for c in row if "Y_s" in c.details]  # (a run that went unstable has no Y_s)
+            if ran:
+                ran[-1].series = {"Y_s": np.array([c.details["Y_s"] for c in ran]),
+                                  "signed rate error [%]": np.array([100 * (c.measured / c.reference - 1) for c in ran])}
+                ran[-1].details["panel"] = f"{'sphere' if geometry == 'axisymmetric' else 'planar drop'}: against Y_s"
+            checks += row
+        return checks
+
     dxs = (6e-5, 4e-5, 3e-5) if quick else (6e-5, 4e-5, 3e-5, 2e-5)
     # the matched far field (physics/far_field.py): particles to R_c = 4 R of a far field at 10 R
     matched_4r = ("domain.matched_radius=1.2e-3", "domain.width=1.2e-3")
@@ -215,6 +229,8 @@ def _evaporation_groups(quick: bool) -> list:
              lambda: convergence("matched frozen sphere", sdxs,
                                  lambda d: ve.frozen_sphere(d, 10.0, 0.15, overrides=matched_4r),
                                  "signed rate error vs the exact sphere [%]")),
+            ("Frozen drops near boiling (Y_s up to 0.9) against the exact quasi-steady rate, R/dx = 8",
+             lambda: near_boiling(quick)),
             ("Moving drop with heat transfer",
              lambda: _guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0]))]
 
