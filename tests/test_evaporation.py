@@ -331,3 +331,25 @@ def test_evaporation_checks_take_config_overrides():
     wet = ve.frozen_drop(6e-5, t_end=1e-6, overrides=["gas.Y0=0.1"])
     assert wet.details["R_eq"] == base.details["R_eq"]
     assert wet.reference < 0.9 * base.reference, (wet.reference, base.reference)
+
+
+@pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
+def test_fast_twin_frozen_drops_near_boiling(geometry):
+    """Fast twin of test_frozen_drops_near_boiling_within_one_percent: Y_s = 0.89 (B = 8)
+    at R/dx = 5, 50 ms, within 1.5 % of the exact quasi-steady rate (measured +0.97 %
+    planar, +0.74 % sphere; at the low Y_s of the paper's drop the same resolution reads
+    +1.2 %: no loss toward boiling)."""
+    check = ve.near_boiling(geometry, 371.0, R_over_dx=5.0, t_end=0.05)
+    assert check.details["Y_s"] > 0.88
+    assert abs(check.error) < 0.015, check
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
+@pytest.mark.parametrize("T0", [366.0, 371.0])
+def test_frozen_drops_near_boiling_within_one_percent(geometry, T0):
+    """The frozen drop near boiling (Y_s = 0.68, 0.89) at R/dx = 8, 0.15 s: within 1 % of
+    the exact quasi-steady rate (measured at 80 ms: planar +0.76 / +0.65 %, sphere +0.98 /
+    +0.75 %)."""
+    check = ve.near_boiling(geometry, T0)
+    assert abs(check.error) < 0.01, check
