@@ -348,7 +348,7 @@ def test_fast_twin_frozen_drops_near_boiling(geometry):
 @pytest.mark.parametrize("geometry", ["planar", "axisymmetric"])
 @pytest.mark.parametrize("T0", [366.0, 371.0])
 def test_frozen_drops_near_boiling_within_one_percent(geometry, T0):
-    """The frozen drop near boiling (Y_s = 0.68, 0.89) at R/dx = 8, 0.15 s: within 1 % of
+    """The frozen drop near boiling (Y_s = 0.68, 0.89) at R/dx = 8, 80 ms: within 1 % of
     the exact quasi-steady rate (measured at 80 ms: planar +0.76 / +0.65 %, sphere +0.98 /
     +0.75 %)."""
     check = ve.near_boiling(geometry, T0)

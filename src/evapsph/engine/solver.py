@@ -759,8 +759,12 @@ class Simulation:
         name = {LIQUID: "liquid", GAS: "gas"}[int(s.phase[i])]
         fields = ", ".join(f"{k} {np.asarray(a[i]).round(12).tolist()}" for k, a in
                            (("x", s.x), ("v", s.v), ("rho", s.rho), ("m", s.m), ("T", s.T), ("Y", s.Y)))
-        how = ("reduce numerics.cfl or raise the sound speeds" if code == 1 else
-               "the particle lost its mass faster than merging could take it; reduce numerics.cfl")
+        if code == 1:
+            how = "reduce numerics.cfl or raise the sound speeds"
+        elif self.frozen:
+            how = "the frozen drop's surface particle evaporated away (frozen, nothing merges); end the run earlier"
+        else:
+            how = "the particle lost its mass faster than merging could take it; reduce numerics.cfl"
         raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): {name} particle {i} has "
                                  f"{PROBLEMS[code]} ({fields}); {how}")
 

@@ -173,10 +173,13 @@ def frozen_sphere(dx: float = 4e-5, far_field: float = 10.0, t_end: float = 0.15
 NEAR_BOILING_T = (358.0, 366.0, 371.0)
 
 
-def near_boiling(geometry: str, T0: float, R_over_dx: float = 8.0, t_end: float = 0.15) -> Check:
+def near_boiling(geometry: str, T0: float, R_over_dx: float = 8.0, t_end: float = 0.08) -> Check:
     """The frozen paper drop held at T0 near its boiling point (strong evaporation: Y_s up
     to 0.9, B up to 8), planar in its box against the 2D law, or as a sphere in a far field
-    of 5 R against 4 pi rho_g D ln(1+B) / (1/R - 1/R_inf); within 1 % at R/dx = 8."""
+    of 5 R against 4 pi rho_g D ln(1+B) / (1/R - 1/R_inf); within 1 % at R/dx = 8. At 80 ms
+    the rate is steady (the sphere at Y_s = 0.89: +0.76 % at 40 ms, +0.75 % at 60 and 80 ms),
+    and the frozen sphere's surface rings still hold mass: at Y_s = 0.89 the first of them
+    is gone at 0.11 s (frozen particles neither move nor merge)."""
     dx = 3e-4 / R_over_dx
     sets = [f"liquid.T0={T0!r}"]
     c = (frozen_sphere(dx, 5.0, t_end, sets, tolerance=0.01) if geometry == "axisymmetric"
