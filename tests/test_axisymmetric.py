@@ -353,14 +353,17 @@ def test_the_ring_laplacian_of_a_quadratic_field(field, exact, near_tol):
     assert abs(sim.qdot.sum()) < 1e-12 * np.abs(sim.qdot).sum()
 
 
-@pytest.mark.parametrize("dx,err_max", [(6e-5, 0.02), (4e-5, 0.012)])
+@pytest.mark.parametrize("dx,err_max", [(6e-5, 0.02), (4e-5, 0.015)])
 def test_the_frozen_sphere_evaporates_at_the_exact_rate_for_its_far_field(dx, err_max):
     """The paper's drop as a frozen sphere (T held at 353 K) in a Dirichlet sphere of 4 R,
     at 50 ms (15 times its diffusion time): the steady rate against 4 pi rho_g D ln(1+B) /
     (1/R - 1/R_inf) within 3 % (the issue's bound) and closer at the paper's dx than
-    coarser: measured +1.13 % at dx = 0.06 mm, +0.85 % at 0.04, +0.78 % at 0.03 (the
-    planar frozen drop against the 2D law: +1.2 / +0.8 / +0.65 %). The vapour budget
-    (liquid + gas vapour + absorbed by the far field) to 1e-12."""
+    coarser: measured +1.60 % at dx = 0.06 mm, +1.31 % at 0.04 (the planar frozen drop
+    against the 2D law: +1.31 / +0.93 / +0.78 % at 0.06 / 0.04 / 0.03 mm). These are the
+    frozen mode without the Shepard filter: with it, the filter's drift of the surface
+    particles' volume had taken 0.3-0.5 % off the rate by 50 ms (+1.13 %, +0.85 %), and
+    the bound at 0.04 mm was 1.2 %. The vapour budget (liquid + gas vapour + absorbed by the
+    far field) to 1e-12."""
     from evapsph.verification.evaporation import frozen_sphere
 
     check = frozen_sphere(dx, far_field=4.0, t_end=0.05)
