@@ -12,6 +12,7 @@ from evapsph.studies.clock_study import D2_BOUND, T_BOUND, deviations
 from evapsph.config import ACCELERATION_MAX, ConfigError, load_config
 from evapsph.engine.solver import Simulation
 from evapsph.engine.state import LIQUID
+from evapsph.physics.saturation import Saturation
 
 from test_long_runs import HANG, _evapsph, _same_run, _wait_for
 

@@ -225,9 +225,9 @@ def test_a_run_unstable_before_its_first_row_draws_no_reference(tmp_path):
     "first_step must be positive" from scipy after the run)."""
     from evapsph.io.plotting import run_reference
 
-    from test_sound_speeds import AUTO, STRONG  # the strong drop: unstable at step 8, 1 us, at dx = 0.04 mm
+    from test_sound_speeds import AUTO, STRONG  # the strong drop: unstable within 1 us at dx = 0.04 mm
 
-    with pytest.raises(evapsph.SimulationUnstable, match="step 8 "):
+    with pytest.raises(evapsph.SimulationUnstable, match=r"\(t = 1e-06 s\)"):
         evapsph.run("single-evaporation", tmp_path / "r", overrides=STRONG + AUTO + [
             "domain.dx=4e-5", "output.vtk=false", "output.history_interval=1e-6"], end_time=2e-4)
     data = evapsph.load(tmp_path / "r")
