@@ -236,6 +236,12 @@ class Simulation:
         self.refinements = 0  # rings split plus rings merged by refine_rings
         self.max_particles = particle_bound(n, num.max_particle_growth)
         self._init_transfer()
+        # frozen, nothing moves: no Shepard filter (the density follows the transferred mass,
+        # each particle keeping its volume; the filter would move volume from the surface's
+        # drained particles inward), no merging or ring refinement (a drained particle keeps its place)
+        self.shepard_every = 0 if self.frozen else num.shepard_every
+        self.merging = self.evaporation and self.cfg.evaporation.merge_split and not self.frozen
+        self.refine = self.refine and not self.frozen
 
     def _init_transfer(self):
         cfg, s = self.cfg, self.state
@@ -467,15 +473,13 @@ class Simulation:
         self.t += dt_max if dt == dt_max / K else K * dt  # land on dt_max exactly
         self.dt = K * dt
         self.guard()
-        if num.shepard_every and self.step_count % num.shepard_every == 0 and not self.frozen:
-            # (frozen: the density follows the transferred mass, each particle keeping its
-            # volume; the filter would move volume from the surface's drained particles inward)
+        if self.shepard_every and self.step_count % self.shepard_every == 0:
             nl = self.neighbours
             shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.mu, s.rho, s.phase, self.w0, self._rho_tmp)
             s.rho[:] = self._rho_tmp
-        if self.evaporation and self.cfg.evaporation.merge_split and not self.frozen:
-            self.merge_split()  # (frozen, nothing moves: a drained particle keeps its place)
-        if self.refine and not self.frozen:
+        if self.merging:
+            self.merge_split()
+        if self.refine:
             self.refine_rings()
         update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
         return dt

@@ -205,8 +205,9 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
     data = load(out)
     if status in ("unstable", "failed"):
         kept = f"frames up to t = {data.times[-1]:.6g} s kept in {out}" if data.n_frames else "no frame was written"
-        if checkpoint_time(out) is not None:
-            kept += f", the last checkpoint at t = {checkpoint_time(out):.6g} s"
+        t_checkpoint = checkpoint_time(out)
+        if t_checkpoint is not None:
+            kept += f", the last checkpoint at t = {t_checkpoint:.6g} s"
         raise (SimulationUnstable if status == "unstable" else RunFailed)(f"{message} ({kept})")
     if status == "interrupted":
         raise KeyboardInterrupt(message)
