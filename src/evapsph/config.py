@@ -169,8 +169,8 @@ class Numerics(_Section):
     artificial_stress_n: int = _f(4, "-", "exponent n of f_ij in eq. 17", ge=1, le=12)
     eta: float = _f(0.1, "-", "eta / h in the viscous term's regularisation", gt=0)
     wall_pressure: Literal["reference", "fluid"] = _f(
-        "reference", "-", "the walls' pressure in eq. 4: p_r (reference, physics.md) or the fluid's next to them, "
-        "extrapolated (fluid, Adami, Hu & Adams 2012)")
+        "fluid", "-", "the walls' pressure in eq. 4: the fluid's next to them, extrapolated (fluid, the default; Adami, "
+        "Hu & Adams 2012), or p_r (reference, physics.md section 8)")
     ring_refinement: bool = _f(
         True, "-", "axisymmetric runs: split rings the flow spread thin, merge rings it crowded (physics/ring_refinement.py; "
         "planar runs never refine)")
