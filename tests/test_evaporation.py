@@ -175,7 +175,7 @@ def test_the_mass_source_of_continuity_keeps_each_particles_volume(K, ratio_max)
     Without the source the volume would change by the whole mass change (ratio 1)."""
     cfg = evapsph.load_config("single-evaporation", [f"evaporation.acceleration={K!r}", "domain.dx=8e-5",
                                                      "evaporation.merge_split=false", "evaporation.acceleration_ramp=0",
-                                                     "numerics.surface_tension=false",
+                                                     "evaporation.surface_ramp=0", "numerics.surface_tension=false",
                                                      'numerics.initial_pressure="reference"'])
     sim = evapsph.Simulation(cfg)
     s = sim.state

@@ -123,8 +123,8 @@ def test_a_runaway_ring_refinement_stops_at_the_particle_bound(tmp_path, monkeyp
 
     real = ring_refinement.plan
 
-    def runaway(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_below, half, dmin2):
-        return real(x, m, phase, rho_ref, start, end, nbr, w, area, 0.5, 0.0, half, 0.0)
+    def runaway(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_below, half, dmin2, axis):
+        return real(x, m, phase, rho_ref, start, end, nbr, w, area, 0.5, 0.0, half, 0.0, axis)
 
     monkeypatch.setattr(ring_refinement, "plan", runaway)
     cfg = evapsph.load_config("static-droplet-axisymmetric", ["domain.dx=8e-5", "numerics.max_particle_growth=2"])
@@ -158,11 +158,11 @@ def test_zero_mass_rings_are_no_merge_pair():
     nbr = np.array([1, 0], np.int32)
     w = np.ones(2)
     splits, sites, merges = plan(x, m, phase, np.array([1.2, 1000.0, 1000.0]), start, end, nbr, w, 2.5e-9,
-                                 1.8, 0.4, 2.5e-6, 1e-12)
+                                 1.8, 0.4, 2.5e-6, 1e-12, True)
     assert splits.size == 0 and merges.shape[0] == 0
     m[:] = 1e-3 * 1000.0 * 2.5e-9 * x[:, 0]  # light, but not massless: they merge
     assert plan(x, m, phase, np.array([1.2, 1000.0, 1000.0]), start, end, nbr, w, 2.5e-9, 1.8, 0.4, 2.5e-6,
-                1e-12)[2].shape[0] == 1
+                1e-12, True)[2].shape[0] == 1
 
 
 def test_the_wet_bulb_is_found_far_below_200_K():
@@ -225,11 +225,13 @@ def test_a_run_unstable_before_its_first_row_draws_no_reference(tmp_path):
     "first_step must be positive" from scipy after the run)."""
     from evapsph.io.plotting import run_reference
 
-    from test_sound_speeds import AUTO, STRONG  # the strong drop: unstable within 1 us at dx = 0.04 mm
+    from test_sound_speeds import AUTO, STRONG
 
+    # the strong drop started at once in a closed far field: unstable within 1 us at dx = 0.04 mm
     with pytest.raises(evapsph.SimulationUnstable, match=r"\(t = 1e-06 s\)"):
         evapsph.run("single-evaporation", tmp_path / "r", overrides=STRONG + AUTO + [
-            "domain.dx=4e-5", "output.vtk=false", "output.history_interval=1e-6"], end_time=2e-4)
+            "domain.dx=4e-5", "output.vtk=false", "output.history_interval=1e-6", "evaporation.surface_ramp=0",
+            "domain.far_field_open=false"], end_time=2e-4)
     data = evapsph.load(tmp_path / "r")
     assert list(data.history["t"]) == [0.0]
     assert run_reference(data) is None and (tmp_path / "r" / "figures" / "d2.png").exists()

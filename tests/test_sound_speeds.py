@@ -6,7 +6,8 @@ import pytest
 
 import evapsph
 from evapsph.engine import clock
-from evapsph.engine.sound_speeds import STIFFNESS_MARGIN, sound_speeds
+from evapsph.analysis.sound_speeds import STIFFNESS_MARGIN, sound_speeds
+from evapsph.verification.evaporation import STRONG_DROP
 
 AUTO = ['numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"']
 
@@ -14,13 +15,9 @@ AUTO = ['numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"']
 GIVEN = {name: (5.0, 30.0 if "axisymmetric" in name else 20.0) for name in evapsph.builtin_cases()}
 GIVEN["frozen-evaporation-axisymmetric"] = (5.0, 20.0)  # nothing moves in the frozen mode
 
-#: the new user's strong-evaporation drop: planar, isothermal, Y_s = 2/3 (h_v M_v / R_u = 1000 K,
-#: T_b = 400 K, M_v = M_a, T = 344.24 K), D = 2e-3 m^2/s
-STRONG = ["domain.width=2.4e-3", "domain.height=2.4e-3", "domain.dx=2e-5", "domain.far_field_radius=8e-4",
-          "droplets.0.x=1.2e-3", "droplets.0.y=1.2e-3", "droplets.0.radius=2e-4",
-          "liquid.rho=10", "gas.rho=1", "gas.D=2e-3", "liquid.T0=344.24", "gas.T0=344.24",
-          "liquid.molar_mass=0.029", f"liquid.latent_heat={1000 * 8.314 / 0.029!r}", "liquid.boiling_point=400",
-          "evaporation.heat_transfer=false", "evaporation.acceleration=1"]
+#: the new user's strong-evaporation drop (verification.evaporation.STRONG_DROP: planar,
+#: isothermal, Y_s = 2/3, D = 2e-3 m^2/s), its sound speeds left to the case
+STRONG = [s for s in STRONG_DROP if "sound_speed" not in s]
 
 
 def test_the_built_in_cases_run_with_the_speeds_they_always_had():

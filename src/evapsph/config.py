@@ -32,6 +32,7 @@ def _f(default, unit: str, desc: str, **kw):
 Pair = Annotated[tuple[float, float], Strict(False)]
 #: a sound speed [m/s] or "auto"
 SoundSpeed = Annotated[float, Field(ge=0.01, le=1e4)] | Literal["auto"]
+StartUp = Annotated[float, Field(ge=0.0, le=1e3)] | Literal["auto"]
 
 
 class _Section(BaseModel):
@@ -50,6 +51,11 @@ class Domain(_Section):
         0.0, "m", "a Dirichlet far field: fluid farther than this from the first drop's centre is a wall held at the "
         "gas's T0 and Y0 (a sphere about the axis in axisymmetric runs, a circle in planar ones), the exact outer "
         "boundary of the quasi-steady references; 0 = the box's walls", ge=0)
+    far_field_open: bool = _f(
+        False, "-", "with far_field_radius: an open far field, an ambient reservoir: the gas next to it exchanges mass "
+        "with it by its density excess, gas that crosses into it leaves, and gas particles refine "
+        "(physics/open_far_field.py; it slows the rate, docs/model.md); false: a closed wall, which the gas that a "
+        "strong drop's vapour displaces compresses")
     matched_radius: float = _f(
         0.0, "m", "with far_field_radius: the particles end at this radius from the (single) drop's centre, and the "
         "gas out to far_field_radius is the quasi-steady outer solution with Stefan flow, held on the walls there and "
@@ -137,7 +143,7 @@ class Numerics(_Section):
     # (and past 1e154 m/s its square overflows); at least 1 cm/s, below which no drop's flow
     # stays weakly compressible (and a tiny one's square underflows to 0)
     # "auto": Mach 0.1 at the case's capillary, initial and (gas) Stefan speeds, and in the
-    # gas rho_g c_g^2 > 2 p_r (engine/sound_speeds.py)
+    # gas rho_g c_g^2 > 2 p_r (analysis/sound_speeds.py)
     sound_speed_liquid: SoundSpeed = _f("auto", "m/s", "numerical sound speed of the liquid, or \"auto\"")
     sound_speed_gas: SoundSpeed = _f(
         "auto", "m/s", "numerical sound speed of the gas, or \"auto\"; stable only if rho_g c_g^2 > 2 p_r")
@@ -169,8 +175,8 @@ class Numerics(_Section):
     artificial_stress_n: int = _f(4, "-", "exponent n of f_ij in eq. 17", ge=1, le=12)
     eta: float = _f(0.1, "-", "eta / h in the viscous term's regularisation", gt=0)
     wall_pressure: Literal["reference", "fluid"] = _f(
-        "fluid", "-", "the walls' pressure in eq. 4: the fluid's next to them, extrapolated (fluid, the default; Adami, "
-        "Hu & Adams 2012), or p_r (reference, physics.md section 8)")
+        "reference", "-", "the walls' pressure in eq. 4: p_r (reference, physics.md) or the fluid's next to them, "
+        "extrapolated (fluid, Adami, Hu & Adams 2012)")
     ring_refinement: bool = _f(
         True, "-", "axisymmetric runs: split rings the flow spread thin, merge rings it crowded (physics/ring_refinement.py; "
         "planar runs never refine)")
@@ -204,6 +210,10 @@ class Evaporation(_Section):
         "one RKL2 super-step (second order, s ~ 2 sqrt(K dt/dt_e) passes; Meyer, Balsara & Aslam 2014), one RKL1 "
         "super-step (first order, s ~ sqrt(2 K dt/dt_e) passes; Meyer et al. 2012) or forward-Euler sub-steps "
         "(K dt/dt_e passes); docs/user-guide.md")
+    surface_ramp: StartUp = _f(
+        "auto", "s", "start-up of the surface mass fraction: Y_s rises linearly from the gas's Y0 over this much "
+        "transport time (\"auto\": the time in which the first gas layer's growth stays at the Stefan outflow, "
+        "0 where diffusion fills it slower anyway; analysis/outflow.py), or a number (0 = none)")
     heat_transfer: bool = _f(True, "-", "conduction with the latent-heat sink (eq. 5); false: T stays fixed")
     mass_transfer: bool = _f(True, "-", "gas-liquid (eq. 10) and gas-gas (eq. 12) transfer")
     frozen: bool = _f(False, "-", "verification mode: particles do not move, only T, Y and mass evolve")
@@ -433,7 +443,7 @@ def _first_error(err: ValidationError, data: dict) -> str:
     inp = e.get("input")
     got = f" (got {inp!r})" if not isinstance(inp, dict | list) else ""
     if "constrained-float" in loc and kind in ("float_type", "float_parsing", "literal_error"):
-        msg = 'input should be a number or "auto"'  # a sound speed
+        msg = 'input should be a number or "auto"'  # a sound speed or the surface ramp
     fix = "; see `evapsph show-config` for the expected value and unit"
     return f"{where}: {msg.lower()}{got}{fix}"
 

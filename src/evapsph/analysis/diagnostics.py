@@ -84,7 +84,7 @@ def transfer_row(sim, liq) -> dict[str, float]:
         "evaporation_rate": ring * float(-sim.mdot[liq].sum()),
         "d2": (4.0 * (1.5 * m_l / sim.cfg.liquid.rho) ** (2.0 / 3.0) if axis
                else 4.0 * m_l / (math.pi * sim.cfg.liquid.rho)),
-        "absorbed_vapour_mass": ring * sim.absorbed_mass,
+        "absorbed_vapour_mass": ring * sim.absorbed_vapour,
         "gas_vapour_mass": ring * float(s.M[s.phase == GAS].sum()),
         "energy_total": ring * sim.energy_total(),
         "mass_error": sim.mass_error(),

@@ -8,7 +8,9 @@ symmetric transient drop"):
 * liquid, r < R, at rest: rho_l c_l dT/dt = r^-n d/dr (r^n k_l dT/dr);
 * gas, R < r < R_inf, with the Stefan flow u = mdot'' (1/rho_g - 1/rho_l) (R/r)^n:
   rho_g (dY/dt + u dY/dr) = r^-n d/dr (r^n rho_g D dY/dr), and the same for T with k_g;
-* interface: dR/dt = -mdot''/rho_l, T continuous, Y = Y_s(T) (the case's saturation law),
+* interface: dR/dt = -mdot''/rho_l, T continuous, Y = Y_s(T) (the case's saturation law;
+  during the case's surface start-up, :mod:`evapsph.analysis.start_up`, it rises there
+  from Y_inf as the SPH surface does),
   mdot'' (1 - Y_s) = -rho_g D dY/dr|_g and k_g dT/dr|_g - k_l dT/dr|_l = mdot'' h_v;
 * r = R_inf: Y = Y_inf, T = T_inf; symmetry at r = 0.
 
@@ -43,6 +45,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.sparse import csc_matrix, lil_matrix
 
+from evapsph.analysis.start_up import surface_ramp
 from evapsph.physics.saturation import Saturation, mass_fraction
 
 
@@ -72,6 +75,7 @@ class DropProblem:
     heat_transfer: bool = True
     mass_transfer: bool = True
     frozen: bool = False    # the interface held at R0 (the SPH frozen mode's reference)
+    surface_ramp: float = 0.0  # start-up: Y at the surface rises from Y_inf to Y_s(T) over this time [s]
 
     @property
     def solid_angle(self) -> float:
@@ -80,6 +84,13 @@ class DropProblem:
 
     def Y_s(self, T: float) -> float:
         return mass_fraction(T, *self.saturation)
+
+    def surface_Y(self, T: float, t: float) -> float:
+        """The surface's mass fraction at time t: Y_s(T), or during the start-up
+        (:mod:`evapsph.analysis.start_up`) Y_inf + (t / t_r) (Y_s(T) - Y_inf)."""
+        if t >= self.surface_ramp:
+            return self.Y_s(T)
+        return self.Y_inf + (t / self.surface_ramp) * (self.Y_s(T) - self.Y_inf)
 
 
 def problem_from_config(cfg) -> DropProblem:
@@ -113,7 +124,8 @@ def problem_from_config(cfg) -> DropProblem:
     return DropProblem(n=2 if axis else 1, R0=drop.radius, R_inf=R_inf, rho_l=liq.rho, cp_l=liq.cp, k_l=liq.k,
                        rho_g=gas.rho, cp_g=gas.cp, k_g=gas.k, D=gas.D, T_l0=liq.T0, T_inf=gas.T0, Y_inf=gas.Y0,
                        h_v=liq.latent_heat, saturation=Saturation.from_config(cfg).args,
-                       heat_transfer=ev.heat_transfer, mass_transfer=ev.mass_transfer, frozen=ev.frozen)
+                       heat_transfer=ev.heat_transfer, mass_transfer=ev.mass_transfer, frozen=ev.frozen,
+                       surface_ramp=surface_ramp(cfg).time)
 
 
 def _d1_coeffs(d1, d2):
@@ -178,7 +190,7 @@ class TransientDrop:
         ag = _d1_coeffs(rgc[0] - R, rgc[1] - R)
         if not p.heat_transfer:
             T_s = p.T_l0
-            Y_s = p.Y_s(T_s) if p.mass_transfer else 0.0
+            Y_s = p.surface_Y(T_s, self._t) if p.mass_transfer else 0.0
             dY = ag[0] * Y_s + ag[1] * Yg[0] + ag[2] * Yg[1]
             m = -p.rho_g * p.D * dY / (1.0 - Y_s) if p.mass_transfer else 0.0
             return T_s, Y_s, m, 0.0, 0.0, dY
@@ -188,7 +200,7 @@ class TransientDrop:
         cY = ag[1] * Yg[0] + ag[2] * Yg[1]
 
         def residual(T_s):
-            Y_s = p.Y_s(T_s) if p.mass_transfer else 0.0
+            Y_s = p.surface_Y(T_s, self._t) if p.mass_transfer else 0.0
             m = -p.rho_g * p.D * (ag[0] * Y_s + cY) / (1.0 - Y_s) if p.mass_transfer else 0.0
             return p.k_g * (ag[0] * T_s + gg) - p.k_l * (al[0] * T_s + gl) - m * p.h_v, Y_s, m
 
@@ -221,9 +233,10 @@ class TransientDrop:
         return T, Y_s, m, al[0] * T + gl, ag[0] * T + gg, ag[0] * Y_s + cY
 
     # --- the right-hand side ------------------------------------------------------------
-    def fields(self, y):
-        """Everything the state implies: radius, faces, cell values and the interface."""
+    def fields(self, y, t: float):
+        """Everything the state at time t implies: radius, faces, cell values and the interface."""
         p = self.p
+        self._t = t
         R = p.R0 if p.frozen else self.radius(y[0])
         rl, rg = self._faces(R)
         Vl, Vg = self._volumes(rl), self._volumes(rg)
@@ -254,7 +267,7 @@ class TransientDrop:
 
     def rhs(self, t, y):
         p = self.p
-        f = self.fields(y)
+        f = self.fields(y, t)
         R, m, n = f["R"], f["mdot"], p.n
         An = R ** n
         dR = 0.0 if p.frozen else -m / p.rho_l
@@ -294,13 +307,13 @@ class TransientDrop:
     def budgets(self, y):
         """(liquid mass, vapour error, energy) sums whose conservation the tests check, per radian/steradian."""
         p = self.p
-        f = self.fields(y)
         acc = y[self.i_acc]
         vapour = p.rho_g * y[self.i_qg].sum() + acc[1] - acc[0]
         energy = acc[2] + acc[3]
         if p.heat_transfer:
             energy += p.rho_l * p.cp_l * y[self.i_el].sum() + p.rho_g * p.cp_g * y[self.i_eg].sum()
-        return {"liquid_plus_evaporated": y[0] + acc[0], "vapour": vapour, "energy": energy, "R": f["R"]}
+        R = p.R0 if p.frozen else self.radius(y[0])
+        return {"liquid_plus_evaporated": y[0] + acc[0], "vapour": vapour, "energy": energy, "R": R}
 
     def jac_sparsity(self):
         """Each cell reads its neighbours (two near a boundary, the one-sided gradients); every
@@ -396,7 +409,7 @@ class TransientDrop:
         M0 = self.initial_state()[0]
         for k, t in enumerate(sol.t):
             y = sol.y[:, k]
-            f = self.fields(y)
+            f = self.fields(y, t)
             acc = y[self.i_acc]
             M = y[0]
             Rm = self.radius(M)  # the mass-equivalent radius, as the SPH model measures it

@@ -22,7 +22,7 @@ Where K breaks the physics, two numbers say it (:func:`assess`):
   initial surface state), over the capillary time sqrt(rho_l R^3 / sigma): the drop must
   relax its shape many times while it shrinks; bound 100.
 
-R_inf is as :func:`evapsph.engine.sound_speeds.stefan_outflow` takes it.
+R_inf is as :func:`evapsph.analysis.outflow.stefan_outflow` takes it.
 
 Past either bound the run warns (it still runs). At K = 1 there is no clock to lower:
 the lifetime is the drop's own, and only the Mach bound warns, naming the gas sound
@@ -34,7 +34,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from evapsph.engine.sound_speeds import sound_speeds, stefan_outflow
+from evapsph.analysis.outflow import stefan_outflow
+from evapsph.analysis.sound_speeds import sound_speeds
 
 #: bounds of :func:`assess`
 MACH_BOUND = 0.1

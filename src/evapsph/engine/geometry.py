@@ -30,7 +30,7 @@ from evapsph.config import Config, Droplet
 from evapsph.physics.equation_of_state import density_for_pressure
 from evapsph.physics.kernels import KERNEL_IDS, SUPPORT
 from evapsph.analysis.lattice import hexagonal_spacing
-from evapsph.engine.sound_speeds import sound_speeds
+from evapsph.analysis.sound_speeds import sound_speeds
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles
 
 

@@ -39,6 +39,7 @@ from evapsph.physics.energy import conduction_pair, latent_rate
 from evapsph.physics.gradient_correction import corrected_offset
 from evapsph.physics.mass_transfer import stefan_Y, transfer_pair
 from evapsph.physics.momentum import cross_phase_liquid_pressure, pressure_viscous_pair
+from evapsph.physics.open_far_field import exchange_pair
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.physics.surface_tension import csf_acceleration, curvature_pair, normal_pair
 from evapsph.physics.xsph import xsph_pair
@@ -300,7 +301,8 @@ def _kinematic_pass(AXIS):
 def _transport_pass(AXIS):
     @njit(cache=True, parallel=True)
     def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
-                       heat, mass, stefan_mode, h_v, vapour_enthalpy, wr, qdot, mdot, dT, interface, ptr):
+                       heat, mass, stefan_mode, h_v, vapour_enthalpy, wr, qdot, mdot, dT, interface, ptr,
+                       exchange, rho_ref_gas, vdot):
         """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
         [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
         interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour) and
@@ -308,6 +310,12 @@ def _transport_pass(AXIS):
         arrives with the velocity of the particle it left (sum_j over incoming pairs of
         mdot v_j, minus mdot_out v_i), so sum m v is conserved pair by pair.
         Wall particles get their qdot and mdot too: what the Dirichlet walls absorb.
+
+        ``exchange`` > 0 (the open far field's h c_g / K, :mod:`evapsph.physics.open_far_field`):
+        gas-wall pairs also exchange mass by the gas's density excess over ``rho_ref_gas``;
+        that mass carries the composition of the particle it leaves. ``vdot`` gets the
+        vapour part of ``mdot`` (all of it without the exchange: the transfer of eqs. 10
+        and 12 moves vapour only).
 
         ``wr`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the
         ring's mass per radian. Each pair term is then weighted by |r_i + r_j| / (2 r_i r_j)
@@ -333,6 +341,7 @@ def _transport_pass(AXIS):
             viy = v[i, 1]
             px = 0.0
             py = 0.0
+            vd = 0.0
             flag = 0
             for k in range(start[i], end[i]):
                 gk = g[k]
@@ -373,6 +382,21 @@ def _transport_pass(AXIS):
                     continue
                 dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
                 md += dm
+                vd += dm
+                if exchange > 0.0 and (ph_i == BOUNDARY or ph_j == BOUNDARY):
+                    if ph_i == GAS:
+                        de = exchange_pair(exchange, m_i / rho_i, m[j] / rho[j], F, rho_i, rho_ref_gas)
+                    else:
+                        de = -exchange_pair(exchange, m[j] / rho[j], m_i / rho_i, F, rho[j], rho_ref_gas)
+                    md += de
+                    if de > 0.0:
+                        vd += de * Y[j]
+                        px += de * sj * v[j, 0]
+                        py += de * v[j, 1]
+                    else:
+                        vd += de * Y_i
+                        px += de * vix
+                        py += de * viy
                 if vapour_enthalpy and ph_i == GAS and ph_j == LIQUID:
                     hs += dm * (T[j] - T_i)
                 # the transferred mass carries the velocity of the particle it leaves
@@ -384,6 +408,7 @@ def _transport_pass(AXIS):
                     py += dm * viy
             qdot[i] = q
             mdot[i] = md
+            vdot[i] = vd
             ptr[i, 0] = px
             ptr[i, 1] = py
             interface[i] = flag

@@ -52,8 +52,10 @@ import numpy as np
 from numba import njit
 
 from evapsph.physics import kernels
+from evapsph.analysis.start_up import surface_ramp
 from evapsph.config import Config, ConfigError
 from evapsph.physics.equation_of_state import update_pressure
+from evapsph.physics.open_far_field import leaving
 from evapsph.physics.far_field import MatchedFarField
 from evapsph.engine.geometry import Layout, build_particles
 from evapsph.engine.guard import PROBLEMS, SimulationUnstable, first_bad_particle, particle_bound
@@ -65,7 +67,7 @@ from evapsph.physics.merge_split import merge_and_split, split_candidates
 from evapsph.physics import ring_refinement
 from evapsph.engine.rates import passes
 from evapsph.physics.axisymmetric import hoop_density_rate, hoop_viscous, reflect_at_axis
-from evapsph.physics.saturation import Saturation
+from evapsph.physics.saturation import Saturation, ramp_liquid_Y
 from evapsph.physics.shepard import shepard_filter
 from evapsph.physics.wall_pressure import fluid_wall_pressure
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
@@ -122,12 +124,14 @@ def drift(dt, x, v, rho, phase, drho, xsph):
 
 
 @njit(cache=True)
-def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, qdot, dT, cp, frozen, drho):
+def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, vdot, qdot, dT, cp, frozen, drho):
     """T, m, M, Y of the fluid (walls are Dirichlet) over dt with the transport rates
-    times f (the evaporation clock); the mass source of eq. (3) goes into ``drho`` (or,
-    frozen, straight into rho). Returns the budget increments (vapour absorbed by the
-    walls, heat conducted into them, evaporated mass, sum of mdot c_p T_new)."""
+    times f (the evaporation clock; ``vdot`` the vapour part of ``mdot``); the mass source
+    of eq. (3) goes into ``drho`` (or, frozen, straight into rho). Returns the budget
+    increments (mass and vapour absorbed by the walls, heat conducted into them, evaporated
+    mass, sum of mdot c_p T_new)."""
     absorbed = 0.0
+    vapour = 0.0
     wall_heat = 0.0
     evaporated = 0.0
     enthalpy = 0.0
@@ -136,11 +140,12 @@ def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, qdot, dT, cp, frozen
         md = f * mdot[i]
         if ph == BOUNDARY:
             absorbed += dt * md
+            vapour += dt * (f * vdot[i])
             wall_heat += dt * (f * qdot[i])
             continue
         T[i] += dt * (f * dT[i])
         if ph == GAS:
-            M[i] += dt * md
+            M[i] += dt * (f * vdot[i])
             if frozen:
                 # a fixed cell of stagnant gas at rho_g: the vapour displaces air
                 Y[i] = M[i] / m[i]
@@ -156,7 +161,7 @@ def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, qdot, dT, cp, frozen
         enthalpy += dt * md * cp[ph] * T[i]
         if ph == GAS:
             Y[i] = M[i] / m[i]
-    return absorbed, wall_heat, evaporated, enthalpy
+    return absorbed, vapour, wall_heat, evaporated, enthalpy
 
 
 @njit(cache=True)
@@ -232,10 +237,12 @@ class Simulation:
         self.wall_impulse = np.zeros(2)
         self.csf_impulse = np.zeros(2)
         self.momentum0 = self.fluid_momentum()
-        self.refine = self.axis and bool(num.ring_refinement)
         self.refinements = 0  # rings split plus rings merged by refine_rings
         self.max_particles = particle_bound(n, num.max_particle_growth)
         self._init_transfer()
+        # axisymmetric runs refine their rings; planar ones refine where the open far field
+        # changes the gas particles' masses (physics/open_far_field.py)
+        self.refine = (self.axis or self.open_far) and bool(num.ring_refinement)
         # frozen, nothing moves: no Shepard filter (the density follows the transferred mass,
         # each particle keeping its volume; the filter would move volume from the surface's
         # drained particles inward), no merging or ring refinement (a drained particle keeps its place)
@@ -248,7 +255,9 @@ class Simulation:
         ev = cfg.evaporation
         self.evaporation = bool(ev.enabled)
         self.frozen = self.evaporation and ev.frozen
-        self.absorbed_mass = 0.0      # vapour taken up by the Dirichlet walls [kg/m]
+        self.absorbed_mass = 0.0      # mass taken up by the Dirichlet walls (and the outlet) [kg/m]
+        self.absorbed_vapour = 0.0    # its vapour [kg/m]
+        self.outlet = 0               # gas particles that left through the open far field
         self.evaporated_mass = 0.0    # liquid mass turned to vapour [kg/m]
         self.wall_heat = 0.0          # heat conducted into the walls [J/m]
         self.transfer_enthalpy = 0.0  # sum of mdot c_p T dt: sensible heat moved with mass [J/m]
@@ -257,6 +266,7 @@ class Simulation:
         n = s.n
         self.qdot = np.zeros(n)
         self.mdot = np.zeros(n)
+        self.vdot = np.zeros(n)       # the vapour part of mdot
         self.dT = np.zeros(n)
         self.interface = np.zeros(n, np.int8)
         self.lap_corr = np.ones(n)
@@ -270,6 +280,19 @@ class Simulation:
         self.ramp = float(ev.acceleration_ramp) if self.evaporation and not ev.frozen else 0.0
         self.substeps = 1             # transport passes of the last step
         self.stepping = ev.transport_stepping if self.evaporation else "euler"
+        d = cfg.domain
+        # the open far field (physics/open_far_field.py): an ambient reservoir at the walls
+        self.open_far = bool(self.evaporation and ev.mass_transfer and not self.frozen and d.far_field_radius
+                             and d.far_field_open)
+        self.far_radius = d.matched_radius or d.far_field_radius
+        self.far_centre = (cfg.droplets[0].x, cfg.droplets[0].y) if cfg.droplets else (0.0, 0.0)
+        self.exchange = self.h * float(self.props.c[GAS]) if self.open_far else 0.0
+        # an open far field's walls are the ambient's: they take the fluid's pressure, as
+        # wall_pressure = "fluid" gives any wall (p_r walls slowed the strong drop's rate further)
+        self.fluid_walls = cfg.numerics.wall_pressure == "fluid" or self.open_far
+        ramp = surface_ramp(cfg) if self.evaporation else None
+        self.surface_ramp = ramp.time if ramp else 0.0  # start-up of Y_s (analysis/start_up.py)
+        self.surface_ramp_note = ramp.note if ramp else ""
         if not self.evaporation:
             return
         self.saturation = Saturation.from_config(cfg)
@@ -323,7 +346,7 @@ class Simulation:
         """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
         s, nl, num = self.state, self.neighbours, self.cfg.numerics
         self.refresh_neighbours()
-        if num.wall_pressure == "fluid":
+        if self.fluid_walls:
             # the walls take the fluid's pressure (and the density and volume that go with it)
             fluid_wall_pressure(nl.start, nl.end, nl.nbr, nl.w, s.x, s.rho, s.phase, self.props.rho_ref[BOUNDARY],
                                 self.props.c[BOUNDARY], num.p_ref, *self.gravity, s.p)
@@ -379,6 +402,8 @@ class Simulation:
         """Y_s(T_l), then the transport pass (eqs. 5, 6, 10, 12)."""
         s, ev = self.state, self.cfg.evaporation
         self.saturation.update(s)
+        if self.t < self.surface_ramp:
+            ramp_liquid_Y(s.Y, s.phase, self.cfg.gas.Y0, self.t / self.surface_ramp)
         if self.matched is not None:
             self.matched.apply(s)
         phase = s.phase
@@ -394,9 +419,11 @@ class Simulation:
         self.passes.transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.v, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
                                    self.props.cp, self.props.D, self.eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
                                    ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
-                                   self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr)
+                                   self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr,
+                                   self.exchange / self.clock_factor() if self.exchange else 0.0,
+                                   self.props.rho_ref[GAS], self.vdot)
         if self.matched is not None:
-            self.matched.absorb(s, self.mdot, self.qdot)
+            self.matched.absorb(s, self.vdot, self.qdot)
 
     def choose_dt(self, dt_max: float = math.inf) -> float:
         """The flow step: the smallest limit, and at most ``dt_max`` of transport time
@@ -428,8 +455,9 @@ class Simulation:
         return min(lim, key=lim.get)
 
     def _tally(self, budget) -> None:
-        absorbed, wall_heat, evaporated, enthalpy = budget
+        absorbed, vapour, wall_heat, evaporated, enthalpy = budget
         self.absorbed_mass += absorbed
+        self.absorbed_vapour += vapour
         self.wall_heat += wall_heat
         self.evaporated_mass += evaporated
         self.transfer_enthalpy += enthalpy
@@ -464,7 +492,7 @@ class Simulation:
                     kick(dt, s.v, s.phase, self.acc, self.acc_st, *self.gravity)
                 self._kinematics()
             if self.evaporation:
-                self._tally(integrate_transfer(dt, K, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.qdot,
+                self._tally(integrate_transfer(dt, K, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
                                                self.dT, self.props.cp, self.frozen, self.drho))
             if not self.frozen:
                 self._drift(dt)
@@ -481,6 +509,8 @@ class Simulation:
             self.merge_split()
         if self.refine:
             self.refine_rings()
+        if self.open_far:
+            self.let_out()  # last: like the refinement, it renumbers the particles
         update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
         return dt
 
@@ -505,7 +535,7 @@ class Simulation:
                 self.compute_transfer()
             mdot_sum += np.multiply(self.mdot, f, out=tmp)
             ptr_sum += np.multiply(self.ptr, f, out=tmp2)
-            self._tally(integrate_transfer(dt, f, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.qdot,
+            self._tally(integrate_transfer(dt, f, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
                                            self.dT, self.props.cp, False, src))
         self._kick_and_drift_transferred(dt, m0, mdot_sum, ptr_sum, src)
 
@@ -557,13 +587,13 @@ class Simulation:
         E0 *= s.T
         ptr_sum[:] = 0.0
         src[:] = 0.0
-        budget = np.zeros(4)
+        budget = np.zeros(5)
         for k in range(stages):
             if k:
                 stage_state(dt, W[k], k, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
                 self.compute_transfer()
             wk = W[stages, k]
-            budget += stage_rates(k, K, wk, s.m, s.rho, s.T, s.phase, cp, self.mdot, self.qdot, self.dT,
+            budget += stage_rates(k, K, wk, s.m, s.rho, s.T, s.phase, cp, self.mdot, self.vdot, self.qdot, self.dT,
                                   Lm, LE, LM, src)
             ptr_sum += np.multiply(self.ptr, wk * K, out=tmp2)
         stage_state(dt, W[stages], stages, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
@@ -604,6 +634,26 @@ class Simulation:
             nl.invalidate()
         return n
 
+    def let_out(self) -> int:
+        """The open far field's outlet (:func:`evapsph.physics.open_far_field.leaving`): remove
+        the gas particles that crossed into it, their mass, vapour, energy and momentum
+        tallied as the walls'; returns how many left."""
+        s = self.state
+        out = leaving(s.x, s.phase, self.far_centre, self.far_radius, self.cfg.domain.dx)
+        n_out = int(out.sum())
+        if not n_out:
+            return 0
+        m = s.m[out]
+        self.absorbed_mass += float(m.sum())
+        self.absorbed_vapour += float(s.M[out].sum())
+        self.transfer_enthalpy -= float((m * self.props.cp[GAS] * s.T[out]).sum())
+        self.wall_impulse += (m[:, None] * s.v[out]).sum(axis=0)
+        keep = ~out
+        self._reindex({k: getattr(s, k)[keep] for k in ("x", "v", "rho", "m", "p", "phase", "T", "Y", "M")},
+                      np.flatnonzero(keep))
+        self.outlet += n_out
+        return n_out
+
     def refine_rings(self) -> int:
         """Axisymmetric runs: split the rings the flow spread thin and merge those it
         crowded (:mod:`evapsph.physics.ring_refinement`); returns how many changed."""
@@ -614,7 +664,7 @@ class Simulation:
         dx = self.cfg.domain.dx
         splits, sites, merges = ring_refinement.plan(
             s.x, s.m, s.phase, self.props.rho_ref, nl.start, nl.end, nl.nbr, nl.w, self.layout.cell_area,
-            num.ring_split_above, num.ring_merge_below, 0.5 * dx, (0.4 * dx) ** 2)
+            num.ring_split_above, num.ring_merge_below, 0.5 * dx, (0.4 * dx) ** 2, self.axis)
         if not (splits.size or merges.size):
             return 0
         if s.n + splits.size - merges.shape[0] > self.max_particles:
@@ -623,7 +673,7 @@ class Simulation:
                 f"{s.n + splits.size - merges.shape[0]}, past {self.max_particles} "
                 f"(numerics.max_particle_growth = {num.max_particle_growth:g} times the initial count): "
                 "a runaway refinement; reduce numerics.cfl")
-        fields, src = ring_refinement.apply(s, splits, sites, merges)
+        fields, src = ring_refinement.apply(s, splits, sites, merges, self.axis)
         self._reindex(fields, src)
         self.refinements += splits.size + merges.shape[0]
         return splits.size + merges.shape[0]
@@ -668,8 +718,8 @@ class Simulation:
                 break
 
     # --- restart ------------------------------------------------------------------
-    _SCALARS = ("t", "flow_t", "step_count", "dt", "absorbed_mass", "evaporated_mass", "wall_heat", "transfer_enthalpy",
-                "merges", "refinements", "energy0", "mass0", "liquid_mass0", "vapour0")
+    _SCALARS = ("t", "flow_t", "step_count", "dt", "absorbed_mass", "absorbed_vapour", "evaporated_mass", "wall_heat",
+                "transfer_enthalpy", "merges", "refinements", "outlet", "energy0", "mass0", "liquid_mass0", "vapour0")
     _ARRAYS = ("wall_impulse", "csf_impulse", "momentum0")
 
     def snapshot(self) -> dict:
@@ -699,10 +749,12 @@ class Simulation:
             getattr(self, k)[...] = snap[f"sim/{k}"]
         for k, v in snap["scalars"].items():
             if k in self._SCALARS:
-                setattr(self, k, int(v) if k in ("step_count", "merges", "refinements") else float(v))
+                setattr(self, k, int(v) if k in ("step_count", "merges", "refinements", "outlet") else float(v))
         if self.matched is not None and "matched_Q" in snap["scalars"]:
             self.matched.Q = float(snap["scalars"]["matched_Q"])
             self.matched.H = float(snap["scalars"]["matched_H"])
+        if "absorbed_vapour" not in snap["scalars"]:  # a checkpoint from before the open far field
+            self.absorbed_vapour = self.absorbed_mass
         if "flow_t" not in snap["scalars"]:  # a checkpoint from before the ramp
             self.flow_t = self.t / self.K
         self.colour[:] = self.state.phase == LIQUID
@@ -743,7 +795,7 @@ class Simulation:
         """(liquid + gas vapour + absorbed) / initial - 1: the vapour budget."""
         s = self.state
         now = float(s.m[s.phase == LIQUID].sum() + s.M[s.phase == GAS].sum())
-        return (now + self.absorbed_mass) / (self.liquid_mass0 + self.vapour0) - 1.0 if self.evaporation else 0.0
+        return (now + self.absorbed_vapour) / (self.liquid_mass0 + self.vapour0) - 1.0 if self.evaporation else 0.0
 
     def momentum_error(self) -> np.ndarray:
         """P_fluid + wall impulse - CSF impulse - P_0: zero to round-off."""

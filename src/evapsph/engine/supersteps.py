@@ -137,12 +137,13 @@ def stage_state(dt, w, k, m0, E0, M0, Lm, LE, LM, m, T, Y, M, phase, cp, msum):
 
 
 @njit(cache=True)
-def stage_rates(k, f, wk, m, rho, T, phase, cp, mdot, qdot, dT, Lm, LE, LM, src):
+def stage_rates(k, f, wk, m, rho, T, phase, cp, mdot, vdot, qdot, dT, Lm, LE, LM, src):
     """Store the k-th pass's rates times the clock's factor f (mass, vapour mass and
     E = m c_p T: m c_p dT/dt + c_p mdot T), add its share wk of the density source, and
-    return its tallies per unit time weighted by wk: vapour absorbed by the walls, heat
+    return its tallies per unit time weighted by wk: mass and vapour absorbed by the walls, heat
     conducted into them, evaporated mass, sum of mdot c_p T."""
     absorbed = 0.0
+    vapour = 0.0
     wall_heat = 0.0
     evaporated = 0.0
     enthalpy = 0.0
@@ -151,14 +152,15 @@ def stage_rates(k, f, wk, m, rho, T, phase, cp, mdot, qdot, dT, Lm, LE, LM, src)
         md = f * mdot[i]
         if ph == BOUNDARY:
             absorbed += wk * md
+            vapour += wk * (f * vdot[i])
             wall_heat += wk * (f * qdot[i])
             continue
         c = cp[ph]
         Lm[k, i] = md
         LE[k, i] = f * (m[i] * c * dT[i]) + md * c * T[i]
-        LM[k, i] = md if ph == GAS else 0.0
+        LM[k, i] = f * vdot[i] if ph == GAS else 0.0
         if ph != GAS:
             evaporated -= wk * md
         enthalpy += wk * md * c * T[i]
         src[i] += wk * rho[i] * md / m[i]
-    return absorbed, wall_heat, evaporated, enthalpy
+    return absorbed, vapour, wall_heat, evaporated, enthalpy

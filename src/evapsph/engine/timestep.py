@@ -15,7 +15,7 @@ import math
 from numba import njit
 
 from evapsph.analysis.theory import wet_bulb
-from evapsph.engine.sound_speeds import sound_speeds
+from evapsph.analysis.sound_speeds import sound_speeds
 from evapsph.physics.saturation import Saturation
 
 from evapsph.physics.phases import BOUNDARY

@@ -25,8 +25,10 @@ areal mass gamma = m / (r rho_ref dx^2) (1 on the initial lattice), in both phas
   weighted (momentum conserved), T is mass weighted (sum m c_p T conserved in a phase).
 
 The particle count changes (the engine reallocates its arrays,
-``Simulation.refine_rings``). Planar runs never refine: there a particle's area changes
-only with its density.
+``Simulation.refine_rings``). Planar runs refine only with an open far field
+(:mod:`evapsph.physics.open_far_field`), whose mass exchange makes gas particles heavy or
+light; elsewhere a planar particle's area changes only with its density. There gamma is
+m / (rho_ref dx^2), daughters take half the mass each and the axis tests drop out.
 """
 from __future__ import annotations
 
@@ -85,16 +87,18 @@ def _crowded(px, py, skip, start, end, nbr, x, dmin2):
 
 
 @njit(cache=True)
-def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_below, half, dmin2):
+def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_below, half, dmin2, axis):
     """Which rings split (and where) and which merge, in one sequential, deterministic pass.
 
     Returns (splits, sites, merges): ``splits`` the indices of the rings that split,
     ``sites`` their daughters' positions (k, 4) = (r1, z1, r2, z2), ``merges`` (k, 2) rows
-    (a, b): ring a merges into ring b. No ring takes part twice."""
+    (a, b): ring a merges into ring b. No ring takes part twice. ``axis`` False: planar
+    particles, whose areal mass is m / (rho_ref area) (the open far field's refinement)."""
     n = m.size
     gamma = np.empty(n)
     for i in range(n):
-        gamma[i] = m[i] / (x[i, 0] * rho_ref[phase[i]] * area) if phase[i] != BOUNDARY and x[i, 0] > 0 else 1.0
+        r = x[i, 0] if axis else 1.0
+        gamma[i] = m[i] / (r * rho_ref[phase[i]] * area) if phase[i] != BOUNDARY and r > 0 else 1.0
     used = np.zeros(n, np.bool_)
     order = np.argsort(-gamma)
     splits = np.empty(n, np.int64)
@@ -112,7 +116,7 @@ def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_belo
                 ex, ey = 0.0, 1.0  # along the axis
             r1, z1 = x[s, 0] + half * ex, x[s, 1] + half * ey
             r2, z2 = x[s, 0] - half * ex, x[s, 1] - half * ey
-            if min(r1, r2) < 0.5 * x[s, 0]:
+            if axis and min(r1, r2) < 0.5 * x[s, 0]:
                 continue
             if _crowded(r1, z1, s, start, end, nbr, x, dmin2) or _crowded(r2, z2, s, start, end, nbr, x, dmin2):
                 continue
@@ -135,7 +139,7 @@ def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_belo
         mt = m[a] + m[best]
         if not mt > 0.0:
             continue  # massless rings (the step's check stops the run on them) have no mean radius
-        r = (m[a] * x[a, 0] + m[best] * x[best, 0]) / mt
+        r = (m[a] * x[a, 0] + m[best] * x[best, 0]) / mt if axis else 1.0
         if not r > 0.0 or mt / (r * rho_ref[phase[a]] * area) >= split_above:
             continue
         merges[nm, 0] = a
@@ -146,7 +150,7 @@ def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_belo
     return splits[:ns], sites[:ns], merges[:nm]
 
 
-def apply(state, splits, sites, merges):
+def apply(state, splits, sites, merges, axis=True):
     """The refined particle arrays and, for each new particle, the old index it came from
     (a daughter: its parent; the rest: themselves). Conserves mass, momentum, vapour mass,
     volume and, within a phase, sum m c_p T to round-off."""
@@ -164,7 +168,8 @@ def apply(state, splits, sites, merges):
         Y[b] = M[b] / mt if M[b] else Y[b]
         rho[b] = mt / vol
         keep[a] = False
-    share = sites[:, 0] / (sites[:, 0] + sites[:, 2])  # the first daughter's part of the mass per radian
+    # the first daughter's part of the mass (per radian: in proportion to the radii)
+    share = sites[:, 0] / (sites[:, 0] + sites[:, 2]) if axis else np.full(splits.size, 0.5)
     m2, M2 = m[splits] * (1.0 - share), M[splits] * (1.0 - share)
     m[splits] *= share
     M[splits] *= share

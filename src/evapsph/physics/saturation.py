@@ -45,6 +45,15 @@ def update_liquid_Y(T, phase, h_v, M_v, M_a, T_b, p_ratio, cap, Y):
             Y[i] = mass_fraction(T[i], h_v, M_v, M_a, T_b, p_ratio, cap)
 
 
+@njit(cache=True)
+def ramp_liquid_Y(Y, phase, Y0, frac):
+    """The surface start-up (analysis/start_up.py): the liquid's Y_s moved to
+    Y0 + frac (Y_s - Y0), frac = t / t_r < 1."""
+    for i in range(Y.size):
+        if phase[i] == LIQUID:
+            Y[i] = Y0 + frac * (Y[i] - Y0)
+
+
 class Saturation:
     """Y_s(T) for a configuration: ``Saturation.from_config(cfg)(353.0)``."""
 

@@ -272,7 +272,7 @@ def _announce(sim: Simulation, out: Path, progress: bool) -> None:
     import sys
 
     from evapsph.engine.clock import assess
-    from evapsph.engine.sound_speeds import sound_speeds
+    from evapsph.analysis.sound_speeds import sound_speeds
 
     line = f"flow step {sim.choose_dt():.3g} s, bound by the {sim.binding_limit()} limit; {sound_speeds(sim.cfg).note}"
     note = assess(sim.cfg)
@@ -282,6 +282,8 @@ def _announce(sim: Simulation, out: Path, progress: bool) -> None:
                  + (f", rising from 1 over the first {ramp:g} s" if ramp and note.K != 1 else "") + "), "
                  f"transport limit {sim.dt_transport:.3g} s per pass" + _passes_note(sim, note.K)
                  + f"; Stefan Mach {note.stefan_mach:.3g}, lifetime/K = {note.lifetime_ratio:.3g} capillary times")
+    if sim.surface_ramp:
+        line += "; " + sim.surface_ramp_note
     with open(out / "run.log", "a") as fh:
         fh.write(line + "\n")
         if note is not None and note.warning:

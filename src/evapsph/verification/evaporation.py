@@ -233,3 +233,55 @@ def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,
     checks[0].series = {"t": hist["t"], "d2 / d0^2": hist["d2"] / hist["d2"][0],
                         "liquid T mean [K]": hist["liquid_T_mean"]}
     return checks, hist
+
+
+#: The strong drop (issue 29's first case): planar and isothermal, R = 0.2 mm with Y_s = 0.667
+#: at its surface (M_v = M_a, h_v M / R_u = 1000 K, T_b = 400 K, T = 344.24 K), a gas ten
+#: times lighter than the liquid (rho_l = 10, rho_g = 1 kg/m^3) with D = 2e-3 m^2/s, in a far
+#: field of 4 R, K = 1, sound speeds "auto". Its vapour's diffusion time R^2 / D = 20 us is
+#: an eighth of its life (160 us).
+STRONG_DROP = ("domain.width=2.4e-3", "domain.height=2.4e-3", "domain.dx=2e-5", "domain.far_field_radius=8e-4",
+               "droplets.0.x=1.2e-3", "droplets.0.y=1.2e-3", "droplets.0.radius=2e-4",
+               "liquid.rho=10", "gas.rho=1", "gas.D=2e-3", "liquid.T0=344.24", "gas.T0=344.24",
+               "liquid.molar_mass=0.029", f"liquid.latent_heat={1000 * 8.314 / 0.029!r}", "liquid.boiling_point=400",
+               "evaporation.heat_transfer=false", EXACT,
+               'numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"')
+
+
+def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20, tolerance: float = 0.02,
+                overrides=()) -> Check:
+    """The strong drop (:data:`STRONG_DROP`, with the open far field) against its 1D reference
+    (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
+    largest |d^2/d0^2 - reference| over ``samples`` times up to where the reference reaches
+    ``d2_end``. Measured (2026-12-21, at 60 us): +0.085, +0.048, +0.039 at R/dx = 5, 10, 15,
+    the SPH drop evaporating the slower (docs/model.md, "The open far field")."""
+    from evapsph.analysis.diagnostics import history_row
+    from evapsph.analysis.transient_drop import transient_drop
+
+    dx = 2e-4 / R_over_dx
+    cfg = load_config("single-evaporation", [*STRONG_DROP, f"domain.dx={dx!r}", "domain.far_field_open=true",
+                                             *overrides])
+    probe = transient_drop(cfg, t_end=1e-3, times=np.linspace(0.0, 1e-3, 2001))
+    rel = probe["d2"] / probe["d2"][0]
+    t_end = float(np.interp(-d2_end, -rel, probe["t"]))  # rel falls monotonically
+    times = np.linspace(0.0, t_end, samples + 1)
+    ref = transient_drop(cfg, t_end=t_end, times=times)
+    sim = Simulation(cfg)
+    rows = [history_row(sim)]
+    for t in times[1:]:
+        sim.advance(float(t))
+        sim.check()
+        rows.append(history_row(sim))
+    d2 = np.array([r["d2"] for r in rows])
+    d2 /= d2[0]
+    ref_d2 = ref["d2"] / ref["d2"][0]
+    diff = d2 - ref_d2
+    k = int(np.argmax(np.abs(diff)))
+    c = Check(f"strong drop R/dx = {R_over_dx:g}: max |d^2/d0^2 - 1D reference| to d^2/d0^2 = {d2_end:g}",
+              float(abs(diff[k])), 0.0, tolerance, kind="max",
+              details={"at_t": float(times[k]), "signed": float(diff[k]), "t_end": t_end, "steps": sim.step_count,
+                       "particles": sim.state.n, "outlet": sim.outlet, "refinements": sim.refinements,
+                       "mass_budget": sim.mass_error(), "vapour_budget": sim.vapour_error(),
+                       "d2_end": float(d2[-1])})
+    c.series = {"t": times, f"d2 / d0^2, R/dx = {R_over_dx:g}": d2, f"1D reference, R/dx = {R_over_dx:g}": ref_d2}
+    return c

@@ -232,7 +232,10 @@ def _evaporation_groups(quick: bool) -> list:
             ("Frozen drops near boiling (Y_s up to 0.9) against the exact quasi-steady rate, R/dx = 8",
              lambda: near_boiling(quick)),
             ("Moving drop with heat transfer",
-             lambda: _guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0]))]
+             lambda: _guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0])),
+            ("Strong evaporation against the 1D reference (planar, Y_s = 0.67, rho_l/rho_g = 10, the open far field)",
+             lambda: [c for n in ((5.0,) if quick else (5.0, 10.0))
+                      for c in _guard(f"strong drop R/dx = {n:g}", lambda n=n: [ve.strong_drop(n)])])]
 
 
 def _plot_group(out: Path, title: str, checks: list[Check]):

@@ -7,7 +7,7 @@ defaults) take the speeds a case's physical properties set, at the start:
 * the capillary speed u_c = sqrt(sigma / (rho_l R)) of the smallest drop (R its
   equivalent radius), in both phases;
 * the drops' initial speed, |velocity| + the mode's amplitude, in both phases;
-* the Stefan outflow at the surface, K u_s, in the gas (:func:`stefan_outflow`; K the
+* the Stefan outflow at the surface, K u_s, in the gas (:func:`evapsph.analysis.outflow.stefan_outflow`; K the
   evaporation clock), which a drop near boiling or in a fast-diffusing gas makes the
   largest speed of the run;
 
@@ -31,8 +31,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from evapsph.analysis import theory
-from evapsph.physics.saturation import Saturation
+from evapsph.analysis.outflow import stefan_outflow
 
 #: the largest Mach number "auto" allows
 MACH = 0.1
@@ -40,50 +39,6 @@ MACH = 0.1
 FLOOR = 1.0
 #: rho_g c_g^2 over 2 p_r that "auto" keeps in the gas, by geometry (measured, see above)
 STIFFNESS_MARGIN = {"planar": 1.6, "axisymmetric": 3.6}
-
-
-@dataclass(frozen=True)
-class Outflow:
-    """The quasi-steady Stefan outflow of a case's smallest drop, without the clock."""
-    u_s: float       # surface outflow D ln(1+B) / (R ln(R_inf/R)) (planar) or / (R (1 - R/R_inf)) [m/s]
-    R: float         # the drop's equivalent radius [m]
-    R_inf: float     # the outer radius the laws use [m]
-    Y_s: float       # the surface mass fraction at the liquid's initial temperature
-    lifetime: float  # the quasi-steady lifetime (2D law or sphere) [s]
-
-
-def stefan_outflow(cfg) -> Outflow | None:
-    """The outflow at the initial surface state (None without evaporation or drops).
-
-    R_inf is ``[domain] far_field_radius`` where it is set; otherwise the inner conformal
-    radius of the square box (planar) or the distance from the drop to the nearest wall
-    (axisymmetric)."""
-    ev = cfg.evaporation
-    if not ev.enabled or not cfg.droplets:
-        return None
-    liq, gas, dom = cfg.liquid, cfg.gas, cfg.domain
-    R = min(d.equivalent_radius for d in cfg.droplets)
-    sphere = dom.geometry == "axisymmetric"
-    if dom.far_field_radius:
-        R_inf = dom.far_field_radius
-    elif sphere:
-        d = cfg.droplets[0]
-        R_inf = min(dom.width, d.y, dom.height - d.y)
-    else:
-        R_inf = theory.conformal_radius_square(min(dom.width, dom.height))
-    R_inf = max(R_inf, 1.5 * R)
-    Y_s = float(Saturation.from_config(cfg)(liq.T0))
-    Y_inf = gas.Y0
-    if Y_s <= Y_inf or gas.D <= 0:
-        return Outflow(0.0, R, R_inf, Y_s, math.inf)
-    lnB = math.log1p(theory.spalding(Y_s, Y_inf))
-    if sphere:
-        u_s = gas.D * lnB / (R * (1.0 - R / R_inf))
-        life = theory.lifetime_sphere(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
-    else:
-        u_s = gas.D * lnB / (R * math.log(R_inf / R))
-        life = theory.lifetime_2d(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
-    return Outflow(u_s, R, R_inf, Y_s, life)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,146 @@
+"""The open far field (physics/open_far_field.py), the surface start-up (analysis/start_up.py)
+and the strong drop they carry through its life (verification.evaporation.strong_drop)."""
+import math
+
+import numpy as np
+import pytest
+
+import evapsph
+from evapsph.analysis.sound_speeds import sound_speeds
+from evapsph.analysis.start_up import surface_ramp
+from evapsph.analysis.transient_drop import transient_drop
+from evapsph.physics.open_far_field import exchange_pair, leaving
+from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
+from evapsph.verification import evaporation as ve
+
+#: the strong drop at R/dx = 5 (dx = 0.04 mm): 1450 fluid particles
+COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5"]
+OPEN = "domain.far_field_open=true"
+
+
+def test_the_exchange_gives_over_its_density_and_takes_under_it_the_same_on_both_sides():
+    F = -3.7e19  # the Laplacian's pair factor is negative
+    out = exchange_pair(2.6e-5 * 80.0, 4.1e-10, 4.0e-10, F, 1.07, 1.0)
+    inn = exchange_pair(2.6e-5 * 80.0, 4.1e-10, 4.0e-10, F, 0.93, 1.0)
+    assert out < 0.0 < inn and out == pytest.approx(-inn, rel=1e-12)
+    assert exchange_pair(1.0, 4.1e-10, 4.0e-10, F, 1.0, 1.0) == 0.0
+
+
+def test_only_gas_past_half_a_spacing_beyond_the_far_field_leaves():
+    x = np.array([[1.0e-3 + r, 1.0e-3] for r in (4.0e-4, 4.09e-4, 4.11e-4, 4.2e-4)])
+    phase = np.array([GAS, GAS, GAS, LIQUID])
+    assert leaving(x, phase, (1.0e-3, 1.0e-3), 4.0e-4, 2.0e-5).tolist() == [False, False, True, False]
+
+
+def _run(sets, t_end):
+    """The coarse strong drop advanced to t_end (the step's own checks only: the density
+    check of a run's output times is ``check()``)."""
+    sim = evapsph.Simulation(evapsph.load_config("single-evaporation", COARSE + sets))
+    sim.advance(t_end)
+    return sim
+
+
+@pytest.fixture(scope="module")
+def open_run():
+    return _run([OPEN], 6e-5)
+
+
+def test_the_budgets_hold_through_the_outlet_the_exchange_and_the_refinement(open_run):
+    sim = open_run
+    assert sim.outlet > 50 and sim.refinements > 10  # all three mechanisms acted
+    assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
+    s = sim.state
+    scale = float(np.abs(s.m[s.phase != BOUNDARY, None] * s.v[s.phase != BOUNDARY]).sum())
+    assert np.abs(sim.momentum_error()).max() < 1e-12 * scale
+
+
+def test_the_open_far_field_keeps_the_gas_at_its_density_where_the_closed_one_compresses_it(open_run):
+    """At 60 us a closed far field whose walls take the fluid's pressure holds the gas that the
+    vapour displaced: 42 % over its reference density (measured); the open one lets it out:
+    4.9 %. With the default walls at p_r the closed far field lets a gas particle through
+    and out of the domain (53 us)."""
+    with pytest.raises(evapsph.SimulationUnstable, match="left the domain"):
+        _run([], 6e-5)
+    closed = _run(['numerics.wall_pressure="fluid"'], 6e-5)
+
+    def excess(sim):
+        s = sim.state
+        return float(np.abs(s.rho[s.phase == GAS] / sim.props.rho_ref[GAS] - 1.0).max())
+
+    assert excess(open_run) < 0.1 and excess(closed) > 0.3
+
+
+def test_a_restored_open_far_field_run_continues_bit_for_bit():
+    """The checkpoint's snapshot holds what the open far field adds (its tallies and the
+    changed particle count): restored, the run goes on as the one that never stopped."""
+    cfg = evapsph.load_config("single-evaporation", COARSE + [OPEN])
+    a = evapsph.Simulation(cfg)
+    a.advance(3e-5)
+    snap = a.snapshot()
+    a.advance(4e-5)
+    b = evapsph.Simulation(cfg)
+    b.restore(snap)
+    b.advance(4e-5)
+    assert a.outlet > 0 and a.state.n != evapsph.Simulation(cfg).state.n
+    for k in ("x", "v", "rho", "m", "T", "Y", "M", "phase"):
+        assert np.array_equal(getattr(a.state, k), getattr(b.state, k)), k
+    assert (a.absorbed_mass, a.absorbed_vapour, a.outlet) == (b.absorbed_mass, b.absorbed_vapour, b.outlet)
+
+
+# --- the surface start-up --------------------------------------------------------------------
+def test_no_built_in_case_starts_its_surface_up():
+    """The paper's drops fill their first gas layer by diffusion slower than Mach 0.1 needs."""
+    for name in evapsph.builtin_cases():
+        assert surface_ramp(evapsph.load_config(name)).time == 0.0, name
+
+
+def test_the_strong_drop_starts_up_over_the_time_its_first_layer_needs_at_mach_0_1():
+    cfg = evapsph.load_config("single-evaporation", list(ve.STRONG_DROP))
+    Y_s = float(evapsph.Simulation(cfg).saturation(cfg.liquid.T0))
+    delta = 2e-5 * Y_s / (1 - Y_s)
+    ramp = surface_ramp(cfg)
+    assert ramp.time == pytest.approx(delta / (0.1 * sound_speeds(cfg).gas), rel=1e-12)
+    assert ramp.time == pytest.approx(5.0e-6, rel=0.01)
+    # a clock at full K from t = 0 runs the fill K times faster: the paper's drop then starts up
+    paper = evapsph.load_config("single-evaporation", ["evaporation.acceleration_ramp=0"])
+    assert surface_ramp(paper).time > 0.0 == surface_ramp(evapsph.load_config("single-evaporation")).time
+
+
+def test_the_particles_and_the_reference_ramp_the_surface_alike():
+    """Half way through the start-up both hold Y_0 + (Y_s - Y_0) / 2 at the surface."""
+    cfg = evapsph.load_config("single-evaporation", COARSE)
+    sim = evapsph.Simulation(cfg)
+    t_r = sim.surface_ramp
+    Y_s = float(sim.saturation(cfg.liquid.T0))
+    while sim.t < 0.5 * t_r:
+        sim.step()
+    sim.compute_transfer()
+    liq = sim.state.Y[sim.state.phase == LIQUID]
+    assert np.allclose(liq, Y_s * sim.t / t_r, rtol=1e-12)
+    ref = transient_drop(cfg, t_end=t_r, times=np.array([0.0, 0.5 * t_r, t_r]))
+    assert ref["interface_Y_mean"][1] == pytest.approx(0.5 * Y_s, rel=1e-9)
+    assert ref["interface_Y_mean"][2] == pytest.approx(Y_s, rel=1e-9)
+
+
+def test_the_start_up_is_what_carries_the_strong_drop_past_its_first_microsecond():
+    """In the closed far field the strong drop started at once (surface_ramp = 0) stops in its
+    first microsecond; started up, it runs on (to 53 us, above). In the open far field it
+    survives the start without the ramp, but at R/dx = 5 it then stops at 119 us (a liquid
+    particle 117 % over its density) where the started-up run reaches its end (below)."""
+    with pytest.raises(evapsph.SimulationUnstable, match="over 50 % off its reference"):
+        _run(["evaporation.surface_ramp=0"], 1e-6).check()
+    _run([], 1e-6).check()
+
+
+def test_fast_twin_the_strong_drop_against_its_reference():
+    """Fast twin of the validate group "Strong evaporation against the 1D reference": at R/dx =
+    5 the strong drop runs, with the open far field, to where its reference reaches
+    d^2/d0^2 = 0.1 (131 us) without a stop, budgets at round-off. It evaporates slower than
+    the reference: 0.122 of d0^2 behind at the end (measured), against the issue's bound of
+    0.02 at R/dx = 10, which it does not meet (R/dx = 10: 0.048 behind at 60 us; docs/model.md).
+    The bound here is that measurement's, so a regression shows."""
+    c = ve.strong_drop(5.0)
+    assert c.details["outlet"] > 0 and abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
+    assert c.details["d2_end"] < 0.25
+    assert 0.0 < c.details["signed"] and c.measured < 0.13
+    assert not c.passed  # the issue's 0.02 is not met: the check says so
