@@ -252,7 +252,7 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
                 overrides=()) -> Check:
     """The strong drop (:data:`STRONG_DROP`, with the open far field) against its 1D reference
     (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
-    largest |d^2/d0^2 - reference| over ``samples`` times up to where the reference reaches
+    largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the reference reaches
     ``d2_end``. Measured (2026-12-21, at 60 us): +0.085, +0.048, +0.039 at R/dx = 5, 10, 15,
     the SPH drop evaporating the slower (docs/model.md, "The open far field")."""
     from evapsph.analysis.diagnostics import history_row
@@ -277,7 +277,8 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
     ref_d2 = ref["d2"] / ref["d2"][0]
     diff = d2 - ref_d2
     k = int(np.argmax(np.abs(diff)))
-    c = Check(f"strong drop R/dx = {R_over_dx:g}: max |d^2/d0^2 - 1D reference| to d^2/d0^2 = {d2_end:g}",
+    c = Check(f"strong drop R/dx = {R_over_dx:g}: largest deviation of d^2/d0^2 from the 1D reference, "
+              f"to d^2/d0^2 = {d2_end:g}",
               float(abs(diff[k])), 0.0, tolerance, kind="max",
               details={"at_t": float(times[k]), "signed": float(diff[k]), "t_end": t_end, "steps": sim.step_count,
                        "particles": sim.state.n, "outlet": sim.outlet, "refinements": sim.refinements,
