@@ -144,3 +144,19 @@ def test_fast_twin_the_strong_drop_against_its_reference():
     assert c.details["d2_end"] < 0.25
     assert 0.0 < c.details["signed"] and c.measured < 0.13
     assert not c.passed  # the issue's 0.02 is not met: the check says so
+
+
+def test_the_open_far_field_of_a_sphere_keeps_its_budgets():
+    """Axisymmetric: the matched sphere (particles to 4 R) with its far field open, 10 ms:
+    mass and vapour to round-off, axial momentum to round-off (the radial one is not
+    conserved in the ring form, open or closed), and the outlet took rings."""
+    cfg = evapsph.load_config("single-evaporation-axisymmetric-matched",
+                              [OPEN, "evaporation.acceleration_ramp=0.002"])
+    sim = evapsph.Simulation(cfg)
+    sim.advance(0.01)
+    sim.check()
+    s = sim.state
+    f = s.phase != BOUNDARY
+    assert sim.outlet > 0
+    assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
+    assert abs(sim.momentum_error()[1]) < 1e-12 * float(np.abs(s.m[f] * s.v[f, 1]).sum())
