@@ -80,6 +80,16 @@ class Liquid(_Section):
     latent_heat: float = _f(2.3e6, "J/kg", "latent heat of vaporisation h_v", gt=0)
     molar_mass: float = _f(0.018, "kg/mol", "molar mass of the vapour M_v", gt=0)
     boiling_point: float = _f(373.0, "K", "boiling point T_b at the ambient pressure (Clausius-Clapeyron reference)", gt=0)
+    saturation: Literal["clausius-clapeyron", "antoine"] = _f(
+        "clausius-clapeyron", "-", "the saturation law: Clausius-Clapeyron through boiling_point with latent_heat "
+        "(default), or Antoine's log(p_sat/unit) = A - B/(T + C) (physics/saturation.py)")
+    antoine_A: float = _f(0.0, "-", "Antoine's A (saturation = \"antoine\")")
+    antoine_B: float = _f(0.0, "K", "Antoine's B, in the temperature scale of antoine_temperature", ge=0)
+    antoine_C: float = _f(0.0, "K", "Antoine's C, in the temperature scale of antoine_temperature")
+    antoine_pressure: Literal["Pa", "kPa", "bar", "MPa", "atm", "mmHg"] = _f(
+        "bar", "-", "the pressure unit Antoine's coefficients were fitted in")
+    antoine_log: Literal["log10", "ln"] = _f("log10", "-", "the logarithm of Antoine's law")
+    antoine_temperature: Literal["K", "C"] = _f("K", "-", "the temperature T + C of Antoine's law is in: K or C")
 
 
 class Gas(_Section):
@@ -281,6 +291,10 @@ class Config(_Section):
         axis = d.geometry == "axisymmetric"
         if axis:
             self._check_axisymmetric()
+        liq = self.liquid
+        if liq.saturation == "antoine" and not (liq.antoine_B > 0 and math.isfinite(liq.antoine_A + liq.antoine_C)):
+            raise ValueError('[liquid] saturation = "antoine" needs antoine_A, antoine_B (> 0) and antoine_C, with '
+                             "antoine_pressure, antoine_log and antoine_temperature naming their units; set them")
         for n, drop in enumerate(self.droplets):
             a = drop.half_extent
             a_x = 0.0 if axis else a  # on the axis, a drop's far half is the mirror image
