@@ -238,7 +238,7 @@ def test_the_clock_warns_past_its_bounds():
     ok = clock.assess(load_config("single-evaporation", ["evaporation.acceleration=20"]))
     bad = clock.assess(load_config("single-evaporation", ["evaporation.acceleration=300"]))
     assert ok.warning is None
-    assert bad.stefan_mach > clock.MACH_BOUND and "lower the acceleration" in bad.warning
+    assert bad.stefan_mach > clock.CLOCK_MACH_BOUND and "lower the acceleration" in bad.warning
     assert bad.stefan_mach == pytest.approx(15 * ok.stefan_mach, rel=1e-12)
     assert clock.assess(load_config("static-droplet")) is None
 
@@ -246,7 +246,8 @@ def test_the_clock_warns_past_its_bounds():
 def test_the_clock_bounds_of_a_sphere_use_the_spheres_outflow_and_lifetime():
     """An axisymmetric run is a sphere: u_s = D ln(1+B) / (R (1 - R/R_inf)) and the sphere's
     lifetime in its far field, not the 2D law's (which gave the sphere case Mach 0.058 and
-    154 capillary times at K = 100; it is 0.108 and 65.7, past both bounds)."""
+    154 capillary times at K = 100; it is 0.108 and 65.7, inside the clock's measured bounds,
+    which K = 200 passes)."""
     import math
 
     from evapsph.analysis import theory
@@ -261,8 +262,16 @@ def test_the_clock_bounds_of_a_sphere_use_the_spheres_outflow_and_lifetime():
     Y_s = float(Saturation.from_config(cfg)(cfg.liquid.T0))
     assert a.lifetime == pytest.approx(theory.lifetime_sphere(R, R_inf, cfg.liquid.rho, cfg.gas.rho, cfg.gas.D, Y_s),
                                        rel=1e-12)
-    assert a.stefan_mach == pytest.approx(0.108, abs=5e-4) and a.warning is not None
-    assert clock.assess(load_config("single-evaporation-axisymmetric", ["evaporation.acceleration=60"])).warning is None
+    assert a.stefan_mach == pytest.approx(0.108, abs=5e-4) and a.lifetime_ratio == pytest.approx(65.7, abs=0.05)
+    assert a.warning is None
+    past = clock.assess(load_config("single-evaporation-axisymmetric", ["evaporation.acceleration=200"]))
+    assert "exceeds 0.17" in past.warning and "below 50" in past.warning
+
+
+def test_no_built_in_case_warns_about_its_clock():
+    for name in evapsph.builtin_cases():
+        a = clock.assess(load_config(name))
+        assert a is None or a.warning is None, (name, a.warning)
 
 
 def test_acceleration_leaves_a_capillary_case_unchanged():

@@ -17,10 +17,10 @@ Where K breaks the physics, two numbers say it (:func:`assess`):
   surface at the initial liquid temperature: D ln(1+B) / (R ln(R_inf/R)) for the planar
   (2D) drop, D ln(1+B) / (R (1 - R/R_inf)) for the sphere of an axisymmetric run (2.6 x
   the 2D value at R_inf = 10 R): the flow the clock speeds up must stay nearly
-  incompressible (density error ~ Ma^2); bound 0.1;
+  incompressible (density error ~ Ma^2); bound 0.17 under a clock (measured, below), 0.1 at K = 1;
 * the drop's lifetime in flow time, t_life / K (the 2D law, or the sphere's, at the
   initial surface state), over the capillary time sqrt(rho_l R^3 / sigma): the drop must
-  relax its shape many times while it shrinks; bound 100.
+  relax its shape many times while it shrinks; bound 50 (measured, :data:`LIFETIME_BOUND`).
 
 R_inf is as :func:`evapsph.analysis.outflow.stefan_outflow` takes it.
 
@@ -37,9 +37,16 @@ from dataclasses import dataclass
 from evapsph.analysis.outflow import stefan_outflow
 from evapsph.analysis.sound_speeds import sound_speeds
 
-#: bounds of :func:`assess`
+#: bounds of :func:`assess`: the Stefan Mach number of the gas at K = 1 (its sound speed), and
+#: under a clock (K > 1) the accelerated Stefan Mach number and the lifetime in capillary times.
+#: The clock's were 0.1 and 100 and flagged the sphere cases at K = 100, which measured equal
+#: to the same runs at K = 25 (inside both bounds there) within the clock study's acceptance
+#: over 0.1 s: interacting-evaporation-axisymmetric (Mach 0.16, 54 capillary times) d^2 within
+#: 2.2e-4 of d0^2, liquid and interface T within 0.16 and 0.17 K; single-evaporation-axisymmetric
+#: (0.108, 65.7) within 1e-5, 0.03 and 0.09 K. The bounds sit at those measured edges.
 MACH_BOUND = 0.1
-LIFETIME_BOUND = 100.0
+CLOCK_MACH_BOUND = 0.17
+LIFETIME_BOUND = 50.0
 
 
 @dataclass(frozen=True)
@@ -61,8 +68,8 @@ class ClockAssessment:
                     f"raise numerics.sound_speed_gas to at least "
                     f"{self.sound_speed_gas * self.stefan_mach / MACH_BOUND:.3g} m/s")
         bad = []
-        if self.stefan_mach > MACH_BOUND:
-            bad.append(f"the Stefan flow's Mach number K u_s/c_g = {self.stefan_mach:.3g} exceeds {MACH_BOUND:g}")
+        if self.stefan_mach > CLOCK_MACH_BOUND:
+            bad.append(f"the Stefan flow's Mach number K u_s/c_g = {self.stefan_mach:.3g} exceeds {CLOCK_MACH_BOUND:g}")
         if self.lifetime_ratio < LIFETIME_BOUND:
             bad.append(f"the lifetime in flow time is {self.lifetime_ratio:.3g} capillary times, below "
                        f"{LIFETIME_BOUND:g}")
