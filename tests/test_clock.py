@@ -292,8 +292,11 @@ def test_bad_K_raises_config_error_from_python():
 @pytest.mark.slow
 def test_the_ramp_holds_the_start_where_the_full_clock_at_t0_does_not():
     """At full K from t = 0 the start's vapour burst throws a corner gas particle out of the
-    box (K = 50 at dx = 0.05 mm: step 350, t = 11 ms). The cases' default clock, ramped
-    from 1 over its first 20 ms, holds through 30 ms at that dx; K = 50 unramped does not."""
+    box (K = 50 at dx = 0.05 mm without the surface's start-up: step 350, t = 11 ms). The
+    cases' default clock, ramped from 1 over its first 20 ms, holds through 30 ms at that dx;
+    K = 50 unramped does not, unless the surface starts up (its "auto" start-up engages when
+    the full clock makes the first gas layer fill K times faster), which holds it through
+    30 ms too (measured)."""
     from evapsph.engine.solver import SimulationUnstable
 
     def run(sim, end=3e-2):
@@ -308,4 +311,5 @@ def test_the_ramp_holds_the_start_where_the_full_clock_at_t0_does_not():
     run(Simulation(cfg))
     with pytest.raises(SimulationUnstable, match="left the domain"):
         run(Simulation(load_config("single-evaporation", ["domain.dx=5e-5", "evaporation.acceleration=50",
-                                                          NO_RAMP])))
+                                                          NO_RAMP, "evaporation.surface_ramp=0"])))
+    run(Simulation(load_config("single-evaporation", ["domain.dx=5e-5", "evaporation.acceleration=50", NO_RAMP])))
