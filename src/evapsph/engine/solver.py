@@ -242,13 +242,12 @@ class Simulation:
         self._init_transfer()
         # axisymmetric runs refine their rings; planar ones refine where the open far field
         # changes the gas particles' masses (physics/open_far_field.py)
-        self.refine = (self.axis or self.open_far) and bool(num.ring_refinement)
+        self.refine = (self.axis or self.open_far) and bool(num.ring_refinement) and not self.frozen
         # frozen, nothing moves: no Shepard filter (the density follows the transferred mass,
         # each particle keeping its volume; the filter would move volume from the surface's
         # drained particles inward), no merging or ring refinement (a drained particle keeps its place)
         self.shepard_every = 0 if self.frozen else num.shepard_every
         self.merging = self.evaporation and self.cfg.evaporation.merge_split and not self.frozen
-        self.refine = self.refine and not self.frozen
 
     def _init_transfer(self):
         cfg, s = self.cfg, self.state
@@ -649,8 +648,7 @@ class Simulation:
         self.transfer_enthalpy -= float((m * self.props.cp[GAS] * s.T[out]).sum())
         self.wall_impulse += (m[:, None] * s.v[out]).sum(axis=0)
         keep = ~out
-        self._reindex({k: getattr(s, k)[keep] for k in ("x", "v", "rho", "m", "p", "phase", "T", "Y", "M")},
-                      np.flatnonzero(keep))
+        self._reindex({k: a[keep] for k, a in s.as_dict().items()}, np.flatnonzero(keep))
         self.outlet += n_out
         return n_out
 

@@ -31,9 +31,8 @@ far field does, each step:
   one it made light (under ``ring_merge_below``) merges, in planar runs as in axisymmetric
   ones (:mod:`evapsph.physics.ring_refinement`, with the planar areal mass m / (rho_ref dx^2)).
 
-Measured on that drop (R/dx = 10): the gas then stays within 3 % of its reference density
-over the drop's life. A drop in a mild regime (the paper's water sphere in its 10 R far
-field) displaces little, and the exchange is a small correction there.
+Measured on that drop (R/dx = 10): the gas's largest density deviation is 25 % during the
+start-up (6 us), below 10 % from 12 us and below 3 % from 60 us to d^2/d0^2 = 0.055.
 """
 from __future__ import annotations
 

@@ -253,7 +253,7 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
     """The strong drop (:data:`STRONG_DROP`, with the open far field) against its 1D reference
     (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
     largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the reference reaches
-    ``d2_end``. Measured (2026-12-21, at 60 us): +0.085, +0.048, +0.039 at R/dx = 5, 10, 15,
+    ``d2_end``. Measured at 60 us: +0.085, +0.048, +0.039 at R/dx = 5, 10, 15,
     the SPH drop evaporating the slower (docs/model.md, "The open far field")."""
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
