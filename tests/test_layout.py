@@ -7,14 +7,15 @@ import evapsph
 SRC = pathlib.Path(evapsph.__file__).parent
 #: each layer may import itself and those listed (config is the case schema, below all)
 ALLOWED = {
-    "config": set(),
+    "config": {"fluids"},
+    "fluids": set(),
     "physics": set(),
     "analysis": {"physics"},
     "engine": {"physics", "analysis", "config"},
     "io": {"physics", "analysis", "config"},
     "studies": {"physics", "analysis", "config", "engine", "io"},
     "verification": {"physics", "analysis", "config", "engine", "io"},
-    "cli": {"physics", "analysis", "config", "engine", "io", "studies", "verification"},
+    "cli": {"physics", "analysis", "config", "fluids", "engine", "io", "studies", "verification"},
     "__init__": {"physics", "analysis", "config", "engine", "io", "studies"},
     "__main__": {"cli"},
 }

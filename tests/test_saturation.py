@@ -63,7 +63,7 @@ def test_the_default_law_is_unchanged():
 @pytest.mark.parametrize("sets, message", [
     (['liquid.saturation="antoine"'], 'saturation = "antoine" needs antoine_A, antoine_B'),
     (['liquid.saturation="antoine"', "liquid.antoine_A=4", "liquid.antoine_B=-3"], "antoine_B: input should be greater"),
-    (['liquid.saturation="magnus"'], "saturation: input should be 'clausius-clapeyron' or 'antoine'"),
+    (['liquid.saturation="magnus"'], "saturation: input should be 'clausius-clapeyron', 'antoine' or 'library'"),
     (['liquid.antoine_pressure="psi"'], "antoine_pressure: input should be"),
 ])
 def test_a_bad_law_is_a_one_line_error(sets, message):

@@ -1,4 +1,4 @@
-"""Command line: ``evapsph run | cases | show-config | validate | plot | sweep | clock-study | reference | paper``.
+"""Command line: ``evapsph run | cases | fluids | show-config | validate | plot | sweep | clock-study | reference | paper``.
 
 Errors in the input (unknown keys, wrong types, unphysical values, missing files) print
 one line naming the key and the fix and exit with status 2, before anything is written.
@@ -41,6 +41,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--resume", metavar="DIR", help="continue the run in DIR from its checkpoint")
 
     sub.add_parser("cases", help="list the built-in cases")
+
+    fl = sub.add_parser("fluids", help="list the fluids a case may name ([liquid] fluid, [gas] fluid), or show one")
+    fl.add_argument("name", nargs="?", help="a fluid: its library name, molar mass, boiling and critical points")
 
     s = sub.add_parser("show-config", help="print the complete resolved TOML of a case")
     s.add_argument("case")
@@ -106,6 +109,26 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
 
+def _fluids(name: str | None) -> int:
+    from evapsph.config import ConfigError
+    from evapsph.fluids import FluidError, library
+
+    if name is None:
+        print("fluids the docs name: " + ", ".join(library.NAMED))
+        print("every fluid of the library (" + library.library_version() + "):")
+        print(", ".join(library.known_fluids()))
+        return 0
+    try:
+        fluid = library.canonical_name(name, "fluid")
+        T_c, p_c = library.critical_point(fluid)
+        T_b = library.saturation_temperature(fluid, library.P_ATM)
+    except FluidError as err:
+        raise ConfigError(str(err)) from None
+    print(f"{fluid} ({library.library_version()}): M = {library.molar_mass(fluid):g} kg/mol, "
+          f"normal boiling point {T_b:.2f} K, critical point {T_c:.2f} K and {p_c:.4g} Pa")
+    return 0
+
+
 def _dispatch(args) -> int:
     from evapsph.config import ConfigError, builtin_cases, load_config, to_toml
 
@@ -114,6 +137,8 @@ def _dispatch(args) -> int:
             first = next((ln[1:].strip() for ln in path.read_text().splitlines() if ln.startswith("#")), "")
             print(f"{name:26s} {first}")
         return 0
+    if args.command == "fluids":
+        return _fluids(args.name)
     if args.command == "show-config":
         print(to_toml(load_config(args.case, args.set)))
         return 0

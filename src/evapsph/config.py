@@ -13,7 +13,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, Strict, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, Strict, model_validator
 
 
 class ConfigError(ValueError):
@@ -70,7 +70,13 @@ class Domain(_Section):
         "takes about 2.4 kB with evaporation on); raise it on a machine with the memory", ge=1)
 
 
+#: [liquid] and [gas] fluid: a name from the property library (docs/fluids.md)
+_FLUID = ("a fluid by name (`evapsph fluids` lists them): every property of this section that the case does not "
+          "type comes from the property library at T0 and the gas pressure (docs/fluids.md); none: as typed")
+
+
 class Liquid(_Section):
+    fluid: str | None = _f(None, "-", _FLUID)
     rho: float = _f(1000.0, "kg/m^3", "reference density", gt=0)
     mu: float = _f(1.0e-3, "Pa s", "dynamic viscosity", ge=0)
     k: float = _f(0.6, "W/(m K)", "thermal conductivity", ge=0)
@@ -80,9 +86,10 @@ class Liquid(_Section):
     latent_heat: float = _f(2.3e6, "J/kg", "latent heat of vaporisation h_v", gt=0)
     molar_mass: float = _f(0.018, "kg/mol", "molar mass of the vapour M_v", gt=0)
     boiling_point: float = _f(373.0, "K", "boiling point T_b at the ambient pressure (Clausius-Clapeyron reference)", gt=0)
-    saturation: Literal["clausius-clapeyron", "antoine"] = _f(
+    saturation: Literal["clausius-clapeyron", "antoine", "library"] = _f(
         "clausius-clapeyron", "-", "the saturation law: Clausius-Clapeyron through boiling_point with latent_heat "
-        "(default), or Antoine's log(p_sat/unit) = A - B/(T + C) (physics/saturation.py)")
+        "(default), Antoine's log(p_sat/unit) = A - B/(T + C), or the library's vapour-pressure curve of the named "
+        "fluid, tabulated (physics/saturation.py)")
     antoine_A: float = _f(0.0, "-", "Antoine's A (saturation = \"antoine\")")
     antoine_B: float = _f(0.0, "K", "Antoine's B, in the temperature scale of antoine_temperature", ge=0)
     antoine_C: float = _f(0.0, "K", "Antoine's C, in the temperature scale of antoine_temperature")
@@ -93,6 +100,7 @@ class Liquid(_Section):
 
 
 class Gas(_Section):
+    fluid: str | None = _f(None, "-", _FLUID)
     rho: float = _f(1.2, "kg/m^3", "reference density", gt=0)
     mu: float = _f(2.0e-5, "Pa s", "dynamic viscosity", ge=0)
     k: float = _f(0.046, "W/(m K)", "thermal conductivity", ge=0)
@@ -266,6 +274,26 @@ class Config(_Section):
     evaporation: Evaporation = Field(default_factory=Evaporation)
     run: Run = Field(default_factory=Run)
     output: Output = Field(default_factory=Output)
+    # set by from_dict from the named fluids (evapsph.fluids): each [liquid]/[gas] key's
+    # source, and the liquid's tabulated saturation curve (T, p_sat, h_v) for saturation = "library"
+    _sources: dict = PrivateAttr(default_factory=dict)
+    _curve: tuple | None = PrivateAttr(default=None)
+
+    def __eq__(self, other) -> bool:
+        """Equal cases have equal keys; where their numbers came from does not count."""
+        return isinstance(other, Config) and self.model_dump() == other.model_dump()
+
+    __hash__ = None
+
+    @property
+    def sources(self) -> dict[tuple[str, str], str]:
+        """(section, key) -> where the number came from: typed, default, the library or a correlation."""
+        return self._sources
+
+    @property
+    def saturation_curve(self) -> tuple | None:
+        """The named liquid's (T, p_sat, h_v) on a uniform T grid, where [liquid] saturation = "library"."""
+        return self._curve
 
     @model_validator(mode="after")
     def _geometry(self):
@@ -292,6 +320,9 @@ class Config(_Section):
         if axis:
             self._check_axisymmetric()
         liq = self.liquid
+        if liq.saturation == "library" and liq.fluid is None:
+            raise ValueError('[liquid] saturation = "library" takes the vapour-pressure curve of [liquid] fluid; '
+                             'name the fluid, or choose saturation = "clausius-clapeyron" or "antoine"')
         if liq.saturation == "antoine" and not (liq.antoine_B > 0 and math.isfinite(liq.antoine_A + liq.antoine_C)):
             raise ValueError('[liquid] saturation = "antoine" needs antoine_A, antoine_B (> 0) and antoine_C, with '
                              "antoine_pressure, antoine_log and antoine_temperature naming their units; set them")
@@ -466,10 +497,24 @@ def from_dict(data: dict) -> Config:
     """Validate a nested dict (as read from TOML) into a :class:`Config`."""
     if not isinstance(data, dict):
         raise ConfigError(f"config must be a table of sections, got {type(data).__name__}")
+    resolved = _resolve_fluids(data)
     try:
-        return Config.model_validate(data)
+        cfg = Config.model_validate(resolved.data)
     except ValidationError as err:
-        raise ConfigError(_first_error(err, data)) from None
+        raise ConfigError(_first_error(err, resolved.data)) from None
+    cfg._sources, cfg._curve = resolved.sources, resolved.curve
+    return cfg
+
+
+def _resolve_fluids(data: dict):
+    """The case with its named fluids' properties filled in (evapsph.fluids)."""
+    from evapsph.fluids import FluidError, resolve
+    defaults = {"liquid": {"T0": Liquid.model_fields["T0"].default},
+                "gas": {"T0": Gas.model_fields["T0"].default, "pressure": Gas.model_fields["pressure"].default}}
+    try:
+        return resolve(data, defaults)
+    except FluidError as err:
+        raise ConfigError(str(err)) from None
 
 
 def read_toml(path: str | Path) -> dict:
@@ -537,7 +582,11 @@ def apply_overrides(data: dict, overrides: list[str] | None) -> dict:
 def load_config(source: "str | Path | dict | Config", overrides: list[str] | None = None) -> Config:
     """A :class:`Config` from a case name, a TOML path, a dict or a Config, with overrides."""
     if isinstance(source, Config):
+        # what the library filled in is resolved again, so that an override of the state moves it
         data = source.model_dump()
+        for (section, key), where in source.sources.items():
+            if where != "typed" and key in data.get(section, {}) and key != "saturation":
+                del data[section][key]
     elif isinstance(source, dict):
         data = _deepcopy(source)
     else:
@@ -573,12 +622,16 @@ def _toml_value(v) -> str:
     raise TypeError(v)
 
 
-def _section_lines(model: BaseModel) -> list[str]:
+def _section_lines(model: BaseModel, sources: dict[str, str] | None = None) -> list[str]:
+    """The section's keys, each with its unit and meaning, and where ``sources`` is given
+    the source of its number (typed, default, the library or a correlation)."""
     lines = []
     for name, field in type(model).model_fields.items():
         value = getattr(model, name)
         unit = (field.json_schema_extra or {}).get("unit", "")
         comment = f"  # [{unit}] {field.description}" if unit else f"  # {field.description}"
+        if sources is not None and (isinstance(value, float) or name in sources):
+            comment += f" <- {sources.get(name, 'default')}"
         if value is None:
             lines.append(f"# {name} ={comment}")
         else:
@@ -591,7 +644,10 @@ def to_toml(cfg: Config) -> str:
     out = ["# evapsph resolved configuration (SI units)", ""]
     for name in ("domain", "liquid", "gas", "numerics", "evaporation", "run", "output"):
         out.append(f"[{name}]")
-        out += _section_lines(getattr(cfg, name))
+        sources = None
+        if name in ("liquid", "gas"):
+            sources = {key: src for (section, key), src in cfg.sources.items() if section == name}
+        out += _section_lines(getattr(cfg, name), sources)
         out.append("")
     if cfg.drop_row is not None:
         out.append("[drop_row]  # sets [domain] width/height and the drops below")

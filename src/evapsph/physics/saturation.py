@@ -13,7 +13,15 @@ logarithm's base and the temperature scale of T + C):
     log_base(p_sat / unit) = A - B / (T + C),    X_s = p_sat / p,
 
 written X_s = (unit / p) exp(A ln(base) - B ln(base) / (T + C')), C' = C - 273.15 for a
-fit in degrees Celsius. The latent heat (the energy equation's) stays ``latent_heat``.
+fit in degrees Celsius.
+
+Or the property library's vapour-pressure curve of the named liquid
+(``saturation = "library"``, docs/fluids.md): ln p_sat tabulated on a uniform grid of 1/T
+from the fluid's lowest temperature to 1 K below its critical point (1024 points; ln p_sat
+is nearly linear in 1/T, so linear interpolation is close), extrapolated linearly from the
+end intervals, X_s = p_sat / p.
+
+The latent heat of the energy equation stays ``latent_heat`` whatever the law.
 
 Liquid particles carry Y_l = Y_s(T_l); it is not evolved. Y_s -> 1 as T -> T_b, where
 the quasi-steady model breaks down: Y_s is capped (``evaporation.saturation_cap``,
@@ -33,35 +41,57 @@ P_ATM = 101325.0
 
 
 #: the saturation laws (``[liquid] saturation``)
-LAWS = {"clausius-clapeyron": 0, "antoine": 1}
+LAWS = {"clausius-clapeyron": 0, "antoine": 1, "library": 2}
+#: the table of laws 0 and 1, which read none
+NO_TABLE = np.zeros(3)
 #: Antoine's pressure units in Pa
 PRESSURE_UNITS = {"Pa": 1.0, "kPa": 1e3, "bar": 1e5, "MPa": 1e6, "atm": P_ATM, "mmHg": P_ATM / 760.0}
 
 
 @njit(cache=True)
-def mole_fraction(T, law, h_v, M_v, T_b, p_ratio, A, B, C):
+def tabulated(u, table):
+    """Linear interpolation in ``table`` = [u_0, 1/du, f_0, f_1, ...] (f on u_0 + k du),
+    extrapolated linearly from the end intervals."""
+    n = table.size - 2
+    s = (u - table[0]) * table[1]
+    k = min(max(int(math.floor(s)), 0), n - 2)
+    w = s - k
+    return (1.0 - w) * table[2 + k] + w * table[3 + k]
+
+
+def make_table(u, f) -> np.ndarray:
+    """The ``table`` of :func:`tabulated` for f on the uniform grid u."""
+    u = np.asarray(u, dtype=np.float64)
+    return np.concatenate(([u[0], (u.size - 1) / (u[-1] - u[0])], np.asarray(f, dtype=np.float64)))
+
+
+@njit(cache=True)
+def mole_fraction(T, law, h_v, M_v, T_b, p_ratio, A, B, C, table):
     """Saturation mole fraction X_s. Clausius-Clapeyron (law 0): ``p_ratio`` = p_atm / p;
     Antoine (law 1): X_s = p_ratio exp(A - B / (T + C)), with ``p_ratio`` = unit / p and A, B
-    in natural logarithms."""
+    in natural logarithms; the library (law 2): X_s = p_ratio exp(ln p_sat(T)), ``table`` of
+    ln p_sat [Pa] on a uniform grid of 1/T and ``p_ratio`` = 1 / p."""
     if law == 1:
         return math.exp(A - B / (T + C)) * p_ratio
+    if law == 2:
+        return math.exp(tabulated(1.0 / T, table)) * p_ratio
     return math.exp(-(h_v * M_v / R_U) * (1.0 / T - 1.0 / T_b)) * p_ratio
 
 
 @njit(cache=True)
-def mass_fraction(T, law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C):
+def mass_fraction(T, law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C, table):
     """Y_s(T), capped at ``cap``."""
-    X = min(mole_fraction(T, law, h_v, M_v, T_b, p_ratio, A, B, C), 1.0)
+    X = min(mole_fraction(T, law, h_v, M_v, T_b, p_ratio, A, B, C, table), 1.0)
     Y = X * M_v / (X * M_v + (1.0 - X) * M_a)
     return min(Y, cap)
 
 
 @njit(cache=True)
-def update_liquid_Y(T, phase, law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C, Y):
+def update_liquid_Y(T, phase, law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C, table, Y):
     """Y_i <- Y_s(T_i) on every liquid particle (step 'Y_s(T_l)' of section 10)."""
     for i in range(T.size):
         if phase[i] == LIQUID:
-            Y[i] = mass_fraction(T[i], law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C)
+            Y[i] = mass_fraction(T[i], law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C, table)
 
 
 @njit(cache=True)
@@ -76,17 +106,20 @@ def ramp_liquid_Y(Y, phase, Y0, frac):
 class Saturation:
     """Y_s(T) for a configuration: ``Saturation.from_config(cfg)(353.0)``."""
 
-    def __init__(self, h_v, M_v, M_a, T_b, p_ratio=1.0, cap=0.95, antoine=None):
+    def __init__(self, h_v, M_v, M_a, T_b, p_ratio=1.0, cap=0.95, antoine=None, curve=None):
         """Clausius-Clapeyron; with ``antoine`` = (A, B, C, unit [Pa], base, Celsius) and
-        ``p_ratio`` = 1 / p [1/Pa], Antoine's law."""
-        law, A, B, C = 0, 0.0, 0.0, 0.0
+        ``p_ratio`` = 1 / p [1/Pa], Antoine's law; with ``curve`` = (T, p_sat [Pa]) on a
+        uniform grid of 1/T and ``p_ratio`` = 1 / p, the tabulated curve."""
+        law, A, B, C, table = 0, 0.0, 0.0, 0.0, NO_TABLE
         if antoine is not None:
             a, b, c, unit, base, celsius = antoine
             ln_base = math.log(base)
             law, A, B, C = 1, a * ln_base, b * ln_base, c - (273.15 if celsius else 0.0)
             p_ratio = unit * p_ratio
+        elif curve is not None:
+            law, table = 2, make_table(1.0 / np.asarray(curve[0]), np.log(curve[1]))
         self.args = (law, float(h_v), float(M_v), float(M_a), float(T_b), float(p_ratio), float(cap),
-                     float(A), float(B), float(C))
+                     float(A), float(B), float(C), table)
 
     @classmethod
     def from_config(cls, cfg) -> "Saturation":
@@ -97,6 +130,10 @@ class Saturation:
                        liq.antoine_temperature == "C")
             return cls(liq.latent_heat, liq.molar_mass, gas.molar_mass, liq.boiling_point, 1.0 / gas.pressure,
                        cfg.evaporation.saturation_cap, antoine)
+        if liq.saturation == "library":
+            T, p_sat, _ = cfg.saturation_curve
+            return cls(liq.latent_heat, liq.molar_mass, gas.molar_mass, liq.boiling_point, 1.0 / gas.pressure,
+                       cfg.evaporation.saturation_cap, curve=(T, p_sat))
         return cls(liq.latent_heat, liq.molar_mass, gas.molar_mass, liq.boiling_point,
                    P_ATM / gas.pressure, cfg.evaporation.saturation_cap)
 
