@@ -3,6 +3,7 @@ diffusivity, the library's saturation curve, typed overrides, sources and errors
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import evapsph
@@ -161,3 +162,40 @@ def test_the_example_is_the_few_lines_a_name_allows():
         assert cfg.sources[("liquid", key)].startswith("CoolProp")
     assert cfg.liquid.rho == pytest.approx(757.0, rel=1e-3)  # ethanol at 330 K
     assert cfg.liquid.boiling_point == pytest.approx(351.4, abs=0.3)
+
+
+LIBRARY_WATER = ['liquid.fluid="water"', 'gas.fluid="air"', 'liquid.saturation="library"']
+
+
+def _library_drop(sets=()):
+    """The paper's drop at dx = 0.08 mm with water's library curve and h_v(T) (the case
+    types its other properties, not its latent heat)."""
+    return evapsph.Simulation(evapsph.load_config("single-evaporation", ["domain.dx=8e-5", *LIBRARY_WATER, *sets]))
+
+
+def test_the_library_law_takes_h_v_at_each_particles_temperature_and_keeps_the_energy_budget():
+    sim = _library_drop(["evaporation.acceleration=1"])
+    assert sim.hv_table.size and "h_v(T)" in sim.cfg.sources[("liquid", "saturation")]
+    for _ in range(3):
+        sim.advance(sim.t + 1e9, max_steps=100)
+        assert abs(sim.energy_total() / sim.energy0 - 1) < 1e-12
+        assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
+    liquid = (sim.state.phase == evapsph.physics.phases.LIQUID) & (sim.mdot != 0.0)
+    T = sim.state.T[liquid]
+    h = [CP.PropsSI("H", "T", t, "Q", 1, "Water") - CP.PropsSI("H", "T", t, "Q", 0, "Water") for t in T[:20]]
+    assert np.allclose(sim.hv_used[liquid][:20], h, rtol=1e-6)
+    assert sim.latent_released > 0 and abs(sim.latent_released / sim.evaporated_mass / h[0] - 1) < 0.01
+
+
+def test_the_library_law_keeps_the_energy_budget_through_super_steps():
+    sim = _library_drop(["evaporation.acceleration=300", "evaporation.acceleration_ramp=0"])
+    for _ in range(40):
+        sim.step()
+    assert sim.substeps > 1 and sim.evaporated_mass > 0
+    assert abs(sim.energy_total() / sim.energy0 - 1) < 1e-12
+
+
+def test_a_typed_latent_heat_stays_the_energy_equations():
+    sim = evapsph.Simulation(evapsph.load_config("single-evaporation", ["domain.dx=8e-5", *LIBRARY_WATER,
+                                                                        "liquid.latent_heat=2.3e6"]))
+    assert sim.hv_table.size == 0 and sim.cfg.liquid.latent_heat == 2.3e6

@@ -36,6 +36,7 @@ from evapsph.engine.neighbours import entry, image
 from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
 from evapsph.physics.continuity import density_rate_pair
 from evapsph.physics.energy import conduction_pair, latent_rate
+from evapsph.physics.saturation import tabulated
 from evapsph.physics.gradient_correction import corrected_offset
 from evapsph.physics.mass_transfer import stefan_Y, transfer_pair
 from evapsph.physics.momentum import cross_phase_liquid_pressure, pressure_viscous_pair
@@ -160,6 +161,10 @@ def _force_pass(AXIS):
         """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration
         (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
         pair pressure with the corrected gradient if ``kgc``.
+
+        ``hv_table``: empty, the latent heat is ``h_v``; else h_v(T) tabulated on a grid of
+        1/T (the library's, :func:`evapsph.physics.saturation.tabulated`). ``hv_used`` gets
+        the liquid particles' latent heat, for the energy budget.
 
         ``wr`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
         pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
@@ -302,7 +307,7 @@ def _transport_pass(AXIS):
     @njit(cache=True, parallel=True)
     def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
                        heat, mass, stefan_mode, h_v, vapour_enthalpy, wr, qdot, mdot, dT, interface, ptr,
-                       exchange, rho_ref_gas, vdot):
+                       exchange, rho_ref_gas, vdot, hv_table, hv_used):
         """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
         [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
         interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour) and
@@ -414,7 +419,9 @@ def _transport_pass(AXIS):
             interface[i] = flag
             d = q / (m_i * cp[ph_i])
             if ph_i == LIQUID:
-                d += latent_rate(h_v, md, m_i, cp[ph_i])
+                hv = h_v if hv_table.size == 0 else tabulated(1.0 / T_i, hv_table)
+                hv_used[i] = hv
+                d += latent_rate(hv, md, m_i, cp[ph_i])
             elif ph_i == GAS:
                 d += hs / m_i
             dT[i] = d if heat else 0.0

@@ -124,17 +124,19 @@ def drift(dt, x, v, rho, phase, drho, xsph):
 
 
 @njit(cache=True)
-def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, vdot, qdot, dT, cp, frozen, drho):
+def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, vdot, qdot, dT, cp, frozen, drho, hv_used):
     """T, m, M, Y of the fluid (walls are Dirichlet) over dt with the transport rates
     times f (the evaporation clock; ``vdot`` the vapour part of ``mdot``); the mass source
     of eq. (3) goes into ``drho`` (or, frozen, straight into rho). Returns the budget
     increments (mass and vapour absorbed by the walls, heat conducted into them, evaporated
-    mass, sum of mdot c_p T_new)."""
+    mass, sum of mdot c_p T_new, latent heat of the evaporated mass at each particle's
+    ``hv_used``)."""
     absorbed = 0.0
     vapour = 0.0
     wall_heat = 0.0
     evaporated = 0.0
     enthalpy = 0.0
+    latent = 0.0
     for i in range(m.size):
         ph = phase[i]
         md = f * mdot[i]
@@ -152,6 +154,7 @@ def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, vdot, qdot, dT, cp, 
                 continue
         else:
             evaporated -= dt * md
+            latent -= dt * md * hv_used[i]
         src = rho[i] * md / m[i]
         if frozen:
             rho[i] += dt * src
@@ -161,7 +164,7 @@ def integrate_transfer(dt, f, m, rho, T, Y, M, phase, mdot, vdot, qdot, dT, cp, 
         enthalpy += dt * md * cp[ph] * T[i]
         if ph == GAS:
             Y[i] = M[i] / m[i]
-    return absorbed, vapour, wall_heat, evaporated, enthalpy
+    return absorbed, vapour, wall_heat, evaporated, enthalpy, latent
 
 
 @njit(cache=True)
@@ -260,12 +263,14 @@ class Simulation:
         self.evaporated_mass = 0.0    # liquid mass turned to vapour [kg/m]
         self.wall_heat = 0.0          # heat conducted into the walls [J/m]
         self.transfer_enthalpy = 0.0  # sum of mdot c_p T dt: sensible heat moved with mass [J/m]
+        self.latent_released = 0.0    # sum of h_v(T) dm over the evaporated mass [J/m] (h_v(T) tabulated)
         self.merges = 0
         self.mass0 = float(s.m[s.phase != BOUNDARY].sum())
         n = s.n
         self.qdot = np.zeros(n)
         self.mdot = np.zeros(n)
         self.vdot = np.zeros(n)       # the vapour part of mdot
+        self.hv_used = np.zeros(n)    # the latent heat each liquid particle's transfer took
         self.dT = np.zeros(n)
         self.interface = np.zeros(n, np.int8)
         self.lap_corr = np.ones(n)
@@ -295,6 +300,7 @@ class Simulation:
         if not self.evaporation:
             return
         self.saturation = Saturation.from_config(cfg)
+        self.hv_table = self.saturation.latent_table  # h_v(T) of the library's law; empty: latent_heat
         self.saturation.update(s)
         self.k_pair = conductivity_table(self.props.k)
         if ev.laplacian_correction:
@@ -420,7 +426,7 @@ class Simulation:
                                    ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
                                    self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr,
                                    self.exchange / self.clock_factor() if self.exchange else 0.0,
-                                   self.props.rho_ref[GAS], self.vdot)
+                                   self.props.rho_ref[GAS], self.vdot, self.hv_table, self.hv_used)
         if self.matched is not None:
             self.matched.absorb(s, self.vdot, self.qdot)
 
@@ -454,12 +460,13 @@ class Simulation:
         return min(lim, key=lim.get)
 
     def _tally(self, budget) -> None:
-        absorbed, vapour, wall_heat, evaporated, enthalpy = budget
+        absorbed, vapour, wall_heat, evaporated, enthalpy, latent = budget
         self.absorbed_mass += absorbed
         self.absorbed_vapour += vapour
         self.wall_heat += wall_heat
         self.evaporated_mass += evaporated
         self.transfer_enthalpy += enthalpy
+        self.latent_released += latent
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one step (at most ``dt_max``); returns the step taken."""
@@ -492,7 +499,7 @@ class Simulation:
                 self._kinematics()
             if self.evaporation:
                 self._tally(integrate_transfer(dt, K, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
-                                               self.dT, self.props.cp, self.frozen, self.drho))
+                                               self.dT, self.props.cp, self.frozen, self.drho, self.hv_used))
             if not self.frozen:
                 self._drift(dt)
         self.step_count += 1
@@ -535,7 +542,7 @@ class Simulation:
             mdot_sum += np.multiply(self.mdot, f, out=tmp)
             ptr_sum += np.multiply(self.ptr, f, out=tmp2)
             self._tally(integrate_transfer(dt, f, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
-                                           self.dT, self.props.cp, False, src))
+                                           self.dT, self.props.cp, False, src, self.hv_used))
         self._kick_and_drift_transferred(dt, m0, mdot_sum, ptr_sum, src)
 
     def _kick_and_drift_transferred(self, dt, m0, mdot_sum, ptr_sum, src) -> None:
@@ -586,14 +593,14 @@ class Simulation:
         E0 *= s.T
         ptr_sum[:] = 0.0
         src[:] = 0.0
-        budget = np.zeros(5)
+        budget = np.zeros(6)
         for k in range(stages):
             if k:
                 stage_state(dt, W[k], k, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
                 self.compute_transfer()
             wk = W[stages, k]
             budget += stage_rates(k, K, wk, s.m, s.rho, s.T, s.phase, cp, self.mdot, self.vdot, self.qdot, self.dT,
-                                  Lm, LE, LM, src)
+                                  Lm, LE, LM, src, self.hv_used)
             ptr_sum += np.multiply(self.ptr, wk * K, out=tmp2)
         stage_state(dt, W[stages], stages, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
         self._tally(tuple(dt * budget))
@@ -717,7 +724,7 @@ class Simulation:
 
     # --- restart ------------------------------------------------------------------
     _SCALARS = ("t", "flow_t", "step_count", "dt", "absorbed_mass", "absorbed_vapour", "evaporated_mass", "wall_heat",
-                "transfer_enthalpy", "merges", "refinements", "outlet", "energy0", "mass0", "liquid_mass0", "vapour0")
+                "transfer_enthalpy", "latent_released", "merges", "refinements", "outlet", "energy0", "mass0", "liquid_mass0", "vapour0")
     _ARRAYS = ("wall_impulse", "csf_impulse", "momentum0")
 
     def snapshot(self) -> dict:
@@ -753,6 +760,8 @@ class Simulation:
             self.matched.H = float(snap["scalars"]["matched_H"])
         if "absorbed_vapour" not in snap["scalars"]:  # a checkpoint from before the open far field
             self.absorbed_vapour = self.absorbed_mass
+        if "latent_released" not in snap["scalars"]:  # a checkpoint from before h_v(T)
+            self.latent_released = self.cfg.liquid.latent_heat * self.evaporated_mass
         if "flow_t" not in snap["scalars"]:  # a checkpoint from before the ramp
             self.flow_t = self.t / self.K
         self.colour[:] = self.state.phase == LIQUID
@@ -779,7 +788,8 @@ class Simulation:
         s = self.state
         f = s.phase != BOUNDARY
         sens = float((s.m[f] * self.props.cp[s.phase[f]] * s.T[f]).sum())
-        return sens + self.wall_heat + self.cfg.liquid.latent_heat * self.evaporated_mass - self.transfer_enthalpy
+        latent = self.latent_released if self.hv_table.size else self.cfg.liquid.latent_heat * self.evaporated_mass
+        return sens + self.wall_heat + latent - self.transfer_enthalpy
 
     def mass_error(self) -> float:
         """(fluid + absorbed mass) / initial - 1 (frozen: liquid + gas vapour + absorbed,

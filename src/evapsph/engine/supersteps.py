@@ -137,16 +137,18 @@ def stage_state(dt, w, k, m0, E0, M0, Lm, LE, LM, m, T, Y, M, phase, cp, msum):
 
 
 @njit(cache=True)
-def stage_rates(k, f, wk, m, rho, T, phase, cp, mdot, vdot, qdot, dT, Lm, LE, LM, src):
+def stage_rates(k, f, wk, m, rho, T, phase, cp, mdot, vdot, qdot, dT, Lm, LE, LM, src, hv_used):
     """Store the k-th pass's rates times the clock's factor f (mass, vapour mass and
     E = m c_p T: m c_p dT/dt + c_p mdot T), add its share wk of the density source, and
     return its tallies per unit time weighted by wk: mass and vapour absorbed by the walls, heat
-    conducted into them, evaporated mass, sum of mdot c_p T."""
+    conducted into them, evaporated mass, sum of mdot c_p T, latent heat of the evaporated
+    mass at ``hv_used``."""
     absorbed = 0.0
     vapour = 0.0
     wall_heat = 0.0
     evaporated = 0.0
     enthalpy = 0.0
+    latent = 0.0
     for i in range(phase.size):
         ph = phase[i]
         md = f * mdot[i]
@@ -161,6 +163,7 @@ def stage_rates(k, f, wk, m, rho, T, phase, cp, mdot, vdot, qdot, dT, Lm, LE, LM
         LM[k, i] = f * vdot[i] if ph == GAS else 0.0
         if ph != GAS:
             evaporated -= wk * md
+            latent -= wk * md * hv_used[i]
         enthalpy += wk * md * c * T[i]
         src[i] += wk * rho[i] * md / m[i]
-    return absorbed, vapour, wall_heat, evaporated, enthalpy
+    return absorbed, vapour, wall_heat, evaporated, enthalpy, latent

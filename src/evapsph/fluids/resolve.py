@@ -20,7 +20,8 @@ TYPED, DEFAULT = "typed", "default"
 @dataclass
 class Resolved:
     """What resolution added: the filled case, each property's source, and the liquid's
-    saturation curve (T, p_sat, h_v) where its law is the library's."""
+    saturation curve (T, p_sat, h_v) where its law is the library's (h_v None where the
+    case types its latent heat)."""
     data: dict
     sources: dict[tuple[str, str], str] = field(default_factory=dict)
     curve: tuple | None = None
@@ -79,8 +80,11 @@ def resolve(data: dict, defaults: dict[str, dict]) -> Resolved:
                                  f"at {T:g} K, {p:g} Pa")
     curve = None
     if liq.get("saturation") == "library" and "liquid" in names:
-        curve = library.saturation_curve(names["liquid"])
-        sources[("liquid", "saturation")] = f"{library.library_version()}, {names['liquid']} saturation curve"
+        T, p_sat, h_v = library.saturation_curve(names["liquid"])
+        typed = sources.get(("liquid", "latent_heat")) == TYPED  # a typed latent heat stays the energy equation's
+        curve = (T, p_sat, None if typed else h_v)
+        sources[("liquid", "saturation")] = (f"{library.library_version()}, {names['liquid']} saturation curve"
+                                             + ("" if typed else " and h_v(T)"))
     if names:
         out["liquid"], out["gas"] = liq, gas
     return Resolved(out, sources, curve)

@@ -21,7 +21,9 @@ from the fluid's lowest temperature to 1 K below its critical point (1024 points
 is nearly linear in 1/T, so linear interpolation is close), extrapolated linearly from the
 end intervals, X_s = p_sat / p.
 
-The latent heat of the energy equation stays ``latent_heat`` whatever the law.
+The energy equation's latent heat is ``latent_heat`` under the first two laws; under the
+library's it is the library's h_v(T), tabulated on the same grid, at each liquid particle's
+temperature (the budget sums h_v(T) dm), unless the case types ``latent_heat``.
 
 Liquid particles carry Y_l = Y_s(T_l); it is not evolved. Y_s -> 1 as T -> T_b, where
 the quasi-steady model breaks down: Y_s is capped (``evaporation.saturation_cap``,
@@ -43,7 +45,7 @@ P_ATM = 101325.0
 #: the saturation laws (``[liquid] saturation``)
 LAWS = {"clausius-clapeyron": 0, "antoine": 1, "library": 2}
 #: the table of laws 0 and 1, which read none
-NO_TABLE = np.zeros(3)
+NO_TABLE = np.zeros(0)
 #: Antoine's pressure units in Pa
 PRESSURE_UNITS = {"Pa": 1.0, "kPa": 1e3, "bar": 1e5, "MPa": 1e6, "atm": P_ATM, "mmHg": P_ATM / 760.0}
 
@@ -108,16 +110,21 @@ class Saturation:
 
     def __init__(self, h_v, M_v, M_a, T_b, p_ratio=1.0, cap=0.95, antoine=None, curve=None):
         """Clausius-Clapeyron; with ``antoine`` = (A, B, C, unit [Pa], base, Celsius) and
-        ``p_ratio`` = 1 / p [1/Pa], Antoine's law; with ``curve`` = (T, p_sat [Pa]) on a
-        uniform grid of 1/T and ``p_ratio`` = 1 / p, the tabulated curve."""
+        ``p_ratio`` = 1 / p [1/Pa], Antoine's law; with ``curve`` = (T, p_sat [Pa], h_v [J/kg])
+        on a uniform grid of 1/T and ``p_ratio`` = 1 / p, the tabulated curve and h_v(T)."""
         law, A, B, C, table = 0, 0.0, 0.0, 0.0, NO_TABLE
+        #: h_v(T) of the library's law on the same grid (empty: the constant h_v)
+        self.latent_table = NO_TABLE
         if antoine is not None:
             a, b, c, unit, base, celsius = antoine
             ln_base = math.log(base)
             law, A, B, C = 1, a * ln_base, b * ln_base, c - (273.15 if celsius else 0.0)
             p_ratio = unit * p_ratio
         elif curve is not None:
-            law, table = 2, make_table(1.0 / np.asarray(curve[0]), np.log(curve[1]))
+            u = 1.0 / np.asarray(curve[0], dtype=np.float64)
+            law, table = 2, make_table(u, np.log(curve[1]))
+            if len(curve) > 2 and curve[2] is not None:
+                self.latent_table = make_table(u, curve[2])
         self.args = (law, float(h_v), float(M_v), float(M_a), float(T_b), float(p_ratio), float(cap),
                      float(A), float(B), float(C), table)
 
@@ -131,9 +138,8 @@ class Saturation:
             return cls(liq.latent_heat, liq.molar_mass, gas.molar_mass, liq.boiling_point, 1.0 / gas.pressure,
                        cfg.evaporation.saturation_cap, antoine)
         if liq.saturation == "library":
-            T, p_sat, _ = cfg.saturation_curve
             return cls(liq.latent_heat, liq.molar_mass, gas.molar_mass, liq.boiling_point, 1.0 / gas.pressure,
-                       cfg.evaporation.saturation_cap, curve=(T, p_sat))
+                       cfg.evaporation.saturation_cap, curve=cfg.saturation_curve)
         return cls(liq.latent_heat, liq.molar_mass, gas.molar_mass, liq.boiling_point,
                    P_ATM / gas.pressure, cfg.evaporation.saturation_cap)
 
