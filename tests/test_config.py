@@ -92,6 +92,11 @@ def test_cli_bad_input_exits_2_and_writes_nothing(tmp_path):
 def test_cli_cases_and_show_config():
     r = subprocess.run([sys.executable, "-m", "evapsph", "cases"], capture_output=True, text=True)
     assert r.returncode == 0 and "square-droplet" in r.stdout and "droplet-coalescence" in r.stdout
+    # each summary is whole: its first sentence, over the comment's line breaks
+    rows = dict(line.split(None, 1) for line in r.stdout.strip().splitlines())
+    assert rows.keys() == set(builtin_cases())
+    assert all(text.endswith(".") for text in rows.values()), rows
+    assert rows["interacting-evaporation"].endswith("each kept 2 mm from the boundary, to 0.1 s.")
     r = subprocess.run([sys.executable, "-m", "evapsph", "show-config", "square-droplet"],
                        capture_output=True, text=True)
     assert r.returncode == 0

@@ -109,6 +109,20 @@ def main(argv: list[str] | None = None) -> int:
         return 2
 
 
+def case_summary(text: str) -> str:
+    """A case file's summary: the first sentence of its leading comment, whole (it may run
+    over several comment lines)."""
+    import re
+
+    lines = []
+    for line in text.splitlines():
+        if not line.startswith("#"):
+            break
+        lines.append(line[1:].strip())
+    words = " ".join(lines)
+    return re.split(r"(?<=\.)\s+(?=[A-Z])", words, maxsplit=1)[0] if words else ""
+
+
 def _fluids(name: str | None) -> int:
     from evapsph.config import ConfigError
     from evapsph.fluids import FluidError, library
@@ -133,9 +147,10 @@ def _dispatch(args) -> int:
     from evapsph.config import ConfigError, builtin_cases, load_config, to_toml
 
     if args.command == "cases":
-        for name, path in sorted(builtin_cases().items()):
-            first = next((ln[1:].strip() for ln in path.read_text().splitlines() if ln.startswith("#")), "")
-            print(f"{name:26s} {first}")
+        cases = sorted(builtin_cases().items())
+        width = max(len(name) for name, _ in cases)
+        for name, path in cases:
+            print(f"{name:{width}s}  {case_summary(path.read_text())}")
         return 0
     if args.command == "fluids":
         return _fluids(args.name)

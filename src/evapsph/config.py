@@ -97,6 +97,9 @@ class Liquid(_Section):
         "bar", "-", "the pressure unit Antoine's coefficients were fitted in")
     antoine_log: Literal["log10", "ln"] = _f("log10", "-", "the logarithm of Antoine's law")
     antoine_temperature: Literal["K", "C"] = _f("K", "-", "the temperature T + C of Antoine's law is in: K or C")
+    emissivity: float = _f(
+        0.0, "-", "grey-body emissivity of the surface: it absorbs eps sigma_SB (T_w^4 - T_s^4) from surroundings at "
+        "the gas's T0 (physics/radiation.py); 0 = no radiation", ge=0, le=1)
 
 
 class Gas(_Section):

@@ -36,6 +36,7 @@ from evapsph.engine.neighbours import entry, image
 from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
 from evapsph.physics.continuity import density_rate_pair
 from evapsph.physics.energy import conduction_pair, latent_rate
+from evapsph.physics.radiation import net_flux
 from evapsph.physics.saturation import tabulated
 from evapsph.physics.gradient_correction import corrected_offset
 from evapsph.physics.mass_transfer import stefan_Y, transfer_pair
@@ -428,6 +429,73 @@ def _transport_pass(AXIS):
     return transport_pass
 
 
+def _surface_band_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def surface_band_pass(start, end, nbr, g, w, x, m, rho, phase, band, share):
+        """Radiation's first pass (:mod:`evapsph.physics.radiation`): ``band`` = V_i |grad c|_i
+        on every fluid particle (two-sided colour gradient) and, on gas particles, ``share``
+        = sum over liquid neighbours of V_l W_il, the normaliser of the hand-over to them."""
+        for i in prange(m.size):
+            band[i] = 0.0
+            share[i] = 0.0
+            ph_i = phase[i]
+            if ph_i == BOUNDARY:
+                continue
+            c_i = 1.0 if ph_i == LIQUID else 0.0
+            gx = 0.0
+            gy = 0.0
+            sw = 0.0
+            xi = x[i, 0]
+            yi = x[i, 1]
+            for k in range(start[i], end[i]):
+                gk = g[k]
+                if gk == 0.0:
+                    continue
+                j, sj = entry(nbr[k], AXIS)
+                ph_j = phase[j]
+                if ph_j == BOUNDARY:
+                    continue
+                c_j = 1.0 if ph_j == LIQUID else 0.0
+                if c_j == c_i:
+                    continue
+                A_j = m[j] / rho[j]
+                if AXIS:
+                    A_j /= abs(x[j, 0])  # the meridian area of a ring
+                gx += A_j * (c_j - c_i) * gk * (xi - sj * x[j, 0])
+                gy += A_j * (c_j - c_i) * gk * (yi - x[j, 1])
+                if ph_i == GAS:
+                    sw += (m[j] / rho[j]) * w[k]
+            band[i] = (m[i] / rho[i]) * math.sqrt(gx * gx + gy * gy)
+            share[i] = sw
+    return surface_band_pass
+
+
+def _radiation_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def radiation_pass(start, end, nbr, w, m, rho, phase, T, band, share, cp_l, eps, T_w, heat, area, qrad, dT):
+        """Radiation's second pass: each liquid particle's surface area ``area`` (its own
+        band plus its part of its gas neighbours', V_i W_ij / share_j of each), the grey-body
+        heat it absorbs ``qrad`` [W/m, W/rad], and its share of dT/dt (added to ``dT`` when
+        ``heat``): :mod:`evapsph.physics.radiation`."""
+        for i in prange(m.size):
+            area[i] = 0.0
+            qrad[i] = 0.0
+            if phase[i] != LIQUID:
+                continue
+            a = band[i]
+            V_i = m[i] / rho[i]
+            for k in range(start[i], end[i]):
+                j, sj = entry(nbr[k], AXIS)
+                if phase[j] == GAS and share[j] > 0.0 and w[k] > 0.0:
+                    a += band[j] * V_i * w[k] / share[j]
+            area[i] = a
+            q = net_flux(eps, T_w, T[i]) * a
+            qrad[i] = q
+            if heat:
+                dT[i] += q / (m[i] * cp_l)
+    return radiation_pass
+
+
 @njit(cache=True, parallel=True)
 def hoop_curvature_pass(start, end, nbr, w, x, V, normal, unit_normal, w0, kappa):
     """Axisymmetric runs: the azimuthal curvature -n_r / r added to ``kappa`` on the band,
@@ -456,13 +524,14 @@ def hoop_curvature_pass(start, end, nbr, w, x, V, normal, unit_normal, w0, kappa
 #: planar variant reads its neighbour entries as particles and multiplies by no ring
 #: weight (measured: the axisymmetric branches cost the planar kinematic pass 18 %,
 #: benchmarks/README.md), and the axisymmetric one decodes the mirror images
-_FACTORIES = (_normals_pass, _curvature_pass, _smooth_curvature_pass, _force_pass, _kinematic_pass, _transport_pass)
+_FACTORIES = (_normals_pass, _curvature_pass, _smooth_curvature_pass, _force_pass, _kinematic_pass, _transport_pass,
+              _surface_band_pass, _radiation_pass)
 PLANAR = SimpleNamespace(**{f.__name__[1:]: f(False) for f in _FACTORIES})
 AXISYMMETRIC = SimpleNamespace(**{f.__name__[1:]: f(True) for f in _FACTORIES}, hoop_curvature_pass=hoop_curvature_pass)
 
 
 def passes(axisymmetric: bool) -> SimpleNamespace:
     """The pair passes for a geometry: ``normals_pass``, ``curvature_pass``,
-    ``smooth_curvature_pass``, ``force_pass``, ``kinematic_pass``, ``transport_pass``
-    (and, axisymmetric, ``hoop_curvature_pass``)."""
+    ``smooth_curvature_pass``, ``force_pass``, ``kinematic_pass``, ``transport_pass``,
+    ``surface_band_pass``, ``radiation_pass`` (and, axisymmetric, ``hoop_curvature_pass``)."""
     return AXISYMMETRIC if axisymmetric else PLANAR

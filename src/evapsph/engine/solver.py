@@ -264,6 +264,9 @@ class Simulation:
         self.wall_heat = 0.0          # heat conducted into the walls [J/m]
         self.transfer_enthalpy = 0.0  # sum of mdot c_p T dt: sensible heat moved with mass [J/m]
         self.latent_released = 0.0    # sum of h_v(T) dm over the evaporated mass [J/m] (h_v(T) tabulated)
+        self.radiation_heat = 0.0     # heat the surface absorbed from the surroundings [J/m] (physics/radiation.py)
+        self.emissivity = float(cfg.liquid.emissivity) if ev.enabled else 0.0
+        self.rad_power = 0.0          # the last transport pass's absorbed radiation [W/m]
         self.merges = 0
         self.mass0 = float(s.m[s.phase != BOUNDARY].sum())
         n = s.n
@@ -271,6 +274,10 @@ class Simulation:
         self.mdot = np.zeros(n)
         self.vdot = np.zeros(n)       # the vapour part of mdot
         self.hv_used = np.zeros(n)    # the latent heat each liquid particle's transfer took
+        self.surface_area = np.zeros(n)  # the interface area each liquid particle carries (radiation)
+        self.qrad = np.zeros(n)       # the radiation each liquid particle absorbs [W/m]
+        self.band = np.zeros(n)       # V |grad c| of the colour band, and the gas side's hand-over weights
+        self.band_share = np.zeros(n)
         self.dT = np.zeros(n)
         self.interface = np.zeros(n, np.int8)
         self.lap_corr = np.ones(n)
@@ -427,6 +434,13 @@ class Simulation:
                                    self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr,
                                    self.exchange / self.clock_factor() if self.exchange else 0.0,
                                    self.props.rho_ref[GAS], self.vdot, self.hv_table, self.hv_used)
+        if self.emissivity > 0.0:
+            self.passes.surface_band_pass(nl.start, nl.end, nl.nbr, nl.g, nl.w, s.x, s.m, s.rho, phase,
+                                          self.band, self.band_share)
+            self.passes.radiation_pass(nl.start, nl.end, nl.nbr, nl.w, s.m, s.rho, phase, s.T, self.band,
+                                       self.band_share, float(self.props.cp[LIQUID]), self.emissivity,
+                                       self.cfg.gas.T0, ev.heat_transfer, self.surface_area, self.qrad, self.dT)
+            self.rad_power = float(self.qrad.sum()) if ev.heat_transfer else 0.0
         if self.matched is not None:
             self.matched.absorb(s, self.vdot, self.qdot)
 
@@ -500,6 +514,7 @@ class Simulation:
             if self.evaporation:
                 self._tally(integrate_transfer(dt, K, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
                                                self.dT, self.props.cp, self.frozen, self.drho, self.hv_used))
+                self.radiation_heat += dt * (K * self.rad_power)
             if not self.frozen:
                 self._drift(dt)
         self.step_count += 1
@@ -543,6 +558,7 @@ class Simulation:
             ptr_sum += np.multiply(self.ptr, f, out=tmp2)
             self._tally(integrate_transfer(dt, f, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
                                            self.dT, self.props.cp, False, src, self.hv_used))
+            self.radiation_heat += dt * (f * self.rad_power)
         self._kick_and_drift_transferred(dt, m0, mdot_sum, ptr_sum, src)
 
     def _kick_and_drift_transferred(self, dt, m0, mdot_sum, ptr_sum, src) -> None:
@@ -594,6 +610,7 @@ class Simulation:
         ptr_sum[:] = 0.0
         src[:] = 0.0
         budget = np.zeros(6)
+        radiation = 0.0
         for k in range(stages):
             if k:
                 stage_state(dt, W[k], k, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
@@ -601,9 +618,11 @@ class Simulation:
             wk = W[stages, k]
             budget += stage_rates(k, K, wk, s.m, s.rho, s.T, s.phase, cp, self.mdot, self.vdot, self.qdot, self.dT,
                                   Lm, LE, LM, src, self.hv_used)
+            radiation += wk * (K * self.rad_power)
             ptr_sum += np.multiply(self.ptr, wk * K, out=tmp2)
         stage_state(dt, W[stages], stages, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
         self._tally(tuple(dt * budget))
+        self.radiation_heat += dt * radiation
         self._kick_and_drift_transferred(dt, m0, msum, ptr_sum, src)
 
     def _kinematics(self) -> None:
@@ -724,7 +743,7 @@ class Simulation:
 
     # --- restart ------------------------------------------------------------------
     _SCALARS = ("t", "flow_t", "step_count", "dt", "absorbed_mass", "absorbed_vapour", "evaporated_mass", "wall_heat",
-                "transfer_enthalpy", "latent_released", "merges", "refinements", "outlet", "energy0", "mass0", "liquid_mass0", "vapour0")
+                "transfer_enthalpy", "latent_released", "radiation_heat", "merges", "refinements", "outlet", "energy0", "mass0", "liquid_mass0", "vapour0")
     _ARRAYS = ("wall_impulse", "csf_impulse", "momentum0")
 
     def snapshot(self) -> dict:
@@ -784,12 +803,12 @@ class Simulation:
 
     def energy_total(self) -> float:
         """sum m c_p T + heat into the walls + h_v x evaporated mass - sensible heat moved
-        with mass: constant to round-off (physics.md section 10's energy budget)."""
+        with mass - radiation absorbed: constant to round-off (physics.md section 10's energy budget)."""
         s = self.state
         f = s.phase != BOUNDARY
         sens = float((s.m[f] * self.props.cp[s.phase[f]] * s.T[f]).sum())
         latent = self.latent_released if self.hv_table.size else self.cfg.liquid.latent_heat * self.evaporated_mass
-        return sens + self.wall_heat + latent - self.transfer_enthalpy
+        return sens + self.wall_heat + latent - self.transfer_enthalpy - self.radiation_heat
 
     def mass_error(self) -> float:
         """(fluid + absorbed mass) / initial - 1 (frozen: liquid + gas vapour + absorbed,
