@@ -14,6 +14,10 @@ particle the step touches (fluid and wall).
                                     [--models capillary,evaporation] [--set SECTION.KEY=VALUE ...]
                                     [--passes] [--real SECONDS]
 
+``--table FILE`` also writes the results as a markdown table into FILE, between the lines
+``<!-- bench:start -->`` and ``<!-- bench:end -->`` (benchmarks/README.md's current table),
+with the machine, the date and the commit in its header.
+
 ``--passes`` adds the cost of each pass of the step (microseconds per step and share),
 timed by wrapping the solver's calls. ``--real SECONDS`` also runs ``evapsph run`` on the
 model's case (the CLI, with its history, frames, ParaView files and progress bar) for
@@ -158,6 +162,8 @@ def main() -> int:
     ap.add_argument("--passes", action="store_true", help="also time each pass of the step")
     ap.add_argument("--real", type=float, default=0.0, metavar="SECONDS",
                     help="also run `evapsph run` for this much physical time and compare its steady rate")
+    ap.add_argument("--table", metavar="FILE", help="write the results as the markdown table in FILE (between its "
+                    "<!-- bench:start --> and <!-- bench:end --> lines)")
     ap.add_argument("--child", help=argparse.SUPPRESS)
     args = ap.parse_args()
     models = args.models.split(",")
@@ -178,6 +184,7 @@ def main() -> int:
     print(f"evapsph step benchmark, {os.cpu_count()} cores; targets at the paper's resolution: "
           + ", ".join(f"{m} {TARGETS[m] / 1e6:.1f} M particle-steps/s" for m in models if m in TARGETS)
           + (f"; overrides: {' '.join(args.set)}" if args.set else ""))
+    table = []
     print(f"{'threading':12s} {'model':12s} {'dx [mm]':>8s} {'particles':>9s} {'us/step':>9s} {'M p-steps/s':>12s} "
           f"{'(min-max)':>11s} {'(fluid only)':>12s} {'rebuilds/step':>13s} {'vs paper res':>12s}")
     for name in layers:
@@ -197,6 +204,9 @@ def main() -> int:
                   f"{r['particle_steps_per_s_min'] / 1e6:5.2f}-{r['particle_steps_per_s_max'] / 1e6:5.2f} "
                   f"{r['fluid_particle_steps_per_s'] / 1e6:12.2f} "
                   f"{r['neighbour_rebuilds_per_step']:13.3f} {r['particle_steps_per_s'] / base:12.2f}")
+            table.append(f"| {name} | {r['model']} | {r['dx'] * 1e3:g} | {r['particles']} | "
+                         f"{r['seconds_per_step'] * 1e6:.0f} | {r['particle_steps_per_s'] / 1e6:.2f} "
+                         f"({r['particle_steps_per_s_min'] / 1e6:.2f}-{r['particle_steps_per_s_max'] / 1e6:.2f}) |")
         if "axisymmetric" in models and "planar-twin" in models:
             for dx in RESOLUTIONS["axisymmetric"]:
                 a, b = (next(q for q in rows if q["model"] == m and q["dx"] == dx)["particle_steps_per_s"]
@@ -216,13 +226,42 @@ def main() -> int:
                 print(f"{'':12s}    passes of the {model} step at dx = 0.04 mm ({p['us_per_step']:.0f} us/step):")
                 for k, v in sorted(p["passes"].items(), key=lambda kv: -kv[1]):
                     print(f"{'':12s}      {k:24s} {v:8.0f} us {v / p['us_per_step'] * 100:5.1f} %")
+                    table.append(f"| {name} | {model}: {k} | 0.04 | | {v:.0f} | {v / p['us_per_step'] * 100:.1f} % of the step |")
             if f"real-{model}" in extra:
                 r = extra[f"real-{model}"]
                 steady = r["steady_particle_steps_per_s"]
                 print(f"{'':12s}    real run (`evapsph run {CASES[model]}`, {r['steps']} steps, {r['wall_s']:.1f} s wall): "
                       f"steady {steady / 1e6:.2f} M particle-steps/s = {steady / base:.2f} x the step benchmark; "
                       f"mean with JIT {r['particle_steps_per_s'] / 1e6:.2f} M")
+    if args.table:
+        write_table(args.table, table, " ".join(sys.argv[1:]))
     return 0
+
+
+def _machine() -> str:
+    model = ""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            model = next((ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name")), "")
+    except OSError:
+        pass
+    return f"{model or 'unknown CPU'}, {os.cpu_count()} cores"
+
+
+def write_table(path: str, rows: list[str], argv: str) -> None:
+    """Put ``rows`` under a header (machine, date, commit, command) between FILE's markers."""
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    head = [f"Measured {time.strftime('%Y-%m-%d')} on {_machine()}, commit {commit or 'unknown'}: "
+            f"`python benchmarks/bench_step.py {argv}`. Rates are the median of the timed blocks (slowest-fastest).",
+            "", "| threading | model | dx [mm] | particles | us/step | M particle-steps/s |", "|---|---|---|---|---|---|"]
+    text = open(path).read()
+    start, end = "<!-- bench:start -->", "<!-- bench:end -->"
+    if start not in text or end not in text:
+        raise SystemExit(f"--table {path}: the file has no {start} ... {end} lines to write between")
+    before, rest = text.split(start, 1)
+    after = rest.split(end, 1)[1]
+    with open(path, "w") as fh:
+        fh.write(before + start + "\n" + "\n".join(head + rows) + "\n" + end + after)
 
 
 if __name__ == "__main__":

@@ -15,7 +15,7 @@ from pathlib import Path
 def _threading_defaults() -> None:
     """Unless the user chose a threading layer, use OpenMP with a bounded spin: threads
     spin ~0.1 ms between the back-to-back parallel loops of a step, then sleep, so an
-    idle or shared machine is not held (see benchmarks/README.md for the measurements)."""
+    idle or shared machine is not held (benchmarks/README.md compares the settings)."""
     import os
 
     if "NUMBA_THREADING_LAYER" not in os.environ:

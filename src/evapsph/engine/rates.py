@@ -522,7 +522,7 @@ def hoop_curvature_pass(start, end, nbr, w, x, V, normal, unit_normal, w0, kappa
 
 #: each pair pass compiled twice: AXIS is a compile-time constant of its closure, so the
 #: planar variant reads its neighbour entries as particles and multiplies by no ring
-#: weight (measured: the axisymmetric branches cost the planar kinematic pass 18 %,
+#: weight (with the decode in every pair the planar step cost 1.1 x more,
 #: benchmarks/README.md), and the axisymmetric one decodes the mirror images
 _FACTORIES = (_normals_pass, _curvature_pass, _smooth_curvature_pass, _force_pass, _kinematic_pass, _transport_pass,
               _surface_band_pass, _radiation_pass)
