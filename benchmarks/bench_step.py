@@ -2,7 +2,7 @@
 
 Two models: ``capillary`` (the square-droplet case) and ``evaporation`` (the
 single-evaporation case: the complete model with heat and mass transfer, saturation,
-merging/splitting); and, for the axisymmetric mode's cost (issue 16), ``axisymmetric``
+merging/splitting); and, for the axisymmetric mode's cost, ``axisymmetric``
 (the static sphere, static-droplet-axisymmetric) beside ``planar-twin`` (the static drop
 in the same 0.8 x 1.6 mm box, the same lattice), at dx = 0.02 and 0.01 mm: with both in
 ``--models`` the benchmark prints the ratio of their costs per particle-step. Each runs at the paper's resolution (dx = 0.04 mm, 60 x 60 lattice
@@ -56,7 +56,7 @@ CASES = {"capillary": "square-droplet", "evaporation": "single-evaporation",
 #: further overrides of a model's case, and its two resolutions (the paper's and 4x the particles)
 MODEL_SETS = {"planar-twin": ["domain.width=8e-4", "domain.height=1.6e-3", "droplets.0.x=4e-4"]}
 RESOLUTIONS = {"axisymmetric": (2e-5, 1e-5), "planar-twin": (2e-5, 1e-5)}
-#: the axisymmetric step's cost per particle-step over the planar one's (issue 16)
+#: the axisymmetric step's cost per particle-step over the planar one's
 AXIS_BOUND = 1.3
 
 

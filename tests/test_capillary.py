@@ -242,7 +242,7 @@ def test_fast_twin_viscous_coalescence_rounds():
 
 
 def test_rayleigh_period_formula():
-    """validation.md: T_2 = 1.56 ms, T_3 = 0.78 ms for R = 0.3 mm."""
+    """Rayleigh (docs/theory.md): T_2 = 1.56 ms, T_3 = 0.78 ms for R = 0.3 mm."""
     assert abs(V.rayleigh_period(2, 0.0728, 1000, 1.2, 3e-4) - 1.56e-3) < 0.01e-3
     assert abs(V.rayleigh_period(3, 0.0728, 1000, 1.2, 3e-4) - 0.78e-3) < 0.01e-3
 

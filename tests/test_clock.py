@@ -1,4 +1,4 @@
-"""The evaporation clock ``[evaporation] acceleration = K`` (issue 14)."""
+"""The evaporation clock ``[evaporation] acceleration = K``."""
 import signal
 import subprocess
 import sys

@@ -1,4 +1,4 @@
-"""Every Python example of the README and the user guide runs as written (issue 15)."""
+"""Every Python example of the README and the user guide runs as written."""
 import os
 import pathlib
 import re

@@ -1,4 +1,4 @@
-"""Heat and mass transfer against analytic solutions, and the budgets (issue 3)."""
+"""Heat and mass transfer against analytic solutions, and the budgets."""
 import math
 
 import numpy as np
@@ -294,7 +294,7 @@ def test_fast_twin_interacting_drops_trend_and_budget():
 
 def test_laplacian_normalisation_on_a_lattice():
     """The Cleary Laplacian 2 sum_j V_j (f_i - f_j) F_ij of f = x^2 + y^2 (exact: 4) reads
-    2.6 % low at h/dx = 1.3 without the eta regularisation (validation.md) and 3.6 % low
+    2.6 % low at h/dx = 1.3 without the eta regularisation (docs/theory.md) and 3.6 % low
     with it; with the moment normalisation c_i of the kernel refresh it is exact to
     round-off on the lattice."""
     from evapsph.physics.kernels import KERNEL_IDS, normalisation, support_radius
@@ -318,7 +318,7 @@ def test_laplacian_normalisation_on_a_lattice():
     F = g * r2 / (r2 + eta2)
     unregularised = 2 * np.sum(V[js] * (f[i] - f[js]) * g)
     plain = 2 * np.sum(V[js] * (f[i] - f[js]) * F)
-    assert unregularised / 4 - 1 == pytest.approx(-0.026, abs=0.002)  # validation.md's figure
+    assert unregularised / 4 - 1 == pytest.approx(-0.026, abs=0.002)  # the reference figure (docs/theory.md)
     assert plain / 4 - 1 == pytest.approx(-0.036, abs=0.002)          # with eta^2 = 0.01 h^2 in F
     assert corr[i] * plain == pytest.approx(4.0, rel=1e-12)
 

@@ -66,7 +66,7 @@ def test_zero_first_moment_on_a_lattice(name):
 
 @pytest.mark.parametrize("hdx,expected", [(1.2, 1.083), (1.3, 1.065), (1.5, 1.045)])
 def test_lattice_summation_bias_of_the_hyperbolic_kernel(hdx, expected):
-    """validation.md: sum_j V_j W_ij on a square lattice."""
+    """The reference lattice sums (docs/model.md section 1): sum_j V_j W_ij on a square lattice."""
     i = np.arange(-5, 6)
     X, Y = np.meshgrid(i * 1.0, i * 1.0)
     w, _ = kernel_values(0, np.hypot(X, Y).ravel(), hdx, normalisation(0, hdx, 2))

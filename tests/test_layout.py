@@ -1,4 +1,4 @@
-"""The package layout shows the model: imports run one way, from the physics up (issue 15)."""
+"""The package layout shows the model: imports run one way, from the physics up."""
 import ast
 import pathlib
 

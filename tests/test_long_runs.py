@@ -1,4 +1,4 @@
-"""Checkpoints, bit-identical resume after SIGKILL, signals, atomic output (issue 4)."""
+"""Checkpoints, bit-identical resume after SIGKILL, signals, atomic output."""
 import os
 import signal
 import subprocess

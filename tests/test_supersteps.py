@@ -1,4 +1,4 @@
-"""RKL2 super-steps of the sub-cycled transport (engine/supersteps.py, issue 14)."""
+"""RKL2 super-steps of the sub-cycled transport (engine/supersteps.py)."""
 import numpy as np
 import pytest
 

@@ -1,4 +1,4 @@
-"""The sphere's references (analysis/theory.py, for the axisymmetric mode of issue 16),
+"""The sphere's references (analysis/theory.py, for the axisymmetric mode),
 each checked against an independent derivation: an ODE integration, a known limit, or the
 formula as the issue states it."""
 import math

@@ -87,7 +87,7 @@ def test_the_d2_law_holds_where_diffusion_is_fast_against_the_life():
 
 def test_early_flux_is_the_transient_stefan_diffusion_of_a_flat_interface():
     """A frozen isothermal cylinder whose diffusion length sqrt(D t) is below 1e-3 R: the
-    flux is rho_g phi sqrt(D/t) (validation.md, with sqrt(pi) phi e^phi^2 erfc(-phi) = B),
+    flux is rho_g phi sqrt(D/t) (docs/theory.md, with sqrt(pi) phi e^phi^2 erfc(-phi) = B),
     within 0.5 % (curvature adds about sqrt(pi D t)/(2 R))."""
     p = _problem(1, R0=1e-2, R_inf=2e-2, frozen=True, heat_transfer=False)
     times = np.array([2.5e-5, 5e-5, 1e-4]) * 1e-2  # sqrt(D t) = 2.2e-7 .. 4.5e-7 m

@@ -172,9 +172,9 @@ class Numerics(_Section):
     shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
     pressure_average: Literal["volume", "density"] = _f(
-        "volume", "-", "pair pressure of eq. 4: V_i^2 p_i + V_j^2 p_j (Hu & Adams 2006) or the density-weighted p~_ij (physics.md)")
+        "volume", "-", "pair pressure of eq. 4: V_i^2 p_i + V_j^2 p_j (Hu & Adams 2006) or the density-weighted p~_ij (docs/model.md)")
     viscosity: Literal["laplacian", "full"] = _f(
-        "laplacian", "-", "viscous pair term: mu~ F_ij u_ij of eq. 4 (laplacian, physics.md) or (d+2) mu~ (u_ij.r_ij) grad W/(r^2+eta^2) (full, Monaghan-Cleary: the viscous stress of an incompressible flow, its dissipation and its free-surface traction)")
+        "laplacian", "-", "viscous pair term: mu~ F_ij u_ij of eq. 4 (laplacian, docs/model.md section 4) or (d+2) mu~ (u_ij.r_ij) grad W/(r^2+eta^2) (full, Monaghan-Cleary: the viscous stress of an incompressible flow, its dissipation and its free-surface traction)")
     gradient_correction: bool = _f(
         False, "-", "kernel gradient correction (Bonet & Lok) of the pair pressure and the CSF colour gradient: removes the lattice's shear modulus (false = eq. 4 as printed)")
     cross_phase_pressure: Literal["balanced", "capillary", "plain"] = _f(
@@ -190,13 +190,13 @@ class Numerics(_Section):
     normal_threshold: float = _f(1.0e-4, "-", "xi * h: normals with |n| <= xi are dropped (paper 1e-4; Morris 0.01)", ge=0)
     artificial_stress_eps: float = _f(0.3, "-", "eps1 of eq. 19: coefficient for tension, p < 0 (0 = off)", ge=0)
     artificial_stress_eps2: float = _f(
-        0.0, "-", "eps2 of eq. 19: coefficient for compression, p > 0 (0 = Monaghan's fluid form, default; 0.3 = physics.md)", ge=0)
+        0.0, "-", "eps2 of eq. 19: coefficient for compression, p > 0 (0 = Monaghan's fluid form, default; 0.3 = the reading of eqs. 17-19 with both coefficients)", ge=0)
     artificial_stress_pressure: Literal["gauge", "absolute"] = _f(
         "gauge", "-", "pressure in S_k of eq. 19: p - p_r (default) or p as in the paper")
     artificial_stress_n: int = _f(4, "-", "exponent n of f_ij in eq. 17", ge=1, le=12)
     eta: float = _f(0.1, "-", "eta / h in the viscous term's regularisation", gt=0)
     wall_pressure: Literal["reference", "fluid"] = _f(
-        "reference", "-", "the walls' pressure in eq. 4: p_r (reference, physics.md) or the fluid's next to them, "
+        "reference", "-", "the walls' pressure in eq. 4: p_r (reference, docs/model.md section 8) or the fluid's next to them, "
         "extrapolated (fluid, Adami, Hu & Adams 2012)")
     ring_refinement: bool = _f(
         True, "-", "axisymmetric runs: split rings the flow spread thin, merge rings it crowded (physics/ring_refinement.py; "
@@ -216,7 +216,7 @@ ACCELERATION_MAX = 1000.0
 
 
 class Evaporation(_Section):
-    """Heat and mass transfer, physics.md sections 5-8 (off: the capillary engine only)."""
+    """Heat and mass transfer, docs/model.md sections 5-8 (off: the capillary engine only)."""
     enabled: bool = _f(False, "-", "heat and mass transfer (eqs. 5-7, 9-12) and merging/splitting")
     acceleration: float = _f(
         1.0, "-", "evaporation clock K: every transport rate (conduction, latent heat, vapour transfer, the walls' "

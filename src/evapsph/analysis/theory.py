@@ -1,4 +1,4 @@
-"""Reference solutions that nobody tuned (``../shared/validation.md``), callable by users
+"""Reference solutions that nobody tuned (docs/theory.md, reference solutions), callable by users
 and drawn as lines on the evaporation plots.
 
 Evaporation of a drop in stagnant gas with a Spalding number B = (Y_s - Y_inf)/(1 - Y_s):
@@ -35,7 +35,7 @@ from scipy.special import erf, erfc
 # inner conformal radius of a square of side a about its centre, from the Schwarz-
 # Christoffel map of the unit disk f(z) = C int dz / sqrt(1 + z^4): the corner
 # a/sqrt(2) = C K, K = int_0^1 dt/sqrt(1 - t^4) = Gamma(1/4)^2 / (4 sqrt(2 pi)), and
-# the conformal radius is |f'(0)| = C. (0.59017 a, in validation.md, is the square's
+# the conformal radius is |f'(0)| = C. (0.59017 a, often quoted, is the square's
 # logarithmic capacity: the exterior problem, not a source inside the box.)
 SQUARE_CONFORMAL = 1.0 / (math.sqrt(2.0) * math.gamma(0.25) ** 2 / (4.0 * math.sqrt(2.0 * math.pi)))  # 0.53935
 
@@ -92,7 +92,7 @@ def radius_2d(t, R0, R_inf, rho_l, rho_g, D, Y_s, Y_inf=0.0):
     return out if np.ndim(t) else float(out[0])
 
 
-# --- 3D: the sphere (the references of the axisymmetric mode, issue 16) ----------------
+# --- 3D: the sphere (the references of the axisymmetric mode) ----------------------
 def laplace_jump_sphere(sigma: float, R: float) -> float:
     """Pressure jump across a spherical interface, 2 sigma / R (the planar drop's is sigma / R)."""
     return 2.0 * sigma / R

@@ -1,5 +1,5 @@
 """Initial particle layouts: a lattice filling the box, drops cut out of it, and the
-fixed wall layers around it (physics.md section 8).
+fixed wall layers around it (docs/model.md section 8).
 
 ``domain.lattice = "square"``: particles at the centres of a square lattice of spacing dx,
 each with the volume dx^2 and the mass rho0 dx^2. ``"hexagonal"``: rows of a triangular

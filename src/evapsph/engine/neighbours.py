@@ -137,7 +137,7 @@ def _refresh_kernel(AXIS):
         particle, it also gets the Laplacian normalisation of the transport pass,
         c_i = -2 / sum_j V_j r_ij^2 F_ij, F_ij = g r^2 / (r^2 + eta2): 1 in the continuum,
         1.037 on the h/dx = 1.3 lattice, where the Cleary Laplacian with F_ij reads 3.6 % low
-        (2.6 % without eta, validation.md; both measured in the tests). If ``grad_corr`` has a
+        (2.6 % without eta, docs/theory.md; both measured in the tests). If ``grad_corr`` has a
         row per particle, it gets the gradient correction L_i = -M_i^{-1} of
         :mod:`evapsph.physics.gradient_correction`, M_i = sum_j V_j r_ij (x) grad_i W_ij."""
         r2max = support * support

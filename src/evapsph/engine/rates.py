@@ -1,5 +1,5 @@
 """The fused pair loops: each gather pass over the neighbour list evaluates the pair
-functions of several models for every particle i (physics.md section 10). Each pass is
+functions of several models for every particle i (docs/model.md section 10). Each pass is
 built twice from one source, for planar and for axisymmetric runs; :func:`passes` gives a
 geometry's set (the passes below by name).
 

@@ -1,4 +1,4 @@
-"""The solver: orders the models of one step (physics.md section 10) and integrates.
+"""The solver: orders the models of one step (docs/model.md section 10) and integrates.
 
 One step:
 
@@ -803,7 +803,7 @@ class Simulation:
 
     def energy_total(self) -> float:
         """sum m c_p T + heat into the walls + h_v x evaporated mass - sensible heat moved
-        with mass - radiation absorbed: constant to round-off (physics.md section 10's energy budget)."""
+        with mass - radiation absorbed: constant to round-off (docs/model.md section 10's energy budget)."""
         s = self.state
         f = s.phase != BOUNDARY
         sens = float((s.m[f] * self.props.cp[s.phase[f]] * s.T[f]).sum())

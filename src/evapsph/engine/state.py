@@ -1,6 +1,6 @@
 """Particle state: one flat array per field, indexed by particle.
 
-Phases: ``GAS = 0``, ``LIQUID = 1``, ``BOUNDARY = 2`` (fixed wall particles, physics.md
+Phases: ``GAS = 0``, ``LIQUID = 1``, ``BOUNDARY = 2`` (fixed wall particles, docs/model.md
 section 8). Material properties live in per-phase tables (:class:`PhaseTable`), indexed by
 the phase id, so the particle loops look them up without branching on the phase.
 The thermal and species fields (T, Y, vapour mass M = m Y) are part of the state from

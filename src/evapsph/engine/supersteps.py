@@ -3,7 +3,7 @@ J. Comput. Phys. 257, 594-626, eqs. 17-22).
 
 Under the evaporation clock one flow step dt carries K dt of transport, which can exceed
 the transport's explicit limit dt_e (the conduction and diffusion limits of
-physics.md section 9) many times over. Forward-Euler sub-cycling then takes
+docs/model.md section 9) many times over. Forward-Euler sub-cycling then takes
 n = ceil(K dt / dt_e) transport passes. The s-stage Runge-Kutta-Legendre scheme of second
 order is stable for a super-step of up to dt_e (s^2 + s - 2)/4, so it needs only
 s ~ 2 sqrt(K dt / dt_e) passes: 7 instead of 12 at the paper's finest resolution.

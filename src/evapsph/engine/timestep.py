@@ -1,4 +1,4 @@
-"""Time-step limits, physics.md section 9.
+"""Time-step limits, docs/model.md section 9.
 
 dt = min( CFL h / c_max,                       acoustic (the paper's only limit)
           0.125 h^2 / nu_max,                  viscous

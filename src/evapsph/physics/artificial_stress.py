@@ -1,4 +1,4 @@
-"""Artificial stress, paper eqs. (17)-(19) (Qiang et al.; Monaghan's form), physics.md
+"""Artificial stress, paper eqs. (17)-(19) (Qiang et al.; Monaghan's form), docs/model.md
 section 4. Applied between particles of the same phase:
 
     a_AS,i = -(1/m_i) sum_j (V_i^2 + V_j^2) f_ij^n R~_ij grad_i W_ij
@@ -8,7 +8,7 @@ section 4. Applied between particles of the same phase:
 
 eps1 = 0.3 (``artificial_stress_eps``) acts in tension, where the tensile instability is.
 eps2 (``artificial_stress_eps2``) defaults to 0, Monaghan's (2000) form for fluids, not to
-physics.md's 0.3: applied between same-phase particles only, a compressive S_k pushes the
+the 0.3 of eqs. 17-19 read with both coefficients: applied between same-phase particles only, a compressive S_k pushes the
 liquid's interface band outwards by about 0.3 x the Laplace gauge pressure that nothing on
 the gas side answers. Measured with the balanced pair pressure: eps2 = 0.3 takes the static
 drop's jump from +2.7 % to -6.9 % at R/dx = 15 and leaves the square drop at max/min radius

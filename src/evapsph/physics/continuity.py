@@ -1,4 +1,4 @@
-"""Continuity, paper eq. (3), in the volume form of physics.md section 2.
+"""Continuity, paper eq. (3), in the volume form of docs/model.md section 2.
 
     d rho_i/dt = rho_i sum_j V_j u_ij . grad_i W_ij  +  rho_i mdot_i / m_i
 

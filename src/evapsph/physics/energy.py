@@ -1,4 +1,4 @@
-"""Energy, paper eq. (5), physics.md section 5 (Cleary's conduction form):
+"""Energy, paper eq. (5), docs/model.md section 5 (Cleary's conduction form):
 
     dT_i/dt = (1/c_p,i) sum_j m_j/(rho_i rho_j) k~_ij (T_i - T_j) F_ij + latent_i
     k~_ij   = 4 k_i k_j / (k_i + k_j)        (harmonic: essential at the interface)

@@ -1,7 +1,7 @@
 """Weakly-compressible equation of state, paper eq. (8).
 
 p_i = c_phase^2 (rho_i - rho_ref,phase) + p_r, with p_r = 150 Pa by default, which keeps
-the pressure positive. Wall particles keep p = p_r (physics.md section 8).
+the pressure positive. Wall particles keep p = p_r (docs/model.md section 8).
 """
 from __future__ import annotations
 

@@ -7,7 +7,7 @@
       a_1D = 1/(7h), a_2D = 1/(3 pi h^2), a_3D = 15/(62 pi h^3)
 
   Its derivative does not vanish at s = 0 (a cusp): there is no inflection point
-  and hence no pairing instability (physics.md section 1).
+  and hence no pairing instability (docs/model.md section 1).
 * ``cubic`` -- the M4 cubic spline, 1 - 1.5 q^2 + 0.75 q^3 form, support 2h.
 * ``quintic`` -- Morris' quintic spline, support 3h (the paper's Fig. 4).
 

@@ -1,5 +1,5 @@
 """Vapour transport and interfacial mass transfer, paper eqs. (6), (7), (9)-(12),
-physics.md section 6.
+docs/model.md section 6.
 
 Eq. (9) says a particle's mass changes at mdot = m/(1 - Y) dY/dt, with dY/dt from the
 Fick term of eq. (6). Written pairwise, gas-liquid (eq. 10) and gas-gas (eq. 12) in one

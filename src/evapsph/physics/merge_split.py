@@ -1,4 +1,4 @@
-"""Particle merging and splitting, paper section 3.2, physics.md section 7.
+"""Particle merging and splitting, paper section 3.2, docs/model.md section 7.
 
 With m_ref = rho_ref dx^2 per phase and gamma = m / m_ref:
 

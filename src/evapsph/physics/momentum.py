@@ -1,5 +1,5 @@
 """Momentum, paper eq. (4), in the inter-particle-averaged form for large density
-ratios (Hu & Adams), physics.md section 4:
+ratios (Hu & Adams), docs/model.md section 4:
 
     du_i/dt = (1/m_i) sum_j (V_i^2 + V_j^2) [ -p~_ij grad_i W_ij + mu~_ij F_ij u_ij ] + g
 
@@ -11,7 +11,7 @@ The pair force is antisymmetric, so momentum is conserved pair by pair.
 
 Pair pressure (``numerics.pressure_average``). The default is Hu & Adams' (2006) volume
 form V_i^2 p_i + V_j^2 p_j in place of (V_i^2 + V_j^2) p~_ij. With the density-weighted
-p~_ij of physics.md a gas-liquid pair feels almost only the gas pressure
+p~_ij a gas-liquid pair feels almost only the gas pressure
 (p~ = p_g + (rho_g/rho_l) p_l), so nothing keeps gas out of the liquid: measured on the
 square drop at the paper's resolution, the drop disintegrates within 1.5 ms at density
 ratio 1000 (and at 100), while the volume form keeps it round (max/min radius 1.096 at
@@ -59,7 +59,7 @@ def pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_i, p_j, mu_t, g, rx, ry, qx,
     The pressure acts along g (qx, qy): (qx, qy) = r_ij for eq. 4's grad_i W_ij, or the
     corrected offset of :mod:`evapsph.physics.gradient_correction`.
 
-    ``density_weighted``: (V_i^2 + V_j^2) p~_ij (physics.md); otherwise Hu & Adams'
+    ``density_weighted``: (V_i^2 + V_j^2) p~_ij; otherwise Hu & Adams'
     2006 form V_i^2 p_i + V_j^2 p_j. For a gas-liquid pair the caller passes the liquid's
     pressure as :func:`cross_phase_liquid_pressure` gives it.
 

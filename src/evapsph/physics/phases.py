@@ -1,5 +1,5 @@
 """Phase ids of the particles: ``GAS = 0``, ``LIQUID = 1``, ``BOUNDARY = 2`` (fixed wall
-particles, physics.md section 8). Every per-phase table is indexed by them."""
+particles, docs/model.md section 8). Every per-phase table is indexed by them."""
 
 GAS = 0
 LIQUID = 1

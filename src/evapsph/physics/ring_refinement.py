@@ -1,5 +1,5 @@
 """Ring refinement of the axisymmetric mode: split rings the flow has spread thin, merge
-rings it has crowded (not in the paper; physics.md has no axisymmetric mode; this module
+rings it has crowded (not in the paper; the paper has no axisymmetric mode; this module
 is our addition, docs/axisymmetric.md "Ring refinement").
 
 A ring keeps its mass per radian m as it moves, so its area in the meridian plane,

@@ -1,4 +1,4 @@
-"""Saturation vapour mass fraction at a liquid temperature (physics.md section 6).
+"""Saturation vapour mass fraction at a liquid temperature (docs/model.md section 6).
 
 Clausius-Clapeyron, with the latent heat h_v, the vapour and carrier molar masses M_v,
 M_a, the boiling point T_b at the ambient pressure p_atm and the gas pressure p:

@@ -1,4 +1,4 @@
-"""Same-phase Shepard density filter, paper eq. (20), physics.md section 2.
+"""Same-phase Shepard density filter, paper eq. (20), docs/model.md section 2.
 
     rho_i <- sum_{j same phase} m_j W_ij / sum_{j same phase} V_j W_ij   (self included)
 

@@ -1,5 +1,5 @@
 """Continuum surface force (CSF) with a colour function, paper eqs. (13)-(16),
-physics.md section 4.
+docs/model.md section 4.
 
     c_bar_i = sum_j V_j c_j W_ij                       (13)  all phases, self included
     n_i     = sum_j V_j (c_bar_j - c_bar_i) grad_i W_ij (14)  points into the liquid

@@ -1,6 +1,6 @@
 """The wall particles' pressure in the momentum equation (eq. 4's pair with a wall).
 
-* ``"reference"`` (default, physics.md section 8): every wall particle holds p = p_r.
+* ``"reference"`` (default, docs/model.md section 8): every wall particle holds p = p_r.
 * ``"fluid"``: each wall particle takes the pressure of the fluid next to it, extrapolated
   as in Adami, Hu & Adams (2012, J. Comput. Phys. 231, 7057, their eq. 27, walls at rest):
   p_w = (sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf over the fluid

@@ -1,4 +1,4 @@
-"""XSPH velocity correction, paper eq. (21), applied to positions only (physics.md
+"""XSPH velocity correction, paper eq. (21), applied to positions only (docs/model.md
 section 4):
 
     dr_i/dt = u_i + eps sum_j 2 m_j / (rho_i + rho_j) (u_j - u_i) W_ij,   eps = 0.05

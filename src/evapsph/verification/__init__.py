@@ -1,4 +1,4 @@
-"""Verification against solutions nobody tuned (``shared/validation.md``):
+"""Verification against solutions nobody tuned (docs/theory.md, reference solutions):
 :mod:`.checks` (the :class:`~.checks.Check` record and the signal tools),
 :mod:`.capillary` (static, oscillating, square and coalescing drops),
 :mod:`.evaporation` (contact temperature, diffusion step, Stefan tube, frozen and moving

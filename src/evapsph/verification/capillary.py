@@ -1,4 +1,4 @@
-"""Capillary verification against solutions nobody tuned (validation.md): the static
+"""Capillary verification against solutions nobody tuned (docs/theory.md): the static
 drop's Laplace jump and spurious currents, the mode-n oscillation against Rayleigh and
 Lamb (period and viscous decay), the square drop rounding and the coalescence.
 
@@ -36,7 +36,7 @@ def _at_rest(centre, radius: float, margin: float):
 def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3e-4, box: float = 1.6e-3,
                 **over) -> list[Check]:
     """A drop at rest in a square box of side ``box`` (rounded to whole dx): Laplace jump
-    sigma/R and spurious currents (validation.md)."""
+    sigma/R and spurious currents (docs/theory.md)."""
     dx = radius / r_over_dx
     box = 2 * round(0.5 * box / dx) * dx
     sets = [f"domain.dx={dx!r}", f"domain.width={box!r}", f"domain.height={box!r}",
@@ -127,7 +127,7 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     """The sphere of ``oscillating-droplet-axisymmetric`` (R/dx = 15) started with the
     potential flow of its axisymmetric mode 2: its period from the zero crossings of the
     ring-mass moment sum m (z^2 - r^2 / 2) against Lamb's (theory.lamb_period_sphere), within
-    10 % (issue 16's first criterion; measured -4 %). The deficit that the liquid lattice's
+    10 % (the check's criterion; measured -4 %). The deficit that the liquid lattice's
     shear modulus predicts for the sphere (:func:`evapsph.analysis.lattice.mode2_period_ratio_sphere`,
     -11.9 %), which the scheme with the hoop weight V_j^2 r_j matched, Lamb's period, the
     damped-sine fit's period and decay rate and Lamb's viscous decay rate 5 nu / R^2 go in
@@ -183,7 +183,7 @@ def amplitude_study(r_over_dx: float = 10, end_time: float = 3e-3, amplitudes=(0
 def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.01, radius: float = 3e-4,
                   amplitude: float = 0.1, mode: int = 2, **over) -> list[Check]:
     """Viscous decay of a mode-n oscillation with each viscous pair term, against the
-    irrotational (Lamb) rate 2 n (n - 1) nu / R^2 of validation.md.
+    irrotational (Lamb) rate 2 n (n - 1) nu / R^2 of docs/theory.md.
 
     Eq. 4's Laplacian term dissipates mu |grad u|^2, half of the 2 mu e:e of an
     irrotational flow; the ``"full"`` term dissipates 2 mu e:e. The two runs share the
@@ -242,7 +242,7 @@ def square_drop(kernel: str = "hyperbolic", end_time: float = 5e-3, dx: float | 
 
 
 # The viscous coalescence: mu_l = 0.1 Pa s puts the merged drop's mode-2 decay time
-# R_m^2 / (4 nu) (validation.md, R_m = sqrt(2) R = 0.42 mm) at 0.45 ms, a tenth of the run;
+# R_m^2 / (4 nu) (docs/theory.md, R_m = sqrt(2) R = 0.42 mm) at 0.45 ms, a tenth of the run;
 # with water's 1 mPa s it is 45 ms, and the merged drop still rings at 5 ms.
 VISCOUS_MU = 0.1
 

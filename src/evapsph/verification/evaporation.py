@@ -1,4 +1,4 @@
-"""Verification of heat and mass transfer against analytic solutions (validation.md).
+"""Verification of heat and mass transfer against analytic solutions (docs/theory.md).
 
 One-dimensional problems are strips of particles with symmetry (mirror) walls on the
 left and right and Dirichlet walls at the bottom and top, in the frozen mode (nothing
@@ -235,7 +235,7 @@ def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,
     return checks, hist
 
 
-#: The strong drop (issue 29's first case): planar and isothermal, R = 0.2 mm with Y_s = 0.667
+#: The strong drop: planar and isothermal, R = 0.2 mm with Y_s = 0.667
 #: at its surface (M_v = M_a, h_v M / R_u = 1000 K, T_b = 400 K, T = 344.24 K), a gas ten
 #: times lighter than the liquid (rho_l = 10, rho_g = 1 kg/m^3) with D = 2e-3 m^2/s, in a far
 #: field of 4 R, K = 1, sound speeds "auto". Its vapour's diffusion time R^2 / D = 20 us is
