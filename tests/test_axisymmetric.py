@@ -390,8 +390,8 @@ def test_the_far_field_is_a_sphere_of_wall_held_at_the_gas_state():
 def test_the_moving_sphere_keeps_ring_mass_vapour_and_energy_with_merging():
     """A coarse evaporating sphere, moving, with merging made early (below 0.99 of the
     areal m_ref): ring mass, vapour and energy to 1e-12 over 200 steps, merges included
-    (measured: 10). The merging this early is far from what a run does (below 0.5), and this
-    coarse sphere does not survive it for long: 200 steps is what the budget check needs."""
+    (measured: 10). Merging below 0.99 (a run merges below 0.5) is a stress test of the
+    budgets, not a run to continue."""
     sim = Simulation(load_config(CASE, COARSE + [
         "evaporation.enabled=true", "evaporation.merge_ratio=0.99", "liquid.T0=353.0", "gas.T0=373.0",
         "gas.Y0=0.0"]))
