@@ -25,7 +25,8 @@ def _threading_defaults() -> None:
             os.environ.setdefault("GOMP_SPINCOUNT", "100000")
 
 
-def _parser() -> argparse.ArgumentParser:
+def parser() -> argparse.ArgumentParser:
+    """The command line's parser: every subcommand and its options."""
     p = argparse.ArgumentParser(prog="evapsph", description="2D multiphase SPH for evaporating droplets")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -96,7 +97,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     _threading_defaults()
-    args = _parser().parse_args(argv)
+    args = parser().parse_args(argv)
     from evapsph.config import ConfigError
 
     try:
