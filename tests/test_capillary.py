@@ -320,3 +320,24 @@ def test_balanced_pair_pressure_and_csf_cancel_particle_by_particle():
     liquid_p, gas_p = _drop_at_rest_with_uniform_curvature(**{"numerics.cross_phase_pressure": '"plain"',
                                                               "numerics.csf_gradient": '"smoothed"'})
     assert liquid_p > 0.1 and gas_p > 0.1, (liquid_p, gas_p)
+
+
+def test_a_known_deficit_reads_expected_and_still_counts_as_not_passed():
+    from evapsph.verification.checks import Check
+
+    assert Check("a", 1.05, 1.0, 0.1).result == "pass"
+    assert Check("b", 1.5, 1.0, 0.1).result == "**FAIL**"
+    known = Check("c", 1.5, 1.0, 0.1, expected="the lattice's modulus (docs/verification.md)")
+    assert not known.passed and known.result == "expected: the lattice's modulus (docs/verification.md)"
+    assert Check("d", 1.58, 1.0, 1.1, kind="min").passed and not Check("e", 1.05, 1.0, 1.1, kind="min").passed
+
+
+def test_validate_reports_each_group_as_it_runs():
+    from evapsph.verification.checks import Check
+    from evapsph.verification.report import run_groups
+
+    lines = []
+    done = run_groups([("one", lambda: [Check("x", 1.0, 1.0, 0.1)]), ("two", lambda: [])], lines.append)
+    assert [t for t, _ in done] == ["one", "two"]
+    assert lines[0] == "[1/2] one ..." and lines[1].startswith("[1/2] one: 1/1 pass;") and "left" in lines[1]
+    assert lines[3].startswith("[2/2] two: 0/0 pass;")

@@ -50,9 +50,10 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("case")
     s.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE")
 
-    v = sub.add_parser("validate", help="run the verification cases and write a report with plots")
+    v = sub.add_parser("validate", help="run the verification cases and write a report with plots (all groups: "
+                       "about 1 h 50 min on 2 cores; progress group by group on stderr)")
     v.add_argument("--out", default="validation", help="report directory (default validation/)")
-    v.add_argument("--quick", action="store_true", help="shorter runs (a few minutes)")
+    v.add_argument("--quick", action="store_true", help="shorter runs (about 20 min on 2 cores)")
     v.add_argument("--only", nargs="+", metavar="WORD",
                    help="run only the groups whose title contains one of these words (e.g. --only sphere)")
 
@@ -87,9 +88,10 @@ def parser() -> argparse.ArgumentParser:
     rf.add_argument("--cells", type=int, default=40,
                     help="liquid cells (the gas gets 3 x as many; default 40: d^2 within 1e-5 of the converged)")
 
-    pp = sub.add_parser("paper", help="run every experiment of the paper and write its figures and a report")
+    pp = sub.add_parser("paper", help="run every experiment of the paper and write its figures and a report "
+                        "(about 1 h 45 min on 2 cores with --workers 2)")
     pp.add_argument("--out", default="paper", help="output directory (default paper/)")
-    pp.add_argument("--quick", action="store_true", help="reduced runs that finish in minutes")
+    pp.add_argument("--quick", action="store_true", help="reduced runs (about 6 min on 2 cores)")
     pp.add_argument("--quiet", action="store_true", help="no progress bars")
     pp.add_argument("--workers", type=int, default=1, help="runs of a study at once (default 1)")
     return p
@@ -197,7 +199,8 @@ def _dispatch(args) -> int:
     if args.command == "validate":
         from evapsph.verification.report import validate
 
-        report = validate(Path(args.out), quick=args.quick, only=args.only)
+        report = validate(Path(args.out), quick=args.quick, only=args.only,
+                          progress=lambda line: print(line, file=sys.stderr, flush=True))
         print(f"report: {report}")
         return 0
     if args.command == "plot":

@@ -98,8 +98,12 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
     if angle:
         name += f", crest at {angle:g} deg"
     fit = damped_sine_fit(t, d)
+    default_lattice = (cfg.numerics.kernel == "hyperbolic" and cfg.domain.h_factor == 1.3 and mode == 2
+                       and cfg.domain.lattice == "square" and not cfg.numerics.gradient_correction)
     return [Check(name + ": period", T, ref, 0.10, "s", series={"t": t, key: d},
-                  details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"], "nonaffine_d2": d2})]
+                  details={"fit_period": fit["period"], "fit_decay_rate": fit["decay_rate"], "nonaffine_d2": d2},
+                  expected="the square lattice's shear modulus at h = 1.3 dx, predicted -10.7 % "
+                           "(docs/verification.md)" if default_lattice else "")]
 
 
 def static_sphere(end_time: float = 3e-3, **over) -> list[Check]:
@@ -200,7 +204,9 @@ def viscous_decay(r_over_dx: float = 10, end_time: float = 5e-3, mu: float = 0.0
     return [Check(f"{tag}, viscosity=full: decay rate (numerical damping included)", rates["full"], lamb, 0.20,
                   "1/s", series=series),
             Check(f"{tag}, viscosity=laplacian: decay rate (numerical damping included)", rates["laplacian"],
-                  lamb, 0.20, "1/s", series=series),
+                  lamb, 0.20, "1/s", series=series,
+                  expected="eq. 4's Laplacian term dissipates at about half Lamb's rate; the row below checks "
+                           "that (docs/theory.md, viscous dissipation)"),
             Check(f"{tag}: rate(full) - rate(laplacian), predicted half the Lamb rate",
                   rates["full"] - rates["laplacian"], lamb / 2, 0.15, "1/s", series=series)]
 
@@ -254,7 +260,9 @@ def coalescence(end_time: float = 5e-3, dx: float | None = None, mu: float | Non
     sets = ([f"domain.dx={dx!r}"] if dx else []) + ([f"liquid.mu={mu!r}"] if mu else [])
     sim, rows, area0 = _shape_case("droplet-coalescence", end_time, sets + [f"{k}={v}" for k, v in over.items()])
     name = "coalescence" + (f" (mu_l = {mu:g} Pa s)" if mu else "")
-    return _shape_checks(name, sim, rows, area0, math.sqrt(2) * sim.cfg.droplets[0].radius)
+    # water's merged drop still rings at 5 ms (mode-2 decay time 45 ms): its check is that it
+    # is not yet round; the viscous one's decays within the run, so it must be round
+    return _shape_checks(name, sim, rows, area0, math.sqrt(2) * sim.cfg.droplets[0].radius, ringing=not mu)
 
 
 def merged_drop_ringing(end_time: float = 2e-2, dx: float | None = None, t_fit: float = 2e-3,
@@ -293,7 +301,9 @@ def merged_drop_ringing(end_time: float = 2e-2, dx: float | None = None, t_fit: 
         Check(f"{name}: mode-2 period against Rayleigh for R_m", fit["period"], T_ref, 0.10, "s", series=series,
               details=details),
         Check(f"{name}: mode-2 decay rate against Lamb for R_m", fit["decay_rate"], lamb, 0.20, "1/s",
-              series=series, details=details),
+              series=series, details=details,
+              expected="the scheme's own damping of mode 2 (about 100 1/s at R/dx = 15) dominates water's "
+                       "(docs/verification.md)"),
     ]
 
 
@@ -340,7 +350,7 @@ def merged_sphere_ringing(end_time: float = 5e-3, t_fit: float = 1e-3, every: fl
     ]
 
 
-def _shape_checks(name, sim, rows, area0, r_expected):
+def _shape_checks(name, sim, rows, area0, r_expected, ringing=False):
     t, rnd, darea, pen, rnd_particles, pen_radial = rows.T
     s = sim.state
     r_final = dg.interface_radii(s.x, s.phase, s.m, sim.cfg.domain.dx, rho=s.rho)
@@ -352,7 +362,9 @@ def _shape_checks(name, sim, rows, area0, r_expected):
               "area_change": darea, "penetration_h": pen, "penetration_h (radial)": pen_radial}
     name += _variant(sim.cfg, kernel=False)
     return [
-        Check(f"{name}: max/min interface radius at end", float(rnd[-1]), 1.0, 0.10, "", series=series),
+        (Check(f"{name}: max/min interface radius at end, above 1.1 (mode 2 still ringing)", float(rnd[-1]),
+               1.0, 1.1, "", kind="min", series=series) if ringing else
+         Check(f"{name}: max/min interface radius at end", float(rnd[-1]), 1.0, 0.10, "", series=series)),
         Check(f"{name}: liquid area change", float(abs(darea[-1])), 0.0, 0.02, "", kind="max", series=series),
         Check(f"{name}: deepest gas particle inside liquid / h (any output)", float(pen.max()), 0.0, 1.0, "",
               kind="max", series=series, details={"radial_measure_h": float(pen_radial.max())}),

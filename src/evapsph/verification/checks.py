@@ -19,9 +19,13 @@ class Check:
     reference: float
     tolerance: float
     unit: str = ""
-    kind: str = "relative"  # relative error, "absolute" |measured - reference|, or "max" (measured <= tolerance)
+    kind: str = "relative"  # relative error, "absolute" |measured - reference|, "max" (measured <= tolerance)
+    #                         or "min" (measured >= tolerance)
     details: dict = field(default_factory=dict)
     series: dict = field(default_factory=dict)
+    #: a known deficit, with its reason and where it is explained: the report marks the row
+    #: "expected" instead of FAIL (it still counts as not passed)
+    expected: str = ""
 
     @property
     def error(self) -> float:
@@ -33,7 +37,16 @@ class Check:
 
     @property
     def passed(self) -> bool:
+        if self.kind == "min":
+            return bool(self.measured >= self.tolerance)
         return bool(self.error <= self.tolerance)
+
+    @property
+    def result(self) -> str:
+        """The report's verdict: pass, expected (a known deficit, with its reason) or FAIL."""
+        if self.passed:
+            return "pass"
+        return f"expected: {self.expected}" if self.expected else "**FAIL**"
 
 
 def _variant(cfg, kernel: bool = True, h: bool = True) -> str:
