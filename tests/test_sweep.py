@@ -29,8 +29,11 @@ def test_plan_is_the_product_and_validates_first():
 
 
 def test_local_sweep_runs_skips_and_tabulates(tmp_path):
+    lines = []
     table = sweep("static-droplet", ["numerics.cfl=0.1,0.2"], tmp_path, workers=2, base=BASE, end_time=5e-4,
-                  log=lambda s: None)
+                  log=lines.append)
+    progress = [ln for ln in lines if ln.startswith("[")]
+    assert [ln[:6] for ln in progress] == ["[1/2] ", "[2/2] "] and all("left" in ln for ln in progress)
     rows = _rows(table)
     assert [r["status"] for r in rows] == ["complete", "complete"]
     assert {r["numerics.cfl"] for r in rows} == {"0.1", "0.2"}

@@ -67,7 +67,7 @@ from evapsph.physics.merge_split import merge_and_split, split_candidates
 from evapsph.physics import ring_refinement
 from evapsph.engine.rates import passes
 from evapsph.physics.axisymmetric import hoop_density_rate, hoop_viscous, reflect_at_axis
-from evapsph.physics.saturation import Saturation, ramp_liquid_Y
+from evapsph.physics.saturation import NO_TABLE, Saturation, ramp_liquid_Y
 from evapsph.physics.shepard import shepard_filter
 from evapsph.physics.wall_pressure import fluid_wall_pressure
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
@@ -264,6 +264,7 @@ class Simulation:
         self.wall_heat = 0.0          # heat conducted into the walls [J/m]
         self.transfer_enthalpy = 0.0  # sum of mdot c_p T dt: sensible heat moved with mass [J/m]
         self.latent_released = 0.0    # sum of h_v(T) dm over the evaporated mass [J/m] (h_v(T) tabulated)
+        self.hv_table = NO_TABLE      # h_v(T) of the library's saturation law; empty: latent_heat
         self.radiation_heat = 0.0     # heat the surface absorbed from the surroundings [J/m] (physics/radiation.py)
         self.emissivity = float(cfg.liquid.emissivity) if ev.enabled else 0.0
         self.rad_power = 0.0          # the last transport pass's absorbed radiation [W/m]
@@ -307,7 +308,7 @@ class Simulation:
         if not self.evaporation:
             return
         self.saturation = Saturation.from_config(cfg)
-        self.hv_table = self.saturation.latent_table  # h_v(T) of the library's law; empty: latent_heat
+        self.hv_table = self.saturation.latent_table
         self.saturation.update(s)
         self.k_pair = conductivity_table(self.props.k)
         if ev.laplacian_correction:

@@ -24,7 +24,7 @@ import os
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from evapsph.config import ConfigError, load_config
@@ -155,14 +155,21 @@ def sweep(case: str, vary: list[str], out: "str | Path", *, workers: int = 1, sc
         # runs going on elsewhere (another sweep, a user's `evapsph run`) are waited for last,
         # so the others do not queue behind them
         order = sorted(range(len(args)), key=lambda i: run_in_use(Path(args[i][2])))
-        with ThreadPoolExecutor(max_workers=max(workers, 1)) as pool:  # each task is a subprocess
-            done_rows = list(pool.map(lambda i: run_task(*args[i], threads=threads), order))
         rows = [None] * len(args)
-        for i, row in zip(order, done_rows):
-            rows[i] = row
+        t0 = time.perf_counter()
+        with ThreadPoolExecutor(max_workers=max(workers, 1)) as pool:  # each task is a subprocess
+            futures = {pool.submit(run_task, *args[i], threads=threads): i for i in order}
+            for k, future in enumerate(as_completed(futures)):
+                i = futures[future]
+                rows[i] = future.result()
+                spent = time.perf_counter() - t0
+                left = spent / (k + 1) * (len(args) - k - 1)
+                log(f"[{k + 1}/{len(args)}] {rows[i]['run']}: {rows[i]['status']}; {spent / 60:.1f} min so far, "
+                    f"about {left / 60:.1f} min left")
     for r, row in zip(runs, rows):
         row.update({k: v for k, v in r["values"].items()})
-        log(f"{row['run']}: {row['status']}")
+        if scheduler:
+            log(f"{row['run']}: {row['status']}")
     table = out / "sweep.csv"
     cols = ["run", "status"] + [k for k, _ in varied]
     cols += sorted({k for row in rows for k in row} - set(cols))
