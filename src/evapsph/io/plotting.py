@@ -36,7 +36,7 @@ PAPER_SNAPSHOTS = {
 }
 
 
-def _plt():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -149,7 +149,7 @@ def _panel_size(frame: dict, width: float = 3.0, axis: bool = False) -> tuple[fl
 def snapshot_figure(run: RunData, field: str, path: Path, label: str, frames: list[int] | None = None,
                     cmap: str = "viridis", title: str | None = None) -> Path:
     """Snapshots of one field at several frames, one shared colour scale with its unit."""
-    plt = _plt()
+    plt = pyplot()
     idx = frames if frames is not None else snapshot_times(run)
     data = [run.frame(i) for i in idx]
     axis = _is_axis(run)
@@ -175,7 +175,7 @@ def snapshot_figure(run: RunData, field: str, path: Path, label: str, frames: li
 
 
 def history_figure(run: RunData, path: Path) -> Path:
-    plt = _plt()
+    plt = pyplot()
     h = run.history
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
     t = h["t"] * 1e3
@@ -303,7 +303,7 @@ def d2_figure(run: RunData, path: Path) -> Path:
     from evapsph.analysis import theory as th
     from evapsph.physics.saturation import Saturation
 
-    plt = _plt()
+    plt = pyplot()
     h = run.history
     t = h["t"]
     fig, (ax, axT) = plt.subplots(1, 2, figsize=(11.0, 4.0))
@@ -362,7 +362,7 @@ def compare_figures(runs: list[RunData], out: Path, labels: list[str] | None = N
 
 def _curves(runs, labels, y_of, ylabel: str, title: str, path: Path) -> Path:
     """One curve per run of y_of(run, history) against t."""
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(5.6, 4.0))
     for r, lab in zip(runs, labels):
         ax.plot(r.history["t"], y_of(r, r.history), label=lab)
@@ -379,7 +379,7 @@ def _curves(runs, labels, y_of, ylabel: str, title: str, path: Path) -> Path:
 def initial_distributions(runs: list[RunData], labels: list[str], path: Path) -> Path:
     """The initial particle distributions of several runs (the paper's Fig. 7): the
     particles as dots (their number is the point), a zoom on the drop's edge beside each."""
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(2, len(runs), figsize=(3.0 * len(runs), 6.2), squeeze=False, constrained_layout=True)
     for k, (r, lab) in enumerate(zip(runs, labels)):
         f = r.frame(0)
@@ -408,7 +408,7 @@ def initial_distributions(runs: list[RunData], labels: list[str], path: Path) ->
 def _snapshot_columns(runs, frames, labels, field, path, label, vmin, vmax) -> Path:
     """:func:`snapshot_grid` for axisymmetric runs: one column per run (their boxes are
     tall), the meridian plane mirrored about the axis, a shared height scale."""
-    plt = _plt()
+    plt = pyplot()
     spans = [np.ptp(f["x"][f["phase"] != BOUNDARY], axis=0) for f in frames]
     hmax = max(float(s[1]) for s in spans)
     wsum = sum(2.0 * float(s[0]) for s in spans)
@@ -429,7 +429,7 @@ def _snapshot_columns(runs, frames, labels, field, path, label, vmin, vmax) -> P
 def snapshot_grid(runs: list[RunData], labels: list[str], field: str, path: Path, label: str) -> Path:
     """The last frame of several runs coloured by one field, one shared scale (Figs. 14-15);
     axisymmetric runs side by side, each mirrored about its axis."""
-    plt = _plt()
+    plt = pyplot()
     frames = [r.frame(-1) for r in runs]
     vals = np.concatenate([f[field][f["phase"] != BOUNDARY] for f in frames])
     vmin, vmax = np.percentile(vals, [1, 99])

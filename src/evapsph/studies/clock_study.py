@@ -164,9 +164,9 @@ def _k_ticks(ax, ks) -> None:
 
 
 def _figure(runs: dict, rows: list[dict], path: Path) -> Path:
-    from evapsph.io.plotting import _plt
+    from evapsph.io.plotting import pyplot
 
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 3, figsize=(13, 7.5), constrained_layout=True)
     cmap = plt.get_cmap("viridis")
     Ks = sorted(runs)

@@ -299,16 +299,16 @@ def _start_longest(case: str, path: Path, sets: list[str], end: float, workers: 
     import numba
 
     from evapsph.io.output import run_in_use
-    from evapsph.studies.sweep import _status, run_task
+    from evapsph.studies.sweep import run_status, run_task
 
-    if workers < 2 or _status(path) == "complete" or run_in_use(path):
+    if workers < 2 or run_status(path) == "complete" or run_in_use(path):
         return None
     cores = int(os.environ.get("NUMBA_NUM_THREADS", 0)) or os.cpu_count() or 1
     take = max(1, cores // workers)
     task = threading.Thread(target=run_task, args=(case, sets, str(path), end), kwargs={"threads": take},
                             name="evapsph-longest", daemon=True)
     task.start()
-    while task.is_alive() and not run_in_use(path) and _status(path) != "complete":
+    while task.is_alive() and not run_in_use(path) and run_status(path) != "complete":
         time.sleep(0.2)  # until the run holds its directory: nothing else may start there
     before = numba.get_num_threads()
     numba.set_num_threads(max(1, before - take))

@@ -73,7 +73,7 @@ def run_task(case: str, sets: list[str], out: str, end_time: float | None = None
     """Run (or resume, or skip) one run of a sweep; returns its summary row."""
     out = Path(out)
     wait_for_run(out)  # a run already going in that directory (another sweep, a user) is waited for
-    status = _status(out)
+    status = run_status(out)
     if status != "complete":
         cmd = [sys.executable, "-m", "evapsph", "run", "--quiet"]
         if status is not None and (out / "checkpoint.h5").exists():
@@ -88,7 +88,7 @@ def run_task(case: str, sets: list[str], out: str, end_time: float | None = None
         t0 = time.perf_counter()
         proc = subprocess.run(cmd, env=env, capture_output=True, text=True, preexec_fn=_die_with_parent)
         wall = time.perf_counter() - t0
-        status = _status(out) or "failed"
+        status = run_status(out) or "failed"
         if status == "complete":
             with open(out.parent / "completions.log", "a") as fh:
                 fh.write(f"{out.name}\n")
@@ -110,7 +110,7 @@ def _die_with_parent() -> None:
         pass
 
 
-def _status(out: Path) -> str | None:
+def run_status(out: Path) -> str | None:
     p = out / "status.txt"
     return p.read_text().split("\n", 1)[0].strip() if p.exists() else None
 

@@ -19,7 +19,7 @@ from evapsph.analysis.theory import lamb_decay_rate_sphere, lamb_period_sphere
 from evapsph.config import load_config
 from evapsph.engine.solver import Simulation, SimulationUnstable
 from evapsph.physics.phases import BOUNDARY, LIQUID
-from evapsph.verification.checks import (Check, _advance_sampling, _variant, damped_sine_fit,  # noqa: F401
+from evapsph.verification.checks import (Check, advance_sampling, variant_suffix, damped_sine_fit,  # noqa: F401
     decay_rate, oscillation_period, rayleigh_period)
 
 
@@ -47,16 +47,16 @@ def static_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: float = 3
     sigma, rho_l = cfg.liquid.sigma, cfg.liquid.rho
     centre = (box / 2, box / 2)
 
-    rows = np.array(_advance_sampling(sim, end_time, end_time / 50, _at_rest(centre, radius, 2 * sim.support)))
+    rows = np.array(advance_sampling(sim, end_time, end_time / 50, _at_rest(centre, radius, 2 * sim.support)))
     t, jump, vmax = rows.T
     late = t >= 0.5 * end_time
     dp = float(jump[late].mean())
     u_cap = math.sqrt(sigma / (rho_l * radius))
     series = {"t": t, "jump": jump, "vmax": vmax}
     return [
-        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: Laplace jump", dp, sigma / radius,
+        Check(f"static drop R/dx={r_over_dx:g}{variant_suffix(cfg)}: Laplace jump", dp, sigma / radius,
               0.10 if r_over_dx < 15 else 0.05, "Pa", details={"R/dx": r_over_dx}, series=series),
-        Check(f"static drop R/dx={r_over_dx:g}{_variant(cfg)}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
+        Check(f"static drop R/dx={r_over_dx:g}{variant_suffix(cfg)}: max speed at end / sqrt(sigma/(rho R))", float(vmax[-1] / u_cap),
               0.0, 0.05, "", kind="max", details={"u_cap": u_cap}, series=series),
     ]
 
@@ -77,7 +77,7 @@ def _mode_signal(r_over_dx, end_time, radius, amplitude, mode, over, angle=0.0, 
     sim = Simulation(cfg)
     x0 = sim.state.x.copy()
     inner = (sim.state.phase == LIQUID) & (np.hypot(x0[:, 0] - box / 2, x0[:, 1] - box / 2) < radius - 3 * dx)
-    rows = np.array(_advance_sampling(sim, end_time, end_time / 200, lambda s: (
+    rows = np.array(advance_sampling(sim, end_time, end_time / 200, lambda s: (
         s.t, dg.mode_moment(s.state.x, s.state.phase, s.state.m, mode, angle))))
     d2 = float(np.nanmean(dg.nonaffine_displacement(x0, sim.state.x, inner, dx)))
     return cfg, rows[:, 0], rows[:, 1], d2
@@ -94,7 +94,7 @@ def oscillating_drop(r_over_dx: float = 15, end_time: float = 5e-3, radius: floa
     T = oscillation_period(t, d)
     ref = rayleigh_period(mode, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, radius)
     key = "Ixx-Iyy" if mode == 2 else f"mode-{mode} moment"
-    name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx{_variant(cfg, h=False)}"
+    name = f"mode-{mode} oscillation R/dx={r_over_dx:.3g}, h={cfg.domain.h_factor:g} dx{variant_suffix(cfg, h=False)}"
     if angle:
         name += f", crest at {angle:g} deg"
     fit = damped_sine_fit(t, d)
@@ -116,7 +116,7 @@ def static_sphere(end_time: float = 3e-3, **over) -> list[Check]:
     d = cfg.droplets[0]
     u_cap = math.sqrt(cfg.liquid.sigma / (cfg.liquid.rho * d.radius))
 
-    rows = np.array(_advance_sampling(sim, end_time, 2.5e-4, _at_rest((0.0, d.y), d.radius, 0.5 * d.radius)))
+    rows = np.array(advance_sampling(sim, end_time, 2.5e-4, _at_rest((0.0, d.y), d.radius, 0.5 * d.radius)))
     t, jump, speed = rows.T
     speed = speed / u_cap
     series = {"t": t, "jump / (2 sigma/R)": jump / (2 * cfg.liquid.sigma / d.radius), "max speed / u_cap": speed}
@@ -144,7 +144,7 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     def moment(s):
         return s.t, dg.sphere_moment(s.state.x, s.state.phase, s.state.m, d.y)
 
-    rows = np.array(_advance_sampling(sim, end_time, end_time / 200, moment))
+    rows = np.array(advance_sampling(sim, end_time, end_time / 200, moment))
     t, sig = rows[:, 0], rows[:, 1]
     ref = lamb_period_sphere(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, d.radius)
     fit = damped_sine_fit(t, sig)
@@ -231,7 +231,7 @@ def _shape_case(case: str, end_time: float, overrides: list[str], every: float |
                 dg.gas_penetration(st.x, st.phase, st.m, dx, rho=st.rho) / sm.h) + (
                    (extra(sm),) if extra else ())
 
-    rows = np.array(_advance_sampling(sim, end_time, every or end_time / 25, sample))
+    rows = np.array(advance_sampling(sim, end_time, every or end_time / 25, sample))
     return sim, rows, area0
 
 
@@ -288,7 +288,7 @@ def merged_drop_ringing(end_time: float = 2e-2, dx: float | None = None, t_fit: 
     sel = t >= t_fit
     fit = damped_sine_fit(t[sel], moment[sel])
     series = {"t": t, "Ixx-Iyy": moment, "roundness": rnd, "area_change": darea, "penetration_h": pen}
-    name = f"merged drop ringing to {end_time * 1e3:g} ms" + _variant(cfg, kernel=False)
+    name = f"merged drop ringing to {end_time * 1e3:g} ms" + variant_suffix(cfg, kernel=False)
     if cfg.numerics.viscosity != "laplacian":
         name += f", viscosity={cfg.numerics.viscosity}"
     details = {"lattice_predicted_period_error": predicted_mode2_error(cfg, R_m), "fit": fit,
@@ -329,7 +329,7 @@ def merged_sphere_ringing(end_time: float = 5e-3, t_fit: float = 1e-3, every: fl
         return (sm.t, float((st.m[liq] / st.rho[liq]).sum()), depth.max(initial=0.0) / h,
                 dg.sphere_moment(st.x, st.phase, st.m, zc), st.n)
 
-    t, vol, pen, moment, n = np.array(_advance_sampling(sim, end_time, every, sample)).T
+    t, vol, pen, moment, n = np.array(advance_sampling(sim, end_time, every, sample)).T
     R_m = 2.0 ** (1.0 / 3.0) * cfg.droplets[0].radius
     T_ref = lamb_period_sphere(2, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, R_m)
     sel = t >= t_fit
@@ -360,7 +360,7 @@ def _shape_checks(name, sim, rows, area0, r_expected, ringing=False):
     # it also counts the gas beside a tip or in an open dimple of a non-round body
     series = {"t": t, "roundness": rnd, "roundness (outermost particle)": rnd_particles,
               "area_change": darea, "penetration_h": pen, "penetration_h (radial)": pen_radial}
-    name += _variant(sim.cfg, kernel=False)
+    name += variant_suffix(sim.cfg, kernel=False)
     return [
         (Check(f"{name}: max/min interface radius at end, above 1.1 (mode 2 still ringing)", float(rnd[-1]),
                1.0, 1.1, "", kind="min", series=series) if ringing else

@@ -49,7 +49,7 @@ class Check:
         return f"expected: {self.expected}" if self.expected else "**FAIL**"
 
 
-def _variant(cfg, kernel: bool = True, h: bool = True) -> str:
+def variant_suffix(cfg, kernel: bool = True, h: bool = True) -> str:
     """Name suffix for a run off the default kernel (if ``kernel``), the default h of the
     hyperbolic kernel (if ``h``; a name that states h passes False), lattice or pair gradient."""
     tag = f", {cfg.numerics.kernel} kernel" if kernel and cfg.numerics.kernel != "hyperbolic" else ""
@@ -59,7 +59,7 @@ def _variant(cfg, kernel: bool = True, h: bool = True) -> str:
     return tag + (", gradient-corrected" if cfg.numerics.gradient_correction else "")
 
 
-def _advance_sampling(sim: Simulation, end: float, every: float, sample) -> list:
+def advance_sampling(sim: Simulation, end: float, every: float, sample) -> list:
     out = [sample(sim)]
     k = 1
     while sim.t < end * (1 - 1e-12):
@@ -141,7 +141,7 @@ def decay_rate(t: np.ndarray, signal: np.ndarray) -> float:
     return float(-np.polyfit(tp, np.log(ap), 1)[0])
 
 
-def _guard(name, fn, *args) -> list[Check]:
+def guard(name, fn, *args) -> list[Check]:
     """Run a check; an instability becomes a failed check that carries the message."""
     try:
         return fn(*args)

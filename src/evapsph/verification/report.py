@@ -12,7 +12,7 @@ from evapsph.io.output import atomic_write_text, save_figure
 from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalescence, merged_drop_ringing,
                                             merged_sphere_ringing, oscillating_drop, oscillating_sphere, square_drop, static_drop,
                                             static_sphere, viscous_decay)
-from evapsph.verification.checks import Check, _guard
+from evapsph.verification.checks import Check, guard
 
 
 def validate(out: Path, quick: bool = False, only: list[str] | None = None, progress=None) -> Path:
@@ -28,47 +28,47 @@ def validate(out: Path, quick: bool = False, only: list[str] | None = None, prog
     # the middle of the window where both of the square lattice's moduli are positive
     # (lattice.py: the diagonal one turns negative near h = 1.37 dx): an option, not the default
     h135 = {"domain.h_factor": 1.35}
-    groups.append(("Static drop", lambda: _guard("static drop R/dx=7.5", static_drop, 7.5, end)
-                   + _guard("static drop R/dx=15", static_drop, 15, end)
-                   + _guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal))
-                   + _guard("static drop R/dx=15 (gradient-corrected)", lambda: static_drop(15, end, **corrected))
-                   + _guard("static drop R/dx=7.5, h=1.35 dx", lambda: static_drop(7.5, end, **h135))
-                   + _guard("static drop R/dx=15, h=1.35 dx", lambda: static_drop(15, end, **h135))))
+    groups.append(("Static drop", lambda: guard("static drop R/dx=7.5", static_drop, 7.5, end)
+                   + guard("static drop R/dx=15", static_drop, 15, end)
+                   + guard("static drop R/dx=15 (hexagonal)", lambda: static_drop(15, end, **hexagonal))
+                   + guard("static drop R/dx=15 (gradient-corrected)", lambda: static_drop(15, end, **corrected))
+                   + guard("static drop R/dx=7.5, h=1.35 dx", lambda: static_drop(7.5, end, **h135))
+                   + guard("static drop R/dx=15, h=1.35 dx", lambda: static_drop(15, end, **h135))))
     t_osc = 3.2e-3 if quick else 5e-3
-    groups.append(("Drop oscillations", lambda: _guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
+    groups.append(("Drop oscillations", lambda: guard("mode-2 oscillation R/dx=15", oscillating_drop, 15, t_osc)
                    # a larger h makes the square lattice's modulus small (docs/verification.md): also at h = 1.5 dx
-                   + _guard("mode-2 oscillation R/dx=15, h=1.5 dx",
+                   + guard("mode-2 oscillation R/dx=15, h=1.5 dx",
                             lambda: oscillating_drop(15, t_osc, **{"domain.h_factor": 1.5}))
-                   + _guard("mode-2 oscillation R/dx=15, h=1.35 dx", lambda: oscillating_drop(15, t_osc, **h135))
+                   + guard("mode-2 oscillation R/dx=15, h=1.35 dx", lambda: oscillating_drop(15, t_osc, **h135))
                    # the deficit is the square lattice's elasticity (lattice.py, docs/verification.md)
-                   + _guard("mode-2 oscillation R/dx=15 (hexagonal)", lambda: oscillating_drop(15, t_osc, **hexagonal))
+                   + guard("mode-2 oscillation R/dx=15 (hexagonal)", lambda: oscillating_drop(15, t_osc, **hexagonal))
                    # the corrected pair gradient has no lattice modulus (gradient_correction.py)
-                   + _guard("mode-2 oscillation R/dx=15 (gradient-corrected)",
+                   + guard("mode-2 oscillation R/dx=15 (gradient-corrected)",
                             lambda: oscillating_drop(15, t_osc, **corrected))
-                   + _guard("mode-2 oscillation R/dx=15, cubic kernel",
+                   + guard("mode-2 oscillation R/dx=15, cubic kernel",
                             lambda: oscillating_drop(15, t_osc, **{"numerics.kernel": '"cubic"'}))
                    # mode 4 at the default h, R = 0.3385 mm (the square drop's): R/dx = 17
-                   + _guard("mode-4 oscillation R/dx=17",
+                   + guard("mode-4 oscillation R/dx=17",
                             lambda: oscillating_drop(16.925, 3e-3, 3.385e-4, mode=4))))
-    groups.append(("Viscous decay of drop oscillations", lambda: _guard("mode-2 viscous decay", viscous_decay, 10, t_osc)))
-    groups.append(("Square drop (Figs. 3, 4)", lambda: _guard("square drop (hyperbolic)", square_drop, "hyperbolic", end)
-                   + _guard("square drop (quintic)", square_drop, "quintic", end)
-                   + _guard("square drop (gradient-corrected)", lambda: square_drop("hyperbolic", end, **corrected))
-                   + _guard("square drop, h=1.35 dx", lambda: square_drop("hyperbolic", end, **h135))))
-    groups.append(("Coalescence (Fig. 5)", lambda: _guard("coalescence", coalescence, end)
-                   + _guard("coalescence, viscous", lambda: coalescence(end, mu=VISCOUS_MU))
-                   + _guard("coalescence (gradient-corrected)", lambda: expect(
+    groups.append(("Viscous decay of drop oscillations", lambda: guard("mode-2 viscous decay", viscous_decay, 10, t_osc)))
+    groups.append(("Square drop (Figs. 3, 4)", lambda: guard("square drop (hyperbolic)", square_drop, "hyperbolic", end)
+                   + guard("square drop (quintic)", square_drop, "quintic", end)
+                   + guard("square drop (gradient-corrected)", lambda: square_drop("hyperbolic", end, **corrected))
+                   + guard("square drop, h=1.35 dx", lambda: square_drop("hyperbolic", end, **h135))))
+    groups.append(("Coalescence (Fig. 5)", lambda: guard("coalescence", coalescence, end)
+                   + guard("coalescence, viscous", lambda: coalescence(end, mu=VISCOUS_MU))
+                   + guard("coalescence (gradient-corrected)", lambda: expect(
                        coalescence(end, **corrected), "deepest gas", "the gradient correction lets gas about 1.07 h "
                        "into the merged drop (docs/verification.md); an option, not the default"))
-                   + _guard("coalescence, h=1.35 dx", lambda: coalescence(end, **h135))))
+                   + guard("coalescence, h=1.35 dx", lambda: coalescence(end, **h135))))
     # the water merged drop rings for ~45 ms: its period and decay against theory over 20 ms
     # (the roundness at 5 ms above is what the paper states, not what physics does)
     groups.append(("Merged drop ringing (Fig. 5 to 20 ms)",
-                   lambda: _guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
+                   lambda: guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
     groups.append(("Sphere capillarity (axisymmetric)",
-                   lambda: _guard("static sphere", static_sphere, 3e-3 if quick else 5e-3)
-                   + _guard("oscillating sphere", oscillating_sphere, 3e-3 if quick else 4e-3)
-                   + _guard("merged sphere", merged_sphere_ringing, 5e-3)))
+                   lambda: guard("static sphere", static_sphere, 3e-3 if quick else 5e-3)
+                   + guard("oscillating sphere", oscillating_sphere, 3e-3 if quick else 4e-3)
+                   + guard("merged sphere", merged_sphere_ringing, 5e-3)))
     groups += _evaporation_groups(quick)
     if only:
         groups = select_groups(groups, only)
@@ -220,14 +220,14 @@ def _evaporation_groups(quick: bool) -> list:
     from evapsph.verification import evaporation as ve
 
     def transport():
-        checks = (_guard("contact", ve.contact_temperature) + _guard("diffusion step", ve.diffusion_step)
-                  + _guard("Stefan tube", ve.stefan_tube))
+        checks = (guard("contact", ve.contact_temperature) + guard("diffusion step", ve.diffusion_step)
+                  + guard("Stefan tube", ve.stefan_tube))
         if not quick:
-            checks += _guard("Stefan tube (L = 80 dx)", ve.stefan_tube, 4e-5, 80, 0.4)
+            checks += guard("Stefan tube (L = 80 dx)", ve.stefan_tube, 4e-5, 80, 0.4)
         return checks
 
     def convergence(name, dxs, run, label):
-        checks = [c for dx in dxs for c in _guard(f"{name} dx={dx}", lambda d=dx: [run(d)])]
+        checks = [c for dx in dxs for c in guard(f"{name} dx={dx}", lambda d=dx: [run(d)])]
         if checks:
             checks[-1].series = {"dx [mm]": np.array(dxs[:len(checks)]) * 1e3,
                                  label: np.array([100 * (c.measured / c.reference - 1) for c in checks])}
@@ -238,7 +238,7 @@ def _evaporation_groups(quick: bool) -> list:
         temps = ve.NEAR_BOILING_T[1:2] if quick else ve.NEAR_BOILING_T
         checks = []
         for geometry in ("planar", "axisymmetric"):
-            row = [c for T0 in temps for c in _guard(f"near boiling {geometry} {T0:g} K",
+            row = [c for T0 in temps for c in guard(f"near boiling {geometry} {T0:g} K",
                                                       lambda T0=T0: [ve.near_boiling(geometry, T0)])]
             ran = [c for c in row if "Y_s" in c.details]  # (a run that went unstable has no Y_s)
             if ran:
@@ -267,10 +267,10 @@ def _evaporation_groups(quick: bool) -> list:
             ("Frozen drops near boiling (Y_s up to 0.9) against the exact quasi-steady rate, R/dx = 8",
              lambda: near_boiling(quick)),
             ("Moving drop with heat transfer",
-             lambda: _guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0])),
+             lambda: guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0])),
             ("Strong evaporation against the 1D reference (planar, Y_s = 0.67, rho_l/rho_g = 10, the open far field)",
              lambda: [c for n in ((5.0,) if quick else (5.0, 10.0))
-                      for c in _guard(f"strong drop R/dx = {n:g}", lambda n=n: [ve.strong_drop(n)])])]
+                      for c in guard(f"strong drop R/dx = {n:g}", lambda n=n: [ve.strong_drop(n)])])]
 
 
 def _plot_group(out: Path, title: str, checks: list[Check]):
