@@ -39,9 +39,9 @@ shell's resistance to the walls' contact resistance, R_c / dx >> 1, and it would
 So Q and H_c relax toward what was absorbed by a factor omega = 1 / (1 + 4 A_c g_c / dx)
 a pass (A_c g_c / dx estimates that gain, the 4 a margin; A_c the shell's area at R_c): the error then
 shrinks every pass, and the fixed point is the same. At t = 0 nothing has been absorbed
-and the walls hold T_inf and Y_inf, as the particle far field's do. An earlier reading,
-matching Y and T to the gas a few spacings inside R_c, amplified the walls' own
-discretisation offset by R_c / (depth): +2.3 to +2.7 % on the frozen sphere at R_c = 4 R.
+and the walls hold T_inf and Y_inf, as the particle far field's do. (Matching Y and T to
+the gas a few spacings inside R_c instead amplifies the walls' own discretisation offset
+by R_c / depth: +2.3 to +2.7 % on the frozen sphere at R_c = 4 R.)
 
 What it assumes: the field between R_c and R_inf is quasi-steady and radially symmetric
 about the first drop's centre, so one drop (a config check). Its steady rate is the
