@@ -199,3 +199,20 @@ def test_a_typed_latent_heat_stays_the_energy_equations():
     sim = evapsph.Simulation(evapsph.load_config("single-evaporation", ["domain.dx=8e-5", *LIBRARY_WATER,
                                                                         "liquid.latent_heat=2.3e6"]))
     assert sim.hv_table.size == 0 and sim.cfg.liquid.latent_heat == 2.3e6
+
+
+def test_the_quasi_steady_estimate_sits_at_its_wet_bulb():
+    """Heptane in nitrogen at 741 K and 0.1 MPa (the heptane-drop conditions): the wet-bulb
+    balance 1 + B_T = (1 + B_M)^phi holds at the estimate's T_s, T_s lies below the boiling
+    point, and K = 8 rho D ln(1 + B_M) / rho_l of its reference mixture."""
+    from evapsph.fluids.quasi_steady import evaporation_constant, reference_state
+
+    est = evaporation_constant("n-heptane", "nitrogen", 741.0, 1e5)
+    _, residual = reference_state("n-heptane", "nitrogen", est.T_s, 741.0, 1e5)
+    assert abs(residual) < 1e-8
+    assert 330.0 < est.T_s < library.saturation_temperature("n-Heptane", 1e5)
+    assert est.T_r == pytest.approx(est.T_s + (741.0 - est.T_s) / 3, rel=1e-14)
+    assert est.K == pytest.approx(8 * est.rho * est.D * np.log1p(est.B_M) / est.rho_l, rel=1e-14)
+    assert 0.1 < est.K_mm2_s < 0.5
+    # a pressurised gas: the wet bulb rises toward the higher boiling point
+    assert evaporation_constant("n-heptane", "nitrogen", 741.0, 1e6).T_s > est.T_s + 50

@@ -71,7 +71,8 @@ def library_version() -> str:
     return f"CoolProp {_cp().get_global_param_string('version')}"
 
 
-def _props(out: str, name: str, *state) -> float:
+def props(out: str, name: str, *state) -> float:
+    """CoolProp's PropsSI(out, *state, name) in SI units; a FluidError of one line where it has none."""
     try:
         return float(_cp().PropsSI(out, *state, name))
     except ValueError as err:
@@ -79,11 +80,11 @@ def _props(out: str, name: str, *state) -> float:
 
 
 def molar_mass(name: str) -> float:
-    return _props("M", name)
+    return props("M", name)
 
 
 def critical_point(name: str) -> tuple[float, float]:
-    return _props("Tcrit", name), _props("pcrit", name)
+    return props("Tcrit", name), props("pcrit", name)
 
 
 def saturation_temperature(name: str, p: float) -> float | None:
@@ -91,12 +92,12 @@ def saturation_temperature(name: str, p: float) -> float | None:
     T_c, p_c = critical_point(name)
     if p >= p_c:
         return None
-    return _props("T", name, "P", p, "Q", 0)
+    return props("T", name, "P", p, "Q", 0)
 
 
 def latent_heat(name: str, T: float) -> float:
     """h_v(T) = h(saturated vapour) - h(saturated liquid) at T."""
-    return _props("H", name, "T", T, "Q", 1) - _props("H", name, "T", T, "Q", 0)
+    return props("H", name, "T", T, "Q", 1) - props("H", name, "T", T, "Q", 0)
 
 
 def formula(name: str) -> dict[str, int]:
@@ -151,7 +152,7 @@ def _transport(key: str, name: str, T: float, p: float, section: str, liquid: bo
 def liquid(name: str, T: float, p: float) -> dict[str, tuple[float, str]]:
     """The [liquid] keys of ``name`` as a liquid at T (its T0) and the gas pressure p."""
     T_c, p_c = critical_point(name)
-    T_min = _props("Tmin", name)
+    T_min = props("Tmin", name)
     if T < T_min:
         raise FluidError(f"[liquid] T0 = {T:g} K is below {name.lower()}'s lowest tabulated temperature "
                          f"({T_min:g} K, its triple point or the equation of state's limit); raise [liquid] T0")
@@ -165,11 +166,11 @@ def liquid(name: str, T: float, p: float) -> dict[str, tuple[float, str]]:
     where = _where(name, T, p)
     T_b = saturation_temperature(name, P_ATM)
     return {
-        "rho": (_props("D", name, "T", T, "P", p), where),
+        "rho": (props("D", name, "T", T, "P", p), where),
         "mu": _transport("mu", name, T, p, "liquid", True),
         "k": _transport("k", name, T, p, "liquid", True),
-        "cp": (_props("C", name, "T", T, "P", p), where),
-        "sigma": (_props("I", name, "T", T, "Q", 0), f"{library_version()}, {name} saturated at {T:g} K"),
+        "cp": (props("C", name, "T", T, "P", p), where),
+        "sigma": (props("I", name, "T", T, "Q", 0), f"{library_version()}, {name} saturated at {T:g} K"),
         "latent_heat": (latent_heat(name, T), f"{library_version()}, {name} saturated at {T:g} K"),
         "molar_mass": (molar_mass(name), library_version()),
         "boiling_point": (T_b, f"{library_version()}, {name} saturated at {P_ATM:g} Pa"),
@@ -185,10 +186,10 @@ def gas(name: str, T: float, p: float) -> dict[str, tuple[float, str]]:
                          f"({T_sat:.2f} K): the carrier would condense; raise [gas] T0 or choose another gas")
     where = _where(name, T, p)
     return {
-        "rho": (_props("D", name, "T", T, "P", p), where),
+        "rho": (props("D", name, "T", T, "P", p), where),
         "mu": _transport("mu", name, T, p, "gas", False),
         "k": _transport("k", name, T, p, "gas", False),
-        "cp": (_props("C", name, "T", T, "P", p), where),
+        "cp": (props("C", name, "T", T, "P", p), where),
         "molar_mass": (molar_mass(name), library_version()),
     }
 
@@ -197,7 +198,7 @@ def saturation_curve(name: str, n: int = 1024) -> tuple[np.ndarray, np.ndarray, 
     """T, p_sat(T) and h_v(T) on n points of a uniform grid of 1/T from the fluid's lowest
     temperature to 1 K below its critical point."""
     T_c, _ = critical_point(name)
-    T = 1.0 / np.linspace(1.0 / _props("Tmin", name), 1.0 / (T_c - 1.0), n)
-    p = np.array([_props("P", name, "T", t, "Q", 0) for t in T])
+    T = 1.0 / np.linspace(1.0 / props("Tmin", name), 1.0 / (T_c - 1.0), n)
+    p = np.array([props("P", name, "T", t, "Q", 0) for t in T])
     h = np.array([latent_heat(name, t) for t in T])
     return T, p, h
