@@ -55,16 +55,13 @@ from evapsph.physics import kernels
 from evapsph.analysis.start_up import surface_ramp
 from evapsph.config import Config, ConfigError
 from evapsph.physics.equation_of_state import update_pressure
-from evapsph.physics.open_far_field import leaving
 from evapsph.physics.far_field import MatchedFarField
 from evapsph.engine.geometry import Layout, build_particles
-from evapsph.engine.guard import PROBLEMS, SimulationUnstable, first_bad_particle, particle_bound
+from evapsph.engine.guard import SimulationUnstable, particle_bound  # noqa: F401 (SimulationUnstable: the engine's error)
 from evapsph.engine.neighbours import NeighbourList
 from evapsph.physics.momentum import pair_table
 from evapsph.physics.energy import conductivity_table
 from evapsph.physics.mass_transfer import STEFAN_Y
-from evapsph.physics.merge_split import merge_and_split, split_candidates
-from evapsph.physics import ring_refinement
 from evapsph.engine.rates import passes
 from evapsph.physics.axisymmetric import hoop_density_rate, hoop_viscous, reflect_at_axis
 from evapsph.physics.saturation import NO_TABLE, Saturation, ramp_liquid_Y
@@ -72,6 +69,9 @@ from evapsph.physics.shepard import shepard_filter
 from evapsph.physics.wall_pressure import fluid_wall_pressure
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles, PhaseTable
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits, force_limit, max_acceleration
+from evapsph.engine.audit import Audits
+from evapsph.engine.restart import Restart
+from evapsph.engine.topology import Topology
 from evapsph.engine.supersteps import rkl1_stages, rkl1_weights, rkl2_stages, rkl2_weights, stage_rates, stage_state
 
 
@@ -182,8 +182,10 @@ def force_sums(m, acc, acc_st, phase):
     return wall, csf
 
 
-class Simulation:
-    """A configured particle system that can be stepped.
+class Simulation(Topology, Restart, Audits):
+    """A configured particle system that can be stepped: the integration and the transport
+    stepping here; particle topology (:mod:`evapsph.engine.topology`), checkpoints
+    (:mod:`evapsph.engine.restart`) and audits (:mod:`evapsph.engine.audit`) in their parts.
 
     >>> sim = Simulation(load_config("static-droplet"))
     >>> sim.advance(1e-4)
@@ -545,7 +547,7 @@ class Simulation:
         the whole step's transferred mass and the momentum it carried,
         (m v)_new = m_0 v + dt m_0 a + sum of the sub-steps' carried momentum,
         so mass, vapour, energy and momentum budgets hold as in the single-pass step."""
-        s, num, nl = self.state, self.cfg.numerics, self.neighbours
+        s = self.state
         f = K / nsub
         m0, mdot_sum, ptr_sum, src, tmp, tmp2 = self._sub
         m0[:] = s.m
@@ -641,96 +643,6 @@ class Simulation:
         if self.axis:
             reflect_at_axis(s.x, s.v, s.phase)
 
-    def merge_split(self) -> int:
-        """Section 3.2: merge light liquid particles, split as many heavy gas particles."""
-        s, ev = self.state, self.cfg.evaporation
-        below = ev.merge_ratio * self.m_ref[0]
-        gamma_m = s.m / s.x[:, 0] if self.axis else s.m  # axisymmetric: the areal mass m / r against rho dx^2
-        light = (s.phase == LIQUID) & (gamma_m < below)
-        if not light.any():
-            return 0
-        order = split_candidates(gamma_m, s.phase, self.m_ref[1], int(light.sum()))
-        nl = self.neighbours
-        dx = self.cfg.domain.dx
-        n = merge_and_split(s.x, s.v, s.rho, s.m, s.T, s.Y, s.M, s.phase, nl.start, nl.end, nl.nbr, below, order,
-                            0.5 * ev.split_distance * dx, (ev.split_min_distance * dx) ** 2, self.axis)
-        if n:
-            self.merges += n
-            self.colour[:] = s.phase == LIQUID
-            nl.invalidate()
-        return n
-
-    def let_out(self) -> int:
-        """The open far field's outlet (:func:`evapsph.physics.open_far_field.leaving`): remove
-        the gas particles that crossed into it, their mass, vapour, energy and momentum
-        tallied as the walls'; returns how many left."""
-        s = self.state
-        out = leaving(s.x, s.phase, self.far_centre, self.far_radius, self.cfg.domain.dx)
-        n_out = int(out.sum())
-        if not n_out:
-            return 0
-        m = s.m[out]
-        self.absorbed_mass += float(m.sum())
-        self.absorbed_vapour += float(s.M[out].sum())
-        self.transfer_enthalpy -= float((m * self.props.cp[GAS] * s.T[out]).sum())
-        self.wall_impulse += (m[:, None] * s.v[out]).sum(axis=0)
-        keep = ~out
-        self._reindex({k: a[keep] for k, a in s.as_dict().items()}, np.flatnonzero(keep))
-        self.outlet += n_out
-        return n_out
-
-    def refine_rings(self) -> int:
-        """Axisymmetric runs: split the rings the flow spread thin and merge those it
-        crowded (:mod:`evapsph.physics.ring_refinement`); returns how many changed."""
-        s, num = self.state, self.cfg.numerics
-        nl = self.neighbours
-        if nl.n != s.n:
-            return 0
-        dx = self.cfg.domain.dx
-        splits, sites, merges = ring_refinement.plan(
-            s.x, s.m, s.phase, self.props.rho_ref, nl.start, nl.end, nl.nbr, nl.w, self.layout.cell_area,
-            num.ring_split_above, num.ring_merge_below, 0.5 * dx, (0.4 * dx) ** 2, self.axis)
-        if not (splits.size or merges.size):
-            return 0
-        if s.n + splits.size - merges.shape[0] > self.max_particles:
-            raise SimulationUnstable(
-                f"step {self.step_count} (t = {self.t:.6g} s): ring refinement would raise the particle count to "
-                f"{s.n + splits.size - merges.shape[0]}, past {self.max_particles} "
-                f"(numerics.max_particle_growth = {num.max_particle_growth:g} times the initial count): "
-                "a runaway refinement; reduce numerics.cfl")
-        fields, src = ring_refinement.apply(s, splits, sites, merges, self.axis)
-        self._reindex(fields, src)
-        self.refinements += splits.size + merges.shape[0]
-        return splits.size + merges.shape[0]
-
-    def _reindex(self, fields: dict, src: np.ndarray) -> None:
-        """Take new particle arrays (a changed count): the state's fields from ``fields``,
-        and every per-particle work array carried over from the particle each came from
-        (``src``: the old index of each new particle)."""
-        n_old = self.state.n
-        for k, v in fields.items():
-            setattr(self.state, k, v)
-
-        moved = {}  # by id, so that an array held twice (e.g. in _lap_args) stays one array
-
-        def carry(a):
-            if not (isinstance(a, np.ndarray) and a.ndim and a.shape[0] == n_old):
-                return a
-            if id(a) not in moved:
-                moved[id(a)] = a[src]
-            return moved[id(a)]
-
-        for k, v in list(vars(self).items()):
-            if k == "state":
-                continue
-            if isinstance(v, np.ndarray):
-                setattr(self, k, carry(v))
-            elif isinstance(v, tuple):
-                setattr(self, k, tuple(carry(a) for a in v))
-        self._stages = None
-        self.colour = (self.state.phase == LIQUID).astype(np.float64)
-        self.neighbours.invalidate()
-
     def advance(self, t_end: float, max_steps: int = 0) -> None:
         """Step until ``t_end`` (exactly) or ``max_steps`` steps."""
         n0 = self.step_count
@@ -741,142 +653,3 @@ class Simulation:
             self.step(t_end - self.t)
             if max_steps and self.step_count - n0 >= max_steps:
                 break
-
-    # --- restart ------------------------------------------------------------------
-    _SCALARS = ("t", "flow_t", "step_count", "dt", "absorbed_mass", "absorbed_vapour", "evaporated_mass", "wall_heat",
-                "transfer_enthalpy", "latent_released", "radiation_heat", "merges", "refinements", "outlet", "energy0", "mass0", "liquid_mass0", "vapour0")
-    _ARRAYS = ("wall_impulse", "csf_impulse", "momentum0")
-
-    def snapshot(self) -> dict:
-        """Everything the next steps depend on, for a checkpoint: the particles, the
-        clocks and tallies, and the neighbour rows (their order fixes the round-off, so
-        a resumed run repeats the uninterrupted one bit for bit)."""
-        nl = self.neighbours
-        out = {f"state/{k}": v.copy() for k, v in self.state.as_dict().items()}
-        out.update({f"sim/{k}": np.asarray(getattr(self, k)).copy() for k in self._ARRAYS})
-        out["scalars"] = {k: getattr(self, k) for k in self._SCALARS if hasattr(self, k)}
-        if nl.n > 0:
-            out.update({"nl/nbr": nl.nbr.copy(), "nl/end": nl.end.copy(), "nl/x_ref": nl.x_ref.copy()})
-            out["scalars"].update({"nl_stride": nl.stride, "nl_rebuilds": nl.rebuilds})
-        if self.matched is not None:
-            out["scalars"].update({"matched_Q": self.matched.Q, "matched_H": self.matched.H})
-        return out
-
-    def restore(self, snap: dict) -> None:
-        """Inverse of :meth:`snapshot`."""
-        n_old, n_new = self.state.n, snap["state/m"].size
-        if n_new != n_old:  # a refined axisymmetric run: the work arrays are refilled by the next step
-            self._reindex({k: snap[f"state/{k}"].copy() for k in self.state.as_dict()},
-                          np.minimum(np.arange(n_new), n_old - 1))
-        for k in self.state.as_dict():
-            getattr(self.state, k)[...] = snap[f"state/{k}"]
-        for k in self._ARRAYS:
-            getattr(self, k)[...] = snap[f"sim/{k}"]
-        for k, v in snap["scalars"].items():
-            if k in self._SCALARS:
-                setattr(self, k, int(v) if k in ("step_count", "merges", "refinements", "outlet") else float(v))
-        if self.matched is not None and "matched_Q" in snap["scalars"]:
-            self.matched.Q = float(snap["scalars"]["matched_Q"])
-            self.matched.H = float(snap["scalars"]["matched_H"])
-        if "absorbed_vapour" not in snap["scalars"]:  # a checkpoint from before the open far field
-            self.absorbed_vapour = self.absorbed_mass
-        if "latent_released" not in snap["scalars"]:  # a checkpoint from before h_v(T)
-            self.latent_released = self.cfg.liquid.latent_heat * self.evaporated_mass
-        if "flow_t" not in snap["scalars"]:  # a checkpoint from before the ramp
-            self.flow_t = self.t / self.K
-        self.colour[:] = self.state.phase == LIQUID
-        nl = self.neighbours
-        if "nl/nbr" in snap:
-            nl.stride = int(snap["scalars"]["nl_stride"])
-            nl._allocate(self.state.n)
-            nl.nbr[:] = snap["nl/nbr"]
-            nl.end[:] = snap["nl/end"]
-            nl.x_ref = snap["nl/x_ref"].copy()
-            nl.rebuilds = int(snap["scalars"]["nl_rebuilds"])
-        else:
-            nl.invalidate()
-
-    # --- audits ---------------------------------------------------------------------
-    def fluid_momentum(self) -> np.ndarray:
-        s = self.state
-        f = s.phase != BOUNDARY
-        return (s.m[f, None] * s.v[f]).sum(axis=0)
-
-    def energy_total(self) -> float:
-        """sum m c_p T + heat into the walls + h_v x evaporated mass - sensible heat moved
-        with mass - radiation absorbed: constant to round-off (docs/model.md section 10's energy budget)."""
-        s = self.state
-        f = s.phase != BOUNDARY
-        sens = float((s.m[f] * self.props.cp[s.phase[f]] * s.T[f]).sum())
-        latent = self.latent_released if self.hv_table.size else self.cfg.liquid.latent_heat * self.evaporated_mass
-        return sens + self.wall_heat + latent - self.transfer_enthalpy - self.radiation_heat
-
-    def mass_error(self) -> float:
-        """(fluid + absorbed mass) / initial - 1 (frozen: liquid + gas vapour + absorbed,
-        since a frozen gas cell gives up air to the vapour it receives)."""
-        if self.frozen:
-            return self.vapour_error()
-        s = self.state
-        return (float(s.m[s.phase != BOUNDARY].sum()) + self.absorbed_mass) / self.mass0 - 1.0
-
-    def vapour_error(self) -> float:
-        """(liquid + gas vapour + absorbed) / initial - 1: the vapour budget."""
-        s = self.state
-        now = float(s.m[s.phase == LIQUID].sum() + s.M[s.phase == GAS].sum())
-        return (now + self.absorbed_vapour) / (self.liquid_mass0 + self.vapour0) - 1.0 if self.evaporation else 0.0
-
-    def momentum_error(self) -> np.ndarray:
-        """P_fluid + wall impulse - CSF impulse - P_0: zero to round-off."""
-        return self.fluid_momentum() + self.wall_impulse - self.csf_impulse - self.momentum0
-
-    def guard(self) -> None:
-        """The check of every step (:mod:`evapsph.engine.guard`): a non-finite field, a mass
-        that is not positive or a particle outside the domain stops the run in the step
-        where it appeared, before the Shepard filter, merging or refinement spread it."""
-        s = self.state
-        lo, hi = self.layout.lo, self.layout.hi
-        i, code = first_bad_particle(s.x, s.v, s.rho, s.m, s.T, s.Y, s.M, s.phase, lo[0], lo[1], hi[0], hi[1])
-        if i < 0:
-            return
-        if code == 3:
-            self.check()  # names the particle that left the domain
-        name = {LIQUID: "liquid", GAS: "gas"}[int(s.phase[i])]
-        fields = ", ".join(f"{k} {np.asarray(a[i]).round(12).tolist()}" for k, a in
-                           (("x", s.x), ("v", s.v), ("rho", s.rho), ("m", s.m), ("T", s.T), ("Y", s.Y)))
-        if code == 1:
-            how = "reduce numerics.cfl or raise the sound speeds"
-        elif self.frozen:
-            how = "the frozen drop's surface particle evaporated away (frozen, nothing merges); end the run earlier"
-        else:
-            how = "the particle lost its mass faster than merging could take it; reduce numerics.cfl"
-        raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): {name} particle {i} has "
-                                 f"{PROBLEMS[code]} ({fields}); {how}")
-
-    def check(self) -> None:
-        """Raise :class:`SimulationUnstable` naming the step, quantity and particle."""
-        s = self.state
-        fluid = np.flatnonzero(s.phase != BOUNDARY)
-        for name, arr in (("position", s.x), ("velocity", s.v), ("density", s.rho)):
-            a = arr[fluid]
-            bad = ~np.isfinite(a.reshape(fluid.size, -1)).all(axis=1)
-            if bad.any():
-                i = int(fluid[np.argmax(bad)])
-                raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): {name} of particle {i} "
-                                         f"is not finite; reduce numerics.cfl or raise the sound speeds")
-        lo, hi = self.layout.lo, self.layout.hi
-        out = ((s.x[fluid] < lo) | (s.x[fluid] > hi)).any(axis=1)
-        if out.any():
-            i = int(fluid[np.argmax(out)])
-            raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): particle {i} left the domain "
-                                     f"at ({s.x[i, 0]:.4g}, {s.x[i, 1]:.4g}) m; reduce numerics.cfl")
-        # frozen particles keep their volume: density follows the transferred mass
-        for ph, name in () if self.frozen else ((LIQUID, "liquid"), (GAS, "gas")):
-            sel = fluid[s.phase[fluid] == ph]
-            if sel.size == 0:
-                continue
-            dev = np.abs(s.rho[sel] / self.props.rho_ref[ph] - 1.0)
-            if dev.max() > 0.5:
-                i = int(sel[np.argmax(dev)])
-                raise SimulationUnstable(f"step {self.step_count} (t = {self.t:.6g} s): {name} density of particle {i} "
-                                         f"is {s.rho[i]:.4g} kg/m^3, over 50 % off its reference; raise "
-                                         f"numerics.sound_speed_{name}")
