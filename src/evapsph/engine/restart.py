@@ -12,7 +12,7 @@ class Restart:
     """``snapshot`` and ``restore`` of a :class:`Simulation`."""
 
     _SCALARS = ("t", "flow_t", "step_count", "dt", "absorbed_mass", "absorbed_vapour", "evaporated_mass", "wall_heat",
-                "transfer_enthalpy", "latent_released", "radiation_heat", "merges", "refinements", "outlet", "energy0", "mass0", "liquid_mass0", "vapour0")
+                "transfer_enthalpy", "latent_released", "radiation_heat", "vapour_heat", "merges", "refinements", "outlet", "energy0", "mass0", "liquid_mass0", "vapour0")
     _ARRAYS = ("wall_impulse", "csf_impulse", "momentum0")
 
     def snapshot(self) -> dict:

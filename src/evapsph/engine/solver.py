@@ -270,6 +270,8 @@ class Simulation(Topology, Restart, Audits):
         self.radiation_heat = 0.0     # heat the surface absorbed from the surroundings [J/m] (physics/radiation.py)
         self.emissivity = float(cfg.liquid.emissivity) if ev.enabled else 0.0
         self.rad_power = 0.0          # the last transport pass's absorbed radiation [W/m]
+        self.vapour_heat = 0.0        # sensible heat the gas took with the vapour [J/m] (vapour_enthalpy)
+        self.vapour_heat_power = 0.0  # its rate in the last transport pass [W/m]
         self.merges = 0
         self.mass0 = float(s.m[s.phase != BOUNDARY].sum())
         n = s.n
@@ -444,6 +446,10 @@ class Simulation(Topology, Restart, Audits):
                                        self.band_share, float(self.props.cp[LIQUID]), self.emissivity,
                                        self.cfg.gas.T0, ev.heat_transfer, self.surface_area, self.qrad, self.dT)
             self.rad_power = float(self.qrad.sum()) if ev.heat_transfer else 0.0
+        if ev.vapour_enthalpy and ev.heat_transfer:
+            # the gas's dT beyond conduction: (mdot / m_g)(T_l - T_g), heat the tallies do not hold
+            gas = s.phase == GAS
+            self.vapour_heat_power = float((s.m[gas] * self.props.cp[GAS] * self.dT[gas] - self.qdot[gas]).sum())
         if self.matched is not None:
             self.matched.absorb(s, self.vdot, self.qdot)
 
@@ -518,6 +524,7 @@ class Simulation(Topology, Restart, Audits):
                 self._tally(integrate_transfer(dt, K, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
                                                self.dT, self.props.cp, self.frozen, self.drho, self.hv_used))
                 self.radiation_heat += dt * (K * self.rad_power)
+                self.vapour_heat += dt * (K * self.vapour_heat_power)
             if not self.frozen:
                 self._drift(dt)
         self.step_count += 1
@@ -562,6 +569,7 @@ class Simulation(Topology, Restart, Audits):
             self._tally(integrate_transfer(dt, f, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
                                            self.dT, self.props.cp, False, src, self.hv_used))
             self.radiation_heat += dt * (f * self.rad_power)
+            self.vapour_heat += dt * (f * self.vapour_heat_power)
         self._kick_and_drift_transferred(dt, m0, mdot_sum, ptr_sum, src)
 
     def _kick_and_drift_transferred(self, dt, m0, mdot_sum, ptr_sum, src) -> None:
@@ -614,6 +622,7 @@ class Simulation(Topology, Restart, Audits):
         src[:] = 0.0
         budget = np.zeros(6)
         radiation = 0.0
+        vapour_heat = 0.0
         for k in range(stages):
             if k:
                 stage_state(dt, W[k], k, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
@@ -622,10 +631,12 @@ class Simulation(Topology, Restart, Audits):
             budget += stage_rates(k, K, wk, s.m, s.rho, s.T, s.phase, cp, self.mdot, self.vdot, self.qdot, self.dT,
                                   Lm, LE, LM, src, self.hv_used)
             radiation += wk * (K * self.rad_power)
+            vapour_heat += wk * (K * self.vapour_heat_power)
             ptr_sum += np.multiply(self.ptr, wk * K, out=tmp2)
         stage_state(dt, W[stages], stages, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
         self._tally(tuple(dt * budget))
         self.radiation_heat += dt * radiation
+        self.vapour_heat += dt * vapour_heat
         self._kick_and_drift_transferred(dt, m0, msum, ptr_sum, src)
 
     def _kinematics(self) -> None:
