@@ -157,7 +157,7 @@ def _force_pass(AXIS):
     def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
                    full_stress, kgc, L, cross_shift, limited,
                    as_eps, as_eps2, as_n, as_p0, inv_w_dx,
-                   csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad, wr, hoop,
+                   csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad, ring_r, hoop,
                    acc, acc_st):
         """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration
         (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
@@ -167,7 +167,7 @@ def _force_pass(AXIS):
         1/T (the library's, :func:`evapsph.physics.saturation.tabulated`). ``hv_used`` gets
         the liquid particles' latent heat, for the energy budget.
 
-        ``wr`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
+        ``ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
         pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
         the pressure p r of each member, the viscosity times the pair's mid radius
         (r_i + r_j) / 2 (signed for a mirror image: no flux across the axis), the artificial
@@ -199,7 +199,7 @@ def _force_pass(AXIS):
             fy = 0.0
             hx = 0.0
             hy = 0.0
-            w_i = wr[i] if AXIS else 1.0
+            w_i = ring_r[i] if AXIS else 1.0
             w_j = 1.0
             w_ij = 1.0
             w_as = 1.0
@@ -208,9 +208,9 @@ def _force_pass(AXIS):
                     continue
                 j, sj = entry(nbr[k], AXIS)
                 if AXIS:  # the ring weights (planar: all 1, so the products below are exact)
-                    w_j = sj * wr[j]
+                    w_j = sj * ring_r[j]
                     w_ij = 0.5 * (w_i + w_j)
-                    w_as = 0.5 * (w_i + wr[j])  # unsigned: the repulsion of a ring's far side stays one
+                    w_as = 0.5 * (w_i + ring_r[j])  # unsigned: the repulsion of a ring's far side stays one
                 rho_j = rho[j]
                 gk = g[k]
                 rxk = xi - sj * x[j, 0]
@@ -307,7 +307,7 @@ def _kinematic_pass(AXIS):
 def _transport_pass(AXIS):
     @njit(cache=True, parallel=True)
     def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
-                       heat, mass, stefan_mode, h_v, vapour_enthalpy, wr, qdot, mdot, dT, interface, ptr,
+                       heat, mass, stefan_mode, h_v, vapour_enthalpy, ring_r, qdot, mdot, dT, interface, ptr,
                        exchange, rho_ref_gas, vdot, hv_table, hv_used):
         """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
         [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
@@ -323,7 +323,7 @@ def _transport_pass(AXIS):
         vapour part of ``mdot`` (all of it without the exchange: the transfer of eqs. 10
         and 12 moves vapour only).
 
-        ``wr`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the
+        ``ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the
         ring's mass per radian. Each pair term is then weighted by |r_i + r_j| / (2 r_i r_j)
         (r_j signed for a mirror image), which turns the planar V_i V_j of eqs. 5, 10, 12 into
         A_i A_j |r_i + r_j|/2 with A = m/(rho r) the meridian areas: Brookshaw's
@@ -360,7 +360,7 @@ def _transport_pass(AXIS):
                 r2 = rx * rx + ry * ry
                 F = 0.5 * (corr[i] + corr[j]) * gk * r2 / (r2 + eta2)
                 if AXIS:
-                    F *= 0.5 * abs(xi + sj * wr[j]) / (xi * wr[j])  # unsigned toward an image: conservative
+                    F *= 0.5 * abs(xi + sj * ring_r[j]) / (xi * ring_r[j])  # unsigned toward an image: conservative
                 if heat:
                     q += m_i * conduction_pair(m[j], rho_i, rho[j], k_pair[ph_i, ph_j], T_i, T[j], F)
                 if ph_i == ph_j and ph_i != GAS:

@@ -47,6 +47,7 @@ force, which is not pairwise, is tallied separately in ``csf_impulse``).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -73,6 +74,28 @@ from evapsph.engine.audit import Audits
 from evapsph.engine.restart import Restart
 from evapsph.engine.topology import Topology
 from evapsph.engine.supersteps import rkl1_stages, rkl1_weights, rkl2_stages, rkl2_weights, stage_rates, stage_state
+
+
+class SubstepScratch(NamedTuple):
+    """Work arrays of the sub-cycled transport: the step's initial mass, the summed mass
+    rate and carried momentum, the density source, and two temporaries."""
+    m0: np.ndarray
+    mdot_sum: np.ndarray
+    ptr_sum: np.ndarray
+    src: np.ndarray
+    tmp: np.ndarray
+    tmp2: np.ndarray
+
+
+class SuperstepScratch(NamedTuple):
+    """Work arrays of an RKL super-step: each stage's mass, energy and vapour rates, and
+    the step's initial mass, energy and vapour mass."""
+    Lm: np.ndarray
+    LE: np.ndarray
+    LM: np.ndarray
+    m0: np.ndarray
+    E0: np.ndarray
+    M0: np.ndarray
 
 
 # Most transport sub-steps one flow step may take (engine/clock.py): past it
@@ -212,8 +235,10 @@ class Simulation(Topology, Restart, Audits):
         n = particles.n
         self.V = np.empty(n)
         # the pair sums' mass: the state's m (planar), or the areal m / r of a ring (axisymmetric)
-        self.mu = np.empty(n) if self.axis else particles.m
-        self.wr = np.empty(n if self.axis else 1)  # the pair terms' ring weight r (read in axisymmetric runs only)
+        # the mass the pair sums take: m / r (per radian, per unit meridian area) in
+        # axisymmetric runs, m itself in planar ones
+        self.areal_mass = np.empty(n) if self.axis else particles.m
+        self.ring_radius = np.empty(n if self.axis else 1)  # the pair terms' ring weight r (read in axisymmetric runs only)
         self.hoop = np.zeros((n, 2) if self.axis else (1, 2))
         self.colour = (particles.phase == LIQUID).astype(np.float64)
         self.cbar = np.zeros(n)
@@ -338,7 +363,8 @@ class Simulation(Topology, Restart, Audits):
         if K != 1.0 and not self.frozen:
             self._check_substeps()
         # scratch of the sub-cycled step: mass before the step, summed scaled rates, source
-        self._sub = (np.empty(n), np.empty(n), np.empty((n, 2)), np.empty(n), np.empty(n), np.empty((n, 2)))
+        self._sub = SubstepScratch(np.empty(n), np.empty(n), np.empty((n, 2)), np.empty(n), np.empty(n),
+                                   np.empty((n, 2)))
         self._stages = None           # the super-step's stored rates and start of step (allocated on first use)
         area = self.layout.cell_area  # the paper's V = (spacing)^2 on the square lattice
         self.m_ref = (cfg.liquid.rho * area, cfg.gas.rho * area)
@@ -367,7 +393,7 @@ class Simulation(Topology, Restart, Audits):
             # the walls take the fluid's pressure (and the density and volume that go with it)
             fluid_wall_pressure(nl.start, nl.end, nl.nbr, nl.w, s.x, s.rho, s.phase, self.props.rho_ref[BOUNDARY],
                                 self.props.c[BOUNDARY], num.p_ref, *self.gravity, s.p)
-            np.divide(self.mu, s.rho, out=self.V)
+            np.divide(self.areal_mass, s.rho, out=self.V)
         csf = self.csf_on
         if csf:
             self.passes.normals_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, self.V, self.cbar, self.colour,
@@ -398,7 +424,7 @@ class Simulation(Topology, Restart, Audits):
                                csf, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho,
                                self.unit_normal, self.kappa,
                                self.colour_gradient if num.csf_gradient == "colour" else self.normal,
-                               self.wr, self.hoop, self.acc, self.acc_st)
+                               self.ring_radius, self.hoop, self.acc, self.acc_st)
         if self.axis:
             hoop_viscous(s.x, s.v, s.rho, s.phase, self.props.mu, self.acc)
 
@@ -407,11 +433,11 @@ class Simulation(Topology, Restart, Audits):
         Laplacian normalisation of the transport pass when it is on)."""
         s = self.state
         if self.axis:
-            self.wr[:] = s.x[:, 0]
-            np.divide(s.m, self.wr, out=self.mu)
+            self.ring_radius[:] = s.x[:, 0]
+            np.divide(s.m, self.ring_radius, out=self.areal_mass)
         else:
-            self.mu = s.m
-        np.divide(self.mu, s.rho, out=self.V)
+            self.areal_mass = s.m
+        np.divide(self.areal_mass, s.rho, out=self.V)
         self.neighbours.update(s.x, self.V, self.colour, self.cfg.numerics.colour_normalised, self.cbar,
                                *self._lap_args, grad_corr=self.L if self.kgc else None)
 
@@ -436,7 +462,7 @@ class Simulation(Topology, Restart, Audits):
         self.passes.transport_pass(nl.start, nl.end, nl.nbr, nl.g, s.x, s.v, s.m, s.rho, phase, s.T, s.Y, self.k_pair,
                                    self.props.cp, self.props.D, self.eta2, self.lap_corr, self.reservoir, ev.heat_transfer,
                                    ev.mass_transfer, STEFAN_Y[ev.stefan_Y], self.cfg.liquid.latent_heat, ev.vapour_enthalpy,
-                                   self.wr, self.qdot, self.mdot, self.dT, self.interface, self.ptr,
+                                   self.ring_radius, self.qdot, self.mdot, self.dT, self.interface, self.ptr,
                                    self.exchange / self.clock_factor() if self.exchange else 0.0,
                                    self.props.rho_ref[GAS], self.vdot, self.hv_table, self.hv_used)
         if self.emissivity > 0.0:
@@ -534,7 +560,7 @@ class Simulation(Topology, Restart, Audits):
         self.guard()
         if self.shepard_every and self.step_count % self.shepard_every == 0:
             nl = self.neighbours
-            shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.mu, s.rho, s.phase, self.w0, self._rho_tmp)
+            shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.areal_mass, s.rho, s.phase, self.w0, self._rho_tmp)
             s.rho[:] = self._rho_tmp
         if self.merging:
             self.merge_split()
@@ -556,7 +582,8 @@ class Simulation(Topology, Restart, Audits):
         so mass, vapour, energy and momentum budgets hold as in the single-pass step."""
         s = self.state
         f = K / nsub
-        m0, mdot_sum, ptr_sum, src, tmp, tmp2 = self._sub
+        sub = self._sub
+        m0, mdot_sum, ptr_sum, src, tmp, tmp2 = sub.m0, sub.mdot_sum, sub.ptr_sum, sub.src, sub.tmp, sub.tmp2
         m0[:] = s.m
         mdot_sum[:] = 0.0
         ptr_sum[:] = 0.0
@@ -610,9 +637,10 @@ class Simulation(Topology, Restart, Audits):
         s, n = self.state, self.state.n
         W = rkl2_weights(stages) if self.stepping == "rkl2" else rkl1_weights(stages)
         if self._stages is None or self._stages[0].shape[0] < stages or self._stages[0].shape[1] != n:
-            self._stages = tuple(np.zeros((stages, n)) for _ in range(3)) + tuple(np.empty(n) for _ in range(3))
-        Lm, LE, LM, m0, E0, M0 = self._stages
-        _, msum, ptr_sum, src, _, tmp2 = self._sub
+            self._stages = SuperstepScratch(*(np.zeros((stages, n)) for _ in range(3)), *(np.empty(n) for _ in range(3)))
+        st, sub = self._stages, self._sub
+        Lm, LE, LM, m0, E0, M0 = st.Lm, st.LE, st.LM, st.m0, st.E0, st.M0
+        msum, ptr_sum, src, tmp2 = sub.mdot_sum, sub.ptr_sum, sub.src, sub.tmp2
         cp = self.props.cp
         m0[:] = s.m
         M0[:] = s.M
@@ -643,7 +671,7 @@ class Simulation(Topology, Restart, Audits):
         """Continuity and XSPH with the kicked velocities (eqs. 3, 21; the hoop term of
         continuity in axisymmetric runs)."""
         s, nl = self.state, self.neighbours
-        self.passes.kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, self.mu, self.V,
+        self.passes.kinematic_pass(nl.start, nl.end, nl.nbr, nl.w, nl.g, s.x, s.v, s.rho, self.areal_mass, self.V,
                                    self.cfg.numerics.xsph_eps, self.drho, self.xsph)
         if self.axis:
             hoop_density_rate(s.x, s.v, s.rho, self.V, s.phase, self.hoop, self.drho)

@@ -101,7 +101,8 @@ class Topology:
             if isinstance(v, np.ndarray):
                 setattr(self, k, carry(v))
             elif isinstance(v, tuple):
-                setattr(self, k, tuple(carry(a) for a in v))
+                carried = (carry(a) for a in v)
+                setattr(self, k, type(v)(*carried) if hasattr(v, "_fields") else tuple(carried))
         self._stages = None
         self.colour = (self.state.phase == LIQUID).astype(np.float64)
         self.neighbours.invalidate()
