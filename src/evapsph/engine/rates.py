@@ -163,10 +163,6 @@ def _force_pass(AXIS):
         (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
         pair pressure with the corrected gradient if ``kgc``.
 
-        ``hv_table``: empty, the latent heat is ``h_v``; else h_v(T) tabulated on a grid of
-        1/T (the library's, :func:`evapsph.physics.saturation.tabulated`). ``hv_used`` gets
-        the liquid particles' latent heat, for the energy budget.
-
         ``ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
         pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
         the pressure p r of each member, the viscosity times the pair's mid radius
@@ -322,6 +318,10 @@ def _transport_pass(AXIS):
         that mass carries the composition of the particle it leaves. ``vdot`` gets the
         vapour part of ``mdot`` (all of it without the exchange: the transfer of eqs. 10
         and 12 moves vapour only).
+
+        ``hv_table``: empty, the latent heat is ``h_v``; else h_v(T) tabulated on a grid of
+        1/T (the library's, :func:`evapsph.physics.saturation.tabulated`). ``hv_used`` gets
+        the liquid particles' latent heat, for the energy budget.
 
         ``ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the
         ring's mass per radian. Each pair term is then weighted by |r_i + r_j| / (2 r_i r_j)
