@@ -254,14 +254,16 @@ def write_table(path: str, rows: list[str], argv: str) -> None:
     head = [f"Measured {time.strftime('%Y-%m-%d')} on {_machine()}, commit {commit or 'unknown'}: "
             f"`python benchmarks/bench_step.py {argv}`. Rates are the median of the timed blocks (slowest-fastest).",
             "", "| threading | model | dx [mm] | particles | us/step | M particle-steps/s |", "|---|---|---|---|---|---|"]
+    import re
+
     text = open(path).read()
-    start, end = "<!-- bench:start -->", "<!-- bench:end -->"
-    if start not in text or end not in text:
-        raise SystemExit(f"--table {path}: the file has no {start} ... {end} lines to write between")
-    before, rest = text.split(start, 1)
-    after = rest.split(end, 1)[1]
+    m = re.search(r"^<!-- bench:start -->$.*?^<!-- bench:end -->$", text, flags=re.M | re.S)
+    if m is None:
+        raise SystemExit(f"--table {path}: the file has no <!-- bench:start --> ... <!-- bench:end --> lines "
+                         "to write between")
+    table = "\n".join(["<!-- bench:start -->", *head, *rows, "<!-- bench:end -->"])
     with open(path, "w") as fh:
-        fh.write(before + start + "\n" + "\n".join(head + rows) + "\n" + end + after)
+        fh.write(text[:m.start()] + table + text[m.end():])
 
 
 if __name__ == "__main__":
