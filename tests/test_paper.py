@@ -63,8 +63,11 @@ def test_a_stopped_paper_run_leaves_the_sections_it_finished(tmp_path, monkeypat
         return real(case, *a, **kw)
 
     monkeypatch.setattr(sw, "sweep", stopped)
+    lines = []
     with pytest.raises(KeyboardInterrupt):
-        paper_mod.paper(tmp_path, quick=True, quiet=True)
+        paper_mod.paper(tmp_path, quick=True, quiet=True, log=lines.append)
+    # progress section by section, with the time so far
+    assert [ln.split("]")[0] for ln in lines] == ["[1/5", "[2/5", "[3/5"] and all("min so far" in ln for ln in lines)
     text = (tmp_path / "report.md").read_text()
     assert "## Section 4.1: surface tension" in text and "## Section 4.2: interacting drops" in text
     assert "| surface temperature over the run |" in text
@@ -117,3 +120,12 @@ def test_the_longest_run_takes_its_cores_without_touching_numba_num_threads(tmp_
     sw.sweep("static-droplet", ["run.end_time=1e-4,2e-4"], tmp_path / "sweep", workers=2, cores=6,
              log=lambda msg: None)
     assert started == [3, 3]
+
+
+def test_the_paper_reports_each_section_as_it_is_written(tmp_path):
+    lines = []
+    rep = paper_mod._Report(tmp_path, ["# report"], lines.append)
+    rep.add("capillary", ["## Section 4.1: surface tension"])
+    rep.add("single", ["## Section 4.2: single drop"])
+    assert lines[0].startswith("[1/5] Section 4.1: surface tension: written to") and "min so far" in lines[0]
+    assert lines[1].startswith("[2/5] Section 4.2: single drop")

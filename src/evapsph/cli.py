@@ -253,7 +253,9 @@ def _dispatch(args) -> int:
 
         if args.workers < 1:
             raise ConfigError(f"--workers {args.workers}: must be at least 1")
-        print(f"report: {paper(args.out, quick=args.quick, quiet=args.quiet, workers=args.workers)}")
+        report = paper(args.out, quick=args.quick, quiet=args.quiet, workers=args.workers,
+                       log=lambda line: print(line, file=sys.stderr, flush=True))
+        print(f"report: {report}")
         return 0
     return 2
 

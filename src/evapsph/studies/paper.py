@@ -338,8 +338,9 @@ class _Report:
               "interacting": "Section 4.2: interacting drops", "resolution": "Section 4.2: resolution study",
               "spheres": "Beyond the paper: the drops as spheres"}
 
-    def __init__(self, out: Path, header: list[str]):
+    def __init__(self, out: Path, header: list[str], log=None):
         self.path = out / "report.md"
+        self.log = log  # hears a line as each section is written
         self.header = header
         self.sections: dict[str, list[str]] = {}
         self.walls: list[tuple[str, float]] = []
@@ -348,6 +349,11 @@ class _Report:
     def add(self, name: str, lines: list[str]) -> None:
         self.sections[name] = lines
         self.write()
+        if self.log:
+            done = sum(n in self.sections for n in self.ORDER)
+            spent = time.perf_counter() - self.t0
+            self.log(f"[{done}/{len(self.ORDER)}] {self.TITLES[name]}: written to {self.path} "
+                     f"({spent / 60:.1f} min so far)")
 
     def write(self) -> Path:
         lines = list(self.header)
@@ -368,12 +374,13 @@ class _Report:
         return self.path
 
 
-def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False, workers: int = 1) -> Path:
+def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False, workers: int = 1,
+          log=None) -> Path:
     """Run the paper's experiments and write its figures and ``report.md`` into ``out``.
 
     The order is the cost's: the capillary cases, the single drop at n = 3721 (Figs. 9-13),
     the interacting drops, then the resolution study, whose finest run is the longest;
-    ``report.md`` is rewritten after each. ``workers`` runs that many runs at once (each
+    ``report.md`` is rewritten after each (``log`` hears a line then). ``workers`` runs that many runs at once (each
     with cores / workers threads); with two or more, the longest run (the finest
     resolution) starts at once in its own process beside everything else, and the studies
     get the other workers."""
@@ -390,7 +397,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
                         "(Xiao et al. 2023); every number of ours was measured by this run. Each evaporation "
                         "experiment states its evaporation clock K (docs/user-guide.md, \"The evaporation clock\"; "
                         f"the cases' default is K = {K:g}); every time below is physical time. Wall times are "
-                        "this machine's, summed over a run's segments.", ""])
+                        "this machine's, summed over a run's segments.", ""], log)
     ends = QUICK if quick else FULL
     cap_end = ends["capillary"]
     ev_end = ends["evaporation"]
