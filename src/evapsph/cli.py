@@ -131,7 +131,7 @@ def _fluids(name: str | None) -> int:
     from evapsph.fluids import FluidError, library
 
     if name is None:
-        print("fluids the docs name: " + ", ".join(library.NAMED))
+        print("fluids tested by name: " + ", ".join(library.NAMED))
         print("every fluid of the library (" + library.library_version() + "):")
         print(", ".join(library.known_fluids()))
         return 0

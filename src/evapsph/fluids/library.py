@@ -20,7 +20,7 @@ import re
 
 import numpy as np
 
-#: the names the docs promise, as a user types them (CoolProp takes them all)
+#: the names tested (tests/test_fluids.py), as a user types them (CoolProp takes them all)
 NAMED = ("water", "ethanol", "methanol", "acetone", "n-heptane", "n-decane", "n-dodecane", "nitrogen", "air")
 P_ATM = 101325.0
 
