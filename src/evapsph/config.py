@@ -295,7 +295,7 @@ class Config(_Section):
 
     @property
     def saturation_curve(self) -> tuple | None:
-        """The named liquid's (T, p_sat, h_v) on a uniform T grid, where [liquid] saturation = "library"."""
+        """The named liquid's (T, p_sat, h_v) on a grid uniform in 1/T, where [liquid] saturation = "library"."""
         return self._curve
 
     @model_validator(mode="after")
@@ -585,10 +585,10 @@ def apply_overrides(data: dict, overrides: list[str] | None) -> dict:
 def load_config(source: "str | Path | dict | Config", overrides: list[str] | None = None) -> Config:
     """A :class:`Config` from a case name, a TOML path, a dict or a Config, with overrides."""
     if isinstance(source, Config):
-        # what the library filled in is resolved again, so that an override of the state moves it
+        # the numbers the library filled in are resolved again, so that an override of the state moves them
         data = source.model_dump()
         for (section, key), where in source.sources.items():
-            if where != "typed" and key in data.get(section, {}) and key != "saturation":
+            if where != "typed" and isinstance(data.get(section, {}).get(key), float):
                 del data[section][key]
     elif isinstance(source, dict):
         data = _deepcopy(source)

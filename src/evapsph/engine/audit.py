@@ -18,13 +18,14 @@ class Audits:
         return (s.m[f, None] * s.v[f]).sum(axis=0)
 
     def energy_total(self) -> float:
-        """sum m c_p T + heat into the walls + h_v x evaporated mass - sensible heat moved
-        with mass - radiation absorbed - the vapour's sensible heat given to the gas: constant to round-off (docs/model.md section 10's energy budget)."""
+        """sum m c_p T + heat into the walls + the latent heat of the evaporated mass (sum h_v dm)
+        - sensible heat moved with mass - radiation absorbed - the vapour's sensible heat given to
+        the gas: constant to round-off (docs/model.md section 10's energy budget)."""
         s = self.state
         f = s.phase != BOUNDARY
         sens = float((s.m[f] * self.props.cp[s.phase[f]] * s.T[f]).sum())
-        latent = self.latent_released if self.hv_table.size else self.cfg.liquid.latent_heat * self.evaporated_mass
-        return sens + self.wall_heat + latent - self.transfer_enthalpy - self.radiation_heat - self.vapour_heat
+        return (sens + self.wall_heat + self.latent_released - self.transfer_enthalpy - self.radiation_heat
+                - self.vapour_heat)
 
     def mass_error(self) -> float:
         """(fluid + absorbed mass) / initial - 1 (frozen: liquid + gas vapour + absorbed,

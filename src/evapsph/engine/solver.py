@@ -508,14 +508,22 @@ class Simulation(Topology, Restart, Audits):
             lim["body force"] = force_limit(a_max, self.h)
         return min(lim, key=lim.get)
 
+    def _heat_in(self, weight: float) -> tuple[float, float]:
+        """The heat from outside the particles over a pass of ``weight`` (dt times the clock's
+        factor): radiation and the vapour's sensible heat, the last two entries of a budget."""
+        return weight * self.rad_power, weight * self.vapour_heat_power
+
     def _tally(self, budget) -> None:
-        absorbed, vapour, wall_heat, evaporated, enthalpy, latent = budget
+        """Add a transport pass's budget: the transfer's six increments, then the heat in."""
+        absorbed, vapour, wall_heat, evaporated, enthalpy, latent, radiation, vapour_heat = budget
         self.absorbed_mass += absorbed
         self.absorbed_vapour += vapour
         self.wall_heat += wall_heat
         self.evaporated_mass += evaporated
         self.transfer_enthalpy += enthalpy
         self.latent_released += latent
+        self.radiation_heat += radiation
+        self.vapour_heat += vapour_heat
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one step (at most ``dt_max``); returns the step taken."""
@@ -548,9 +556,8 @@ class Simulation(Topology, Restart, Audits):
                 self._kinematics()
             if self.evaporation:
                 self._tally(integrate_transfer(dt, K, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
-                                               self.dT, self.props.cp, self.frozen, self.drho, self.hv_used))
-                self.radiation_heat += dt * (K * self.rad_power)
-                self.vapour_heat += dt * (K * self.vapour_heat_power)
+                                               self.dT, self.props.cp, self.frozen, self.drho, self.hv_used)
+                            + self._heat_in(dt * K))
             if not self.frozen:
                 self._drift(dt)
         self.step_count += 1
@@ -594,9 +601,8 @@ class Simulation(Topology, Restart, Audits):
             mdot_sum += np.multiply(self.mdot, f, out=tmp)
             ptr_sum += np.multiply(self.ptr, f, out=tmp2)
             self._tally(integrate_transfer(dt, f, s.m, s.rho, s.T, s.Y, s.M, s.phase, self.mdot, self.vdot, self.qdot,
-                                           self.dT, self.props.cp, False, src, self.hv_used))
-            self.radiation_heat += dt * (f * self.rad_power)
-            self.vapour_heat += dt * (f * self.vapour_heat_power)
+                                           self.dT, self.props.cp, False, src, self.hv_used)
+                        + self._heat_in(dt * f))
         self._kick_and_drift_transferred(dt, m0, mdot_sum, ptr_sum, src)
 
     def _kick_and_drift_transferred(self, dt, m0, mdot_sum, ptr_sum, src) -> None:
@@ -648,23 +654,17 @@ class Simulation(Topology, Restart, Audits):
         E0 *= s.T
         ptr_sum[:] = 0.0
         src[:] = 0.0
-        budget = np.zeros(6)
-        radiation = 0.0
-        vapour_heat = 0.0
+        budget = np.zeros(8)
         for k in range(stages):
             if k:
                 stage_state(dt, W[k], k, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
                 self.compute_transfer()
             wk = W[stages, k]
             budget += stage_rates(k, K, wk, s.m, s.rho, s.T, s.phase, cp, self.mdot, self.vdot, self.qdot, self.dT,
-                                  Lm, LE, LM, src, self.hv_used)
-            radiation += wk * (K * self.rad_power)
-            vapour_heat += wk * (K * self.vapour_heat_power)
+                                  Lm, LE, LM, src, self.hv_used) + self._heat_in(wk * K)
             ptr_sum += np.multiply(self.ptr, wk * K, out=tmp2)
         stage_state(dt, W[stages], stages, m0, E0, M0, Lm, LE, LM, s.m, s.T, s.Y, s.M, s.phase, cp, msum)
         self._tally(tuple(dt * budget))
-        self.radiation_heat += dt * radiation
-        self.vapour_heat += dt * vapour_heat
         self._kick_and_drift_transferred(dt, m0, msum, ptr_sum, src)
 
     def _kinematics(self) -> None:

@@ -20,6 +20,8 @@ import re
 
 import numpy as np
 
+from evapsph.fluids.diffusivity import diffusion_volume, fuller
+
 #: the names tested (tests/test_fluids.py), as a user types them (CoolProp takes them all)
 NAMED = ("water", "ethanol", "methanol", "acetone", "n-heptane", "n-decane", "n-dodecane", "nitrogen", "air")
 P_ATM = 101325.0
@@ -93,6 +95,17 @@ def saturation_temperature(name: str, p: float) -> float | None:
     if p >= p_c:
         return None
     return props("T", name, "P", p, "Q", 0)
+
+
+def vapour_pressure(name: str, T: float) -> float:
+    """p_sat(T) [Pa] on the saturation curve."""
+    return props("P", name, "T", T, "Q", 0)
+
+
+def pair_diffusivity(vapour: str, carrier: str, T: float, p: float, M_v: float, M_g: float) -> float:
+    """Fuller's D of the named vapour in the named carrier at T and p (molar masses given, as
+    the case has them); a ValueError where a molecule has no diffusion volume."""
+    return fuller(T, p, M_v, M_g, diffusion_volume(vapour, formula(vapour)), diffusion_volume(carrier, formula(carrier)))
 
 
 def latent_heat(name: str, T: float) -> float:
@@ -199,6 +212,6 @@ def saturation_curve(name: str, n: int = 1024) -> tuple[np.ndarray, np.ndarray, 
     temperature to 1 K below its critical point."""
     T_c, _ = critical_point(name)
     T = 1.0 / np.linspace(1.0 / props("Tmin", name), 1.0 / (T_c - 1.0), n)
-    p = np.array([props("P", name, "T", t, "Q", 0) for t in T])
+    p = np.array([vapour_pressure(name, t) for t in T])
     h = np.array([latent_heat(name, t) for t in T])
     return T, p, h

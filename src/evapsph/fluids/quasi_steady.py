@@ -25,7 +25,6 @@ from dataclasses import dataclass
 from scipy.optimize import brentq
 
 from evapsph.fluids import library
-from evapsph.fluids.diffusivity import diffusion_volume, fuller
 
 R_U = 8.314462618  # J/(mol K)
 
@@ -64,7 +63,7 @@ def reference_state(liquid: str, gas: str, T_s: float, T_inf: float, p: float, Y
     ln(1 + B_T) - phi ln(1 + B_M) of the wet-bulb balance (zero at the wet bulb)."""
     lq, gs = library.canonical_name(liquid), library.canonical_name(gas)
     M_v, M_a = library.molar_mass(lq), library.molar_mass(gs)
-    X_s = min(library.props("P", lq, "T", T_s, "Q", 0) / p, 1.0 - 1e-12)
+    X_s = min(library.vapour_pressure(lq, T_s) / p, 1.0 - 1e-12)
     Y_s = _mass_fraction(X_s, M_v, M_a)
     T_r = T_s + rule * (T_inf - T_s)
     Y_r = Y_s + rule * (Y_inf - Y_s)
@@ -78,7 +77,7 @@ def reference_state(liquid: str, gas: str, T_s: float, T_inf: float, p: float, Y
     k = Y_r * k_v + (1.0 - Y_r) * k_a
     M = 1.0 / (Y_r / M_v + (1.0 - Y_r) / M_a)
     rho = p * M / (R_U * T_r)
-    D = fuller(T_r, p, M_v, M_a, diffusion_volume(lq, library.formula(lq)), diffusion_volume(gs, library.formula(gs)))
+    D = library.pair_diffusivity(lq, gs, T_r, p, M_v, M_a)
     B_M = (Y_s - Y_inf) / (1.0 - Y_s)
     B_T = cp_v * (T_inf - T_s) / library.latent_heat(lq, T_s)
     phi = (cp_v / cp) * rho * cp * D / k

@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from evapsph.fluids import library
-from evapsph.fluids.diffusivity import diffusion_volume, fuller
 
 TYPED, DEFAULT = "typed", "default"
 
@@ -71,11 +70,10 @@ def resolve(data: dict, defaults: dict[str, dict]) -> Resolved:
     if "liquid" in names and "gas" in names and "D" not in gas:
         T = state("gas", gas, "T0")
         try:
-            v_l = diffusion_volume(names["liquid"], library.formula(names["liquid"]))
-            v_g = diffusion_volume(names["gas"], library.formula(names["gas"]))
+            gas["D"] = library.pair_diffusivity(names["liquid"], names["gas"], T, p, liq["molar_mass"],
+                                                gas["molar_mass"])
         except ValueError as err:
             raise library.FluidError(f"[gas] D: {err}; type [gas] D") from None
-        gas["D"] = fuller(T, p, liq["molar_mass"], gas["molar_mass"], v_l, v_g)
         sources[("gas", "D")] = (f"Fuller, Schettler & Giddings (1966), {names['liquid']} in {names['gas']} "
                                  f"at {T:g} K, {p:g} Pa")
     curve = None

@@ -48,6 +48,18 @@ def atomic_write_text(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+def elapsed_and_left(spent: float, done: int, total: int) -> str:
+    """A long command's progress: the time so far and, from the mean time per item done,
+    an estimate of the time left ("3 min 05 s so far, about 12 min 20 s left")."""
+    def clock(seconds: float) -> str:
+        m, s = divmod(int(round(seconds)), 60)
+        h, m = divmod(m, 60)
+        return f"{h} h {m:02d} min" if h else f"{m} min {s:02d} s"
+
+    text = f"{clock(spent)} so far"
+    return text + (f", about {clock(spent / done * (total - done))} left" if done > 0 else "")
+
+
 def save_figure(fig, path: Path, dpi: int = 110) -> Path:
     """Save a matplotlib figure through a temporary name."""
     path = Path(path)

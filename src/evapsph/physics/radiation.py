@@ -14,7 +14,7 @@ in proportion to V_l W_jl, so that the liquid particles carry the whole band as 
 surface areas a_i, and absorb q''(T_i) a_i: dT_i/dt += q''(T_i) a_i / (m_i c_p,l). The
 areas sum to the drop's perimeter within 1.7, 1.4 and 0.5 % at R/dx = 5, 10 and 15
 (planar), and to its surface within 3.2 % at R/dx = 7.5 and 0.8 and 0.3 % at R/dx = 10 and
-15 (axisymmetric; tests/test_radiation.py). Handing the whole band to the liquid matters:
+15 (axisymmetric; tests/test_radiation.py asserts R/dx = 10 in both). Handing the whole band to the liquid matters:
 the liquid's own half, doubled, falls short by 4 % (planar) and 14 % (sphere) at R/dx = 10
 and 7.5, because the inner half of a curved band is the smaller. The heat enters from outside; the energy budget adds it
 (``Simulation.radiation_heat``).

@@ -28,7 +28,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from evapsph.config import ConfigError, load_config
-from evapsph.io.output import atomic_write_text, run_in_use, wait_for_run
+from evapsph.io.output import atomic_write_text, elapsed_and_left, run_in_use, wait_for_run
 
 SUMMARY = ("t", "step", "n_liquid", "liquid_mass", "equivalent_radius", "max_speed", "d2", "evaporation_rate",
            "absorbed_vapour_mass", "liquid_T_mean", "mass_error")
@@ -162,10 +162,8 @@ def sweep(case: str, vary: list[str], out: "str | Path", *, workers: int = 1, sc
             for k, future in enumerate(as_completed(futures)):
                 i = futures[future]
                 rows[i] = future.result()
-                spent = time.perf_counter() - t0
-                left = spent / (k + 1) * (len(args) - k - 1)
-                log(f"[{k + 1}/{len(args)}] {rows[i]['run']}: {rows[i]['status']}; {spent / 60:.1f} min so far, "
-                    f"about {left / 60:.1f} min left")
+                log(f"[{k + 1}/{len(args)}] {rows[i]['run']}: {rows[i]['status']}; "
+                    + elapsed_and_left(time.perf_counter() - t0, k + 1, len(args)))
     for r, row in zip(runs, rows):
         row.update({k: v for k, v in r["values"].items()})
         if scheduler:

@@ -367,6 +367,8 @@ def _shape_checks(name, sim, rows, area0, r_expected, ringing=False):
          Check(f"{name}: max/min interface radius at end", float(rnd[-1]), 1.0, 0.10, "", series=series)),
         Check(f"{name}: liquid area change", float(abs(darea[-1])), 0.0, 0.02, "", kind="max", series=series),
         Check(f"{name}: deepest gas particle inside liquid / h (any output)", float(pen.max()), 0.0, 1.0, "",
-              kind="max", series=series, details={"radial_measure_h": float(pen_radial.max())}),
+              kind="max", series=series, details={"radial_measure_h": float(pen_radial.max())},
+              expected="the gradient correction lets gas about 1.07 h into the merged drop (docs/verification.md); "
+                       "an option, not the default" if ringing and sim.cfg.numerics.gradient_correction else ""),
         Check(f"{name}: mean interface radius vs expected", float(np.nanmean(r_final)), r_expected, 0.05, "m"),
     ]

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from evapsph.config import ConfigError, load_config
-from evapsph.io.output import atomic_write_text, save_figure
+from evapsph.io.output import atomic_write_text, elapsed_and_left, save_figure
 from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalescence, merged_drop_ringing,
                                             merged_sphere_ringing, oscillating_drop, oscillating_sphere, square_drop, static_drop,
                                             static_sphere, viscous_decay)
@@ -57,9 +57,7 @@ def validate(out: Path, quick: bool = False, only: list[str] | None = None, prog
                    + guard("square drop, h=1.35 dx", lambda: square_drop("hyperbolic", end, **h135))))
     groups.append(("Coalescence (Fig. 5)", lambda: guard("coalescence", coalescence, end)
                    + guard("coalescence, viscous", lambda: coalescence(end, mu=VISCOUS_MU))
-                   + guard("coalescence (gradient-corrected)", lambda: expect(
-                       coalescence(end, **corrected), "deepest gas", "the gradient correction lets gas about 1.07 h "
-                       "into the merged drop (docs/verification.md); an option, not the default"))
+                   + guard("coalescence (gradient-corrected)", lambda: coalescence(end, **corrected))
                    + guard("coalescence, h=1.35 dx", lambda: coalescence(end, **h135))))
     # the water merged drop rings for ~45 ms: its period and decay against theory over 20 ms
     # (the roundness at 5 ms above is what the paper states, not what physics does)
@@ -108,26 +106,9 @@ def run_groups(groups: list, progress=None) -> list:
         checks = run()
         done.append((title, checks))
         if progress:
-            spent = time.perf_counter() - t0
-            left = spent / (k + 1) * (len(groups) - k - 1)
-            passed = sum(c.passed for c in checks)
-            progress(f"[{k + 1}/{len(groups)}] {title}: {passed}/{len(checks)} pass; {_clock(spent)} so far, "
-                     f"about {_clock(left)} left")
+            progress(f"[{k + 1}/{len(groups)}] {title}: {sum(c.passed for c in checks)}/{len(checks)} pass; "
+                     + elapsed_and_left(time.perf_counter() - t0, k + 1, len(groups)))
     return done
-
-
-def _clock(seconds: float) -> str:
-    m, s = divmod(int(round(seconds)), 60)
-    h, m = divmod(m, 60)
-    return f"{h} h {m:02d} min" if h else f"{m} min {s:02d} s"
-
-
-def expect(checks: list[Check], words: str, reason: str) -> list[Check]:
-    """Mark the checks whose name contains ``words`` as a known deficit, with its reason."""
-    for c in checks:
-        if words in c.name:
-            c.expected = reason
-    return checks
 
 
 def group_lines(title: str, checks: list[Check]) -> list[str]:
