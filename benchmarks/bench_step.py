@@ -96,6 +96,7 @@ PASSES = ("refresh_neighbours", "normals_pass", "curvature_pass", "smooth_curvat
 def passes(model: str, dx: float, steps: int, sets=()) -> dict:
     """Microseconds per step spent in each pass (and the rest: Python glue)."""
     import evapsph.engine.solver as solver
+    import evapsph.engine.transport as transport
     from evapsph.config import load_config
 
     spent = dict.fromkeys(PASSES, 0.0)
@@ -117,9 +118,11 @@ def passes(model: str, dx: float, steps: int, sets=()) -> dict:
     for name in PASSES:
         if hasattr(sim.passes, name):
             setattr(sim.passes, name, timed(name, getattr(sim.passes, name)))
-        elif hasattr(solver, name):
-            saved[name] = getattr(solver, name)
-            setattr(solver, name, timed(name, saved[name]))
+        elif hasattr(solver, name) or hasattr(transport, name):
+            for mod in (solver, transport):  # the step's modules: each calls the functions it imported
+                if hasattr(mod, name):
+                    saved[mod, name] = getattr(mod, name)
+                    setattr(mod, name, timed(name, saved[mod, name]))
         elif hasattr(sim, name):
             setattr(sim, name, timed(name, getattr(sim, name)))
     try:
@@ -128,8 +131,8 @@ def passes(model: str, dx: float, steps: int, sets=()) -> dict:
             sim.step()
         total = time.perf_counter() - t0
     finally:
-        for name, fn in saved.items():
-            setattr(solver, name, fn)
+        for (mod, name), fn in saved.items():
+            setattr(mod, name, fn)
     # compute_transfer and refresh_neighbours are methods that call module functions: their
     # times include the passes inside them only (none of PASSES is nested in another)
     rows = {k: v / steps * 1e6 for k, v in spent.items() if v > 0}

@@ -3,7 +3,7 @@ import numpy as np
 
 from evapsph import Simulation
 from evapsph.analysis.diagnostics import history_row
-from evapsph.analysis.theory import rate_sphere
+from evapsph.theory.solutions import rate_sphere
 
 
 def sphere_rows(cfg, samples: int, every: float) -> list[dict]:

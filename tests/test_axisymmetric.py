@@ -160,7 +160,7 @@ def test_the_azimuthal_curvature_of_an_exact_normal_field_holds_up_to_the_axis()
     band = (s.phase != BOUNDARY) & (np.abs(dist - R) < 2 * sim.h)
     unit = np.where(band[:, None], -d / dist[:, None], 0.0)
     kappa = np.zeros(s.n)
-    hoop_curvature_pass(nl.start, nl.end, nl.nbr, nl.w, s.x, sim.V, unit, unit, sim.w0, kappa)
+    hoop_curvature_pass(nl.rows, sim.fields(), unit, unit, sim.w0, kappa)
     err = kappa[band] * dist[band] - 1
     assert np.abs(err).max() < (2 * sim.h / R) ** 2
     assert (s.x[band, 0] < sim.h).sum() >= 4  # the axis rows are in the check
@@ -425,7 +425,7 @@ def test_a_sphere_run_writes_its_figures_mirrored_and_its_d2_as_a_sphere(tmp_pat
     assert math.sqrt(h["d2"][0]) == pytest.approx(6e-4, rel=0.02)
     assert h["d2"][-1] < h["d2"][0]
     # the whole sphere's rate, against the exact one for its far field (coarse, not yet steady: 20 %)
-    from evapsph.analysis import theory as th
+    from evapsph.theory import solutions as th
     from evapsph.physics.saturation import Saturation
 
     cfg = data.config
@@ -470,7 +470,7 @@ def test_the_sphere_oscillates_at_lambs_period(oscillating_sphere_check):
     10 % of Lamb's 1.353 ms, the issue's first criterion, by the crossings and by the fit
     (measured -4.1 % and -4.0 %). With the hoop weight V_j^2 r_j the deficit was -12.4 % and
     -10.9 %, near the -11.9 % that the liquid lattice's shear modulus predicts
-    (analysis.lattice.mode2_period_ratio_sphere, still computed and recorded): the spurious
+    (theory.lattice.mode2_period_ratio_sphere, still computed and recorded): the spurious
     force p grad V / (rho V) of that weight stiffened the rings' radial motion
     (physics.axisymmetric), and what is left of the lattice's deficit is smaller."""
     c = oscillating_sphere_check
@@ -549,7 +549,7 @@ def test_two_spheres_evaporate_as_the_capacity_of_their_cylinder_predicts():
     a dx beyond it); unbounded, the two spheres would give 0.8026 (Kelvin's images)."""
     from laplace_fd import capacity
 
-    from evapsph.analysis.theory import two_sphere_rate_ratio
+    from evapsph.theory.solutions import two_sphere_rate_ratio
 
     base = ["evaporation.frozen=true", "evaporation.heat_transfer=false", "drop_row.margin=6e-4"]
     rates = {}

@@ -137,7 +137,7 @@ def test_mode2_period_deficit_at_the_default_h_is_the_lattices():
     hexagonal lattice the same drop is -4.3 % at R/dx = 15 (5 ms, the report), and with the
     corrected pair gradient (numerics.gradient_correction, tests/test_gradient_correction.py)
     -2.0 %."""
-    from evapsph.analysis.lattice import predicted_mode2_error
+    from evapsph.theory.lattice import predicted_mode2_error
     from evapsph.config import load_config
 
     (period,) = V.oscillating_drop(10, 3e-3)

@@ -229,7 +229,7 @@ def test_a_clock_whose_transport_would_crawl_is_refused_in_one_line(tmp_path):
     sim = Simulation(load_config("single-evaporation", COARSE + ["gas.cp=0.003", "evaporation.acceleration=1"]))
     assert sim.dt_fixed == pytest.approx(sim.dt_transport)
     # the bound sits well above what the paper's drop needs at the largest K the config allows
-    from evapsph.engine.solver import SUBSTEPS_MAX
+    from evapsph.engine.transport import SUBSTEPS_MAX
     paper = _sim(35)
     assert ACCELERATION_MAX * paper.dt_fixed / paper.dt_transport < SUBSTEPS_MAX
 
@@ -250,7 +250,7 @@ def test_the_clock_bounds_of_a_sphere_use_the_spheres_outflow_and_lifetime():
     which K = 200 passes)."""
     import math
 
-    from evapsph.analysis import theory
+    from evapsph.theory import solutions as theory
 
     cfg = load_config("single-evaporation-axisymmetric")
     a = clock.assess(cfg)

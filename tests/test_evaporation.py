@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import evapsph
-from evapsph.analysis import theory as th
+from evapsph.theory import solutions as th
 from evapsph.verification import evaporation as ve
 from evapsph.physics.saturation import Saturation
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID

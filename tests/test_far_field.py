@@ -169,7 +169,7 @@ def test_the_planar_frozen_drop_with_the_matched_far_field_evaporates_at_the_2d_
     0.15 s against the 2D law 2 pi rho_g D ln(1+B) / ln(R_inf / R) within 3 %; the
     closure's flow is what its walls absorb. Measured +1.85 % at dx = 0.06 mm (+1.21 % at
     0.04 mm; the frozen drop in its Dirichlet box: +1.2 / +0.8 %)."""
-    from evapsph.analysis import theory as th
+    from evapsph.theory import solutions as th
     from evapsph.verification.evaporation import EXACT
 
     cfg = load_config("single-evaporation", [EXACT, "evaporation.frozen=true", "evaporation.heat_transfer=false",

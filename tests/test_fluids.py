@@ -26,8 +26,8 @@ def _case(liquid, gas, **extra):
 
 def _p_sat(cfg, T):
     """p_sat(T) [Pa] of the case's saturation law (X_s p)."""
-    law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C, table = Saturation.from_config(cfg).args
-    return mole_fraction(T, law, h_v, M_v, T_b, p_ratio, A, B, C, table) / p_ratio
+    law = Saturation.from_config(cfg).law
+    return mole_fraction(T, law) / law.p_ratio
 
 
 def test_fuller_reproduces_its_worked_example():

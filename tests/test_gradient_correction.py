@@ -65,9 +65,9 @@ def _virial(x, nl, V, L, i, corrected):
 @pytest.mark.parametrize("angle", [0.0, 45.0])
 def test_corrected_pair_pressure_has_no_lattice_shear_modulus(angle):
     """Under a homogeneous pure shear (strain 0.5 %) the square lattice's pair-pressure virial
-    changes as G = 0.235 p (axes) / 0.070 p (diagonals) (evapsph.analysis.lattice); with the corrected
+    changes as G = 0.235 p (axes) / 0.070 p (diagonals) (evapsph.theory.lattice); with the corrected
     pair gradient it stays -p I to round-off: G = 0 on the lattice the solver builds."""
-    from evapsph.analysis.lattice import shear_modulus
+    from evapsph.theory.lattice import shear_modulus
 
     c, s = np.cos(np.radians(angle)), np.sin(np.radians(angle))
     R = np.array([[c, -s], [s, c]])

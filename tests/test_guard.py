@@ -97,7 +97,7 @@ def test_a_bad_value_stops_the_run_in_the_step_it_appears(tmp_path, monkeypatch,
 def test_a_checkpoint_of_a_bad_state_is_never_written(tmp_path, monkeypatch):
     """A signal that arrives when the state has gone bad (here a NaN put in after the step's
     check) ends the run unstable, and the last good checkpoint stays."""
-    from evapsph.studies import runner
+    from evapsph.driver import runner
 
     out = tmp_path / "run"
     evapsph.run("static-droplet", out, overrides=FAST, end_time=1e-4)
@@ -123,8 +123,8 @@ def test_a_runaway_ring_refinement_stops_at_the_particle_bound(tmp_path, monkeyp
 
     real = ring_refinement.plan
 
-    def runaway(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_below, half, dmin2, axis):
-        return real(x, m, phase, rho_ref, start, end, nbr, w, area, 0.5, 0.0, half, 0.0, axis)
+    def runaway(fl, rows, rho_ref, area, split_above, merge_below, half, dmin2, axis):
+        return real(fl, rows, rho_ref, area, 0.5, 0.0, half, 0.0, axis)
 
     monkeypatch.setattr(ring_refinement, "plan", runaway)
     cfg = evapsph.load_config("static-droplet-axisymmetric", ["domain.dx=8e-5", "numerics.max_particle_growth=2"])
@@ -149,6 +149,7 @@ def test_neighbour_rows_are_bounded():
 def test_zero_mass_rings_are_no_merge_pair():
     """Two massless liquid rings side by side (a drop's last rings, evaporated away) used to
     raise ZeroDivisionError in the merge's mean radius."""
+    from evapsph.engine.records import Fields, Rows
     from evapsph.physics.ring_refinement import plan
 
     x = np.array([[1e-5, 0.0], [1.4e-5, 0.0]])
@@ -157,19 +158,23 @@ def test_zero_mass_rings_are_no_merge_pair():
     start, end = np.array([0, 1]), np.array([1, 2])
     nbr = np.array([1, 0], np.int32)
     w = np.ones(2)
-    splits, sites, merges = plan(x, m, phase, np.array([1.2, 1000.0, 1000.0]), start, end, nbr, w, 2.5e-9,
-                                 1.8, 0.4, 2.5e-6, 1e-12, True)
+    rows = Rows(start, end, nbr, w, w)
+    rho_ref = np.array([1.2, 1000.0, 1000.0])
+
+    def fields():
+        return Fields(x, np.zeros_like(x), np.ones(2), m, m, m, phase, m, m, m, x[:, 0].copy())
+
+    splits, sites, merges = plan(fields(), rows, rho_ref, 2.5e-9, 1.8, 0.4, 2.5e-6, 1e-12, True)
     assert splits.size == 0 and merges.shape[0] == 0
     m[:] = 1e-3 * 1000.0 * 2.5e-9 * x[:, 0]  # light, but not massless: they merge
-    assert plan(x, m, phase, np.array([1.2, 1000.0, 1000.0]), start, end, nbr, w, 2.5e-9, 1.8, 0.4, 2.5e-6,
-                1e-12, True)[2].shape[0] == 1
+    assert plan(fields(), rows, rho_ref, 2.5e-9, 1.8, 0.4, 2.5e-6, 1e-12, True)[2].shape[0] == 1
 
 
 def test_the_wet_bulb_is_found_far_below_200_K():
     """At a Lewis number of 0.015 (fast diffusion) the wet bulb of a volatile liquid lies far
     below the gas temperature; its root used to be sought only above 200 K (a traceback
     in every run's d^2 figure)."""
-    from evapsph.analysis import theory as th
+    from evapsph.theory import solutions as th
 
     def Y_s(T):  # Clausius-Clapeyron, h_v M / R_u = 1000 K, T_b = 400 K, M_v = M_a
         return min(math.exp(-1000.0 * (1.0 / T - 1.0 / 400.0)), 1.0)

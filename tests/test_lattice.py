@@ -1,10 +1,10 @@
-"""The elasticity of a particle lattice under the pair pressure (evapsph.analysis.lattice), and
+"""The elasticity of a particle lattice under the pair pressure (evapsph.theory.lattice), and
 the mode-2 period it predicts against the simulated one."""
 import pytest
 
 from evapsph.verification import capillary as V
 from evapsph.config import load_config
-from evapsph.analysis.lattice import lattice_offsets, pair_pressure_stress, predicted_mode2_error, shear_modulus
+from evapsph.theory.lattice import lattice_offsets, pair_pressure_stress, predicted_mode2_error, shear_modulus
 
 
 @pytest.mark.parametrize("kind", ["square", "hexagonal"])
@@ -161,7 +161,7 @@ def test_the_sphere_prediction_rests_on_the_strained_spheroid():
 
     import numpy as np
 
-    from evapsph.analysis.lattice import mode2_period_ratio_sphere
+    from evapsph.theory.lattice import mode2_period_ratio_sphere
 
     e, R = 1e-3, 1.0
     a, b = R * (1 + e), R / math.sqrt(1 + e)

@@ -10,13 +10,15 @@ ALLOWED = {
     "config": {"fluids"},
     "fluids": set(),
     "physics": set(),
-    "analysis": {"physics"},
-    "engine": {"physics", "analysis", "config"},
-    "io": {"physics", "analysis", "config"},
-    "studies": {"physics", "analysis", "config", "engine", "io"},
-    "verification": {"physics", "analysis", "config", "engine", "io"},
-    "cli": {"physics", "analysis", "config", "fluids", "engine", "io", "studies", "verification"},
-    "__init__": {"physics", "analysis", "config", "engine", "io", "studies"},
+    "theory": {"physics"},
+    "analysis": {"physics", "theory"},
+    "engine": {"physics", "theory", "config"},
+    "io": {"physics", "theory", "analysis", "config"},
+    "driver": {"physics", "theory", "analysis", "config", "engine", "io"},
+    "studies": {"physics", "theory", "analysis", "config", "engine", "io", "driver"},
+    "verification": {"physics", "theory", "analysis", "config", "engine", "io"},
+    "cli": {"physics", "theory", "analysis", "config", "fluids", "engine", "io", "driver", "studies", "verification"},
+    "__init__": {"physics", "theory", "analysis", "config", "engine", "io", "driver", "studies"},
     "__main__": {"cli"},
 }
 
@@ -103,12 +105,12 @@ def test_the_checks_can_fail():
     cyc = {"evapsph.verification.a": {"evapsph.verification.b"}, "evapsph.verification.b": {"evapsph.verification.a"}}
     assert _cycles(cyc) == [["evapsph.verification.a", "evapsph.verification.b", "evapsph.verification.a"]]
     # the parser sees a function-level import
-    src = SRC / "studies" / "runner.py"
+    src = SRC / "driver" / "runner.py"
     assert "evapsph.io.plotting" in _imports(src)
 
 
 def test_each_package_says_what_lives_there_and_what_it_may_import():
-    for pkg in ("physics", "analysis", "engine", "io", "studies", "verification"):
+    for pkg in ("physics", "theory", "analysis", "engine", "io", "driver", "studies", "verification"):
         doc = ast.get_docstring(ast.parse((SRC / pkg / "__init__.py").read_text()))
         assert doc and "Imports:" in doc, pkg
 

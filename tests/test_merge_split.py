@@ -5,6 +5,7 @@ from hypothesis import strategies as st
 
 from evapsph.physics.merge_split import merge_and_split, split_candidates
 from evapsph.engine.neighbours import NeighbourList
+from evapsph.engine.records import Fields
 from evapsph.physics.kernels import KERNEL_IDS, normalisation, support_radius
 from evapsph.engine.state import GAS, LIQUID
 
@@ -42,6 +43,10 @@ def _nlist(x):
     return nl
 
 
+def _fields(x, v, rho, m, T, Y, M, phase):
+    return Fields(x, v, rho, m, m / rho, np.zeros_like(m), phase, T, Y, M, np.ones(1))
+
+
 @settings(max_examples=60, deadline=None)
 @given(systems())
 def test_merge_split_conserves_mass_momentum_energy_and_count(system):
@@ -57,8 +62,7 @@ def test_merge_split_conserves_mass_momentum_energy_and_count(system):
     x0, phase0 = x.copy(), phase.copy()
     nl = _nlist(x)
     order = split_candidates(m, phase, 1.2, max(n_light, 1))
-    k = merge_and_split(x, v, rho, m, T, Y, M, phase, nl.start, nl.end, nl.nbr, 500.0, order, 0.5 * dist,
-                        dmin * dmin, False)
+    k = merge_and_split(_fields(x, v, rho, m, T, Y, M, phase), nl.rows, 500.0, order, 0.5 * dist, dmin * dmin, False)
     assert 0 <= k <= n_light
     assert (phase == LIQUID).sum() + (phase == GAS).sum() == before["n"]        # count constant
     assert np.isclose(m[phase == LIQUID].sum(), before["mass_l"], rtol=1e-14)    # liquid stays liquid
@@ -94,8 +98,8 @@ def _count(system):
     x, v, rho, m, T, Y, M, phase, dist, dmin = (a.copy() if isinstance(a, np.ndarray) else a for a in system)
     nl = _nlist(x)
     order = split_candidates(m, phase, 1.2, 8)
-    return merge_and_split(x, v, rho, m, T, Y, M, phase, nl.start, nl.end, nl.nbr, 500.0, order, 0.5 * dist,
-                           dmin * dmin, False)
+    return merge_and_split(_fields(x, v, rho, m, T, Y, M, phase), nl.rows, 500.0, order, 0.5 * dist, dmin * dmin,
+                           False)
 
 
 def test_heaviest_gas_splits_first():

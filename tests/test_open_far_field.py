@@ -1,4 +1,4 @@
-"""The open far field (physics/open_far_field.py), the surface start-up (analysis/start_up.py)
+"""The open far field (physics/open_far_field.py), the surface start-up (theory/start_up.py)
 and the strong drop they carry through its life (verification.evaporation.strong_drop)."""
 import math
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import evapsph
-from evapsph.analysis.sound_speeds import sound_speeds
-from evapsph.analysis.start_up import surface_ramp
+from evapsph.theory.sound_speeds import sound_speeds
+from evapsph.theory.start_up import surface_ramp
 from evapsph.analysis.transient_drop import transient_drop
 from evapsph.physics.open_far_field import exchange_pair, leaving
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID

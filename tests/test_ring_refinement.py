@@ -157,3 +157,24 @@ def test_the_merged_sphere_rings_at_lambs_period(merged_sphere):
     c = merged_sphere[2]
     assert c.passed, (c.measured, c.reference, c.error)
     assert c.details["fit"]["amplitude"] > 0
+
+
+def test_every_per_particle_array_is_in_the_registry():
+    """A change of the particle count carries over exactly the arrays the registry names
+    (engine/topology.py): every work array with a row per particle must be one of them."""
+    from evapsph.engine.topology import PER_PARTICLE, PER_PARTICLE_RECORDS
+    from evapsph.verification.evaporation import STRONG_DROP
+
+    for case, sets in [("single-evaporation-axisymmetric", ["domain.dx=1e-4", "liquid.emissivity=0.5"]),
+                       ("single-evaporation", [*STRONG_DROP, "domain.dx=5e-5", "domain.far_field_open=true",
+                                               "numerics.gradient_correction=true"])]:
+        sim = Simulation(load_config(case, sets))
+        n = sim.state.n
+
+        def rows(a):
+            return isinstance(a, np.ndarray) and a.ndim > 0 and a.shape[0] == n
+
+        held = {k for k, v in vars(sim).items()
+                if rows(v) or (isinstance(v, tuple) and any(rows(a) for a in v))}
+        placeholders = set() if sim.axis else {"ring_radius", "hoop"}  # one row in planar runs
+        assert held == (set(PER_PARTICLE) | set(PER_PARTICLE_RECORDS)) - placeholders

@@ -6,7 +6,7 @@ import pytest
 
 import evapsph
 from evapsph.engine import clock
-from evapsph.analysis.sound_speeds import STIFFNESS_MARGIN, sound_speeds
+from evapsph.theory.sound_speeds import STIFFNESS_MARGIN, sound_speeds
 from evapsph.verification.evaporation import STRONG_DROP
 
 AUTO = ['numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"']

@@ -1,4 +1,4 @@
-"""The sphere's references (analysis/theory.py, for the axisymmetric mode),
+"""The sphere's references (theory/solutions.py, for the axisymmetric mode),
 each checked against an independent derivation: an ODE integration, a known limit, or the
 formula as the issue states it."""
 import math
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from evapsph.analysis import theory as th
+from evapsph.theory import solutions as th
 
 RHO_L, RHO_G, D, Y_S, SIGMA = 1000.0, 1.2, 2.6e-5, 0.3545, 0.0728
 

@@ -10,12 +10,12 @@ import pytest
 
 import evapsph
 from evapsph.physics.saturation import Saturation
-from evapsph.analysis import theory as th
+from evapsph.theory import solutions as th
 from evapsph.analysis.transient_drop import DropProblem, NotRepresentable, TransientDrop, problem_from_config
 from evapsph.config import ConfigError, load_config
 
 # water-like, Clausius-Clapeyron of the paper's Table 1: Y_s(353 K) = 0.3544
-SAT = Saturation(2.3e6, 0.018, 0.029, 373.0, 1.0, 0.95).args  # the paper's water, Clausius-Clapeyron
+SAT = Saturation(2.3e6, 0.018, 0.029, 373.0, 1.0, 0.95).law  # the paper's water, Clausius-Clapeyron
 
 
 def _problem(n, **kw):

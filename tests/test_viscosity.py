@@ -5,7 +5,7 @@ import pytest
 
 from evapsph.verification import capillary as V
 from evapsph.physics.kernels import HYPERBOLIC, kernel_values, normalisation, support_radius
-from evapsph.analysis.lattice import lattice_offsets
+from evapsph.theory.lattice import lattice_offsets
 from evapsph.physics.momentum import pressure_viscous_pair
 
 FLOWS = {  # velocity gradient G (u = G r) and 2 e:e, the dissipation of an incompressible flow / mu

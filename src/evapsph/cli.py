@@ -161,7 +161,7 @@ def _dispatch(args) -> int:
         print(to_toml(load_config(args.case, args.set)))
         return 0
     if args.command == "run":
-        from evapsph.studies.runner import RunFailed, run
+        from evapsph.driver.runner import RunFailed, run
         from evapsph.engine.solver import SimulationUnstable
 
         if args.resume:

@@ -164,7 +164,7 @@ class Numerics(_Section):
     # (and past 1e154 m/s its square overflows); at least 1 cm/s, below which no drop's flow
     # stays weakly compressible (and a tiny one's square underflows to 0)
     # "auto": Mach 0.1 at the case's capillary, initial and (gas) Stefan speeds, and in the
-    # gas rho_g c_g^2 > 2 p_r (analysis/sound_speeds.py)
+    # gas rho_g c_g^2 > 2 p_r (theory/sound_speeds.py)
     sound_speed_liquid: SoundSpeed = _f("auto", "m/s", "numerical sound speed of the liquid, or \"auto\"")
     sound_speed_gas: SoundSpeed = _f(
         "auto", "m/s", "numerical sound speed of the gas, or \"auto\"; stable only if rho_g c_g^2 > 2 p_r")
@@ -234,7 +234,7 @@ class Evaporation(_Section):
     surface_ramp: StartUp = _f(
         "auto", "s", "start-up of the surface mass fraction: Y_s rises linearly from the gas's Y0 over this much "
         "transport time (\"auto\": the time in which the first gas layer's growth stays at the Stefan outflow, "
-        "0 where diffusion fills it slower anyway; analysis/outflow.py), or a number (0 = none)")
+        "0 where diffusion fills it slower anyway; theory/outflow.py), or a number (0 = none)")
     heat_transfer: bool = _f(True, "-", "conduction with the latent-heat sink (eq. 5); false: T stays fixed")
     mass_transfer: bool = _f(True, "-", "gas-liquid (eq. 10) and gas-gas (eq. 12) transfer")
     frozen: bool = _f(False, "-", "verification mode: particles do not move, only T, Y and mass evolve")

@@ -9,7 +9,7 @@ symmetric transient drop"):
 * gas, R < r < R_inf, with the Stefan flow u = mdot'' (1/rho_g - 1/rho_l) (R/r)^n:
   rho_g (dY/dt + u dY/dr) = r^-n d/dr (r^n rho_g D dY/dr), and the same for T with k_g;
 * interface: dR/dt = -mdot''/rho_l, T continuous, Y = Y_s(T) (the case's saturation law;
-  during the case's surface start-up, :mod:`evapsph.analysis.start_up`, it rises there
+  during the case's surface start-up, :mod:`evapsph.theory.start_up`, it rises there
   from Y_inf as the SPH surface does),
   mdot'' (1 - Y_s) = -rho_g D dY/dr|_g and k_g dT/dr|_g - k_l dT/dr|_l = mdot'' h_v;
 * r = R_inf: Y = Y_inf, T = T_inf; symmetry at r = 0.
@@ -45,8 +45,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.sparse import csc_matrix, lil_matrix
 
-from evapsph.analysis.start_up import surface_ramp
-from evapsph.physics.saturation import Saturation, mass_fraction
+from evapsph.theory.start_up import surface_ramp
+from evapsph.physics.saturation import Saturation, SaturationLaw, mass_fraction
 
 
 class NotRepresentable(ValueError):
@@ -71,7 +71,7 @@ class DropProblem:
     T_inf: float
     Y_inf: float
     h_v: float
-    saturation: tuple       # the args of physics.saturation.mass_fraction after T
+    saturation: SaturationLaw  # the law of physics.saturation.mass_fraction
     heat_transfer: bool = True
     mass_transfer: bool = True
     frozen: bool = False    # the interface held at R0 (the SPH frozen mode's reference)
@@ -83,11 +83,11 @@ class DropProblem:
         return 2.0 * math.pi if self.n == 1 else 4.0 * math.pi
 
     def Y_s(self, T: float) -> float:
-        return mass_fraction(T, *self.saturation)
+        return mass_fraction(T, self.saturation)
 
     def surface_Y(self, T: float, t: float) -> float:
         """The surface's mass fraction at time t: Y_s(T), or during the start-up
-        (:mod:`evapsph.analysis.start_up`) Y_inf + (t / t_r) (Y_s(T) - Y_inf)."""
+        (:mod:`evapsph.theory.start_up`) Y_inf + (t / t_r) (Y_s(T) - Y_inf)."""
         if t >= self.surface_ramp:
             return self.Y_s(T)
         return self.Y_inf + (t / self.surface_ramp) * (self.Y_s(T) - self.Y_inf)
@@ -115,7 +115,7 @@ def problem_from_config(cfg) -> DropProblem:
         R_inf = d.far_field_radius
     elif not axis and abs(d.width - d.height) < 1e-9 * d.width and \
             abs(drop.x - 0.5 * d.width) < 1e-9 * d.width and abs(drop.y - 0.5 * d.height) < 1e-9 * d.width:
-        from evapsph.analysis.theory import conformal_radius_square
+        from evapsph.theory.solutions import conformal_radius_square
         R_inf = conformal_radius_square(d.width)  # the square box's equivalent Dirichlet circle
     else:
         raise NotRepresentable(f"case '{name}': the 1D reference needs a round outer boundary: set [domain] "
@@ -123,7 +123,7 @@ def problem_from_config(cfg) -> DropProblem:
     liq, gas = cfg.liquid, cfg.gas
     return DropProblem(n=2 if axis else 1, R0=drop.radius, R_inf=R_inf, rho_l=liq.rho, cp_l=liq.cp, k_l=liq.k,
                        rho_g=gas.rho, cp_g=gas.cp, k_g=gas.k, D=gas.D, T_l0=liq.T0, T_inf=gas.T0, Y_inf=gas.Y0,
-                       h_v=liq.latent_heat, saturation=Saturation.from_config(cfg).args,
+                       h_v=liq.latent_heat, saturation=Saturation.from_config(cfg).law,
                        heat_transfer=ev.heat_transfer, mass_transfer=ev.mass_transfer, frozen=ev.frozen,
                        surface_ramp=surface_ramp(cfg).time)
 

@@ -22,7 +22,7 @@ Where K breaks the physics, two numbers say it (:func:`assess`):
   initial surface state), over the capillary time sqrt(rho_l R^3 / sigma): the drop must
   relax its shape many times while it shrinks; bound 50 (measured, :data:`LIFETIME_BOUND`).
 
-R_inf is as :func:`evapsph.analysis.outflow.stefan_outflow` takes it.
+R_inf is as :func:`evapsph.theory.outflow.stefan_outflow` takes it.
 
 Past either bound the run warns (it still runs). At K = 1 there is no clock to lower:
 the lifetime is the drop's own, and only the Mach bound warns, naming the gas sound
@@ -34,8 +34,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from evapsph.analysis.outflow import stefan_outflow
-from evapsph.analysis.sound_speeds import sound_speeds
+from evapsph.theory.outflow import stefan_outflow
+from evapsph.theory.sound_speeds import sound_speeds
 
 #: bounds of :func:`assess`: the Stefan Mach number of the gas at K = 1 (its sound speed), and
 #: under a clock (K > 1) the accelerated Stefan Mach number and the lifetime in capillary times.

@@ -10,7 +10,7 @@ A drop claims the lattice sites inside its shape; the walls are the sites outsid
 at least ``boundary_layers`` dx deep on every side.
 
 Why a choice of lattice: under a uniform pressure p the pair pressure of eq. 4 makes the
-arrangement an elastic solid (:mod:`evapsph.analysis.lattice`). For the hyperbolic kernel at
+arrangement an elastic solid (:mod:`evapsph.theory.lattice`). For the hyperbolic kernel at
 h = 1.3 dx its shear modulus is 0.235 p on the square lattice for a pure shear along its
 axes and 0.070 p along its diagonals, against 0.030 p in any direction on the hexagonal
 lattice. A drop's mode-2 oscillation strains the liquid homogeneously, so that modulus adds
@@ -29,8 +29,8 @@ import numpy as np
 from evapsph.config import Config, Droplet
 from evapsph.physics.equation_of_state import density_for_pressure
 from evapsph.physics.kernels import KERNEL_IDS, SUPPORT
-from evapsph.analysis.lattice import hexagonal_spacing
-from evapsph.analysis.sound_speeds import sound_speeds
+from evapsph.theory.lattice import hexagonal_spacing
+from evapsph.theory.sound_speeds import sound_speeds
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID, Particles
 
 

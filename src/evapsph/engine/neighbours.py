@@ -24,6 +24,7 @@ stride grows and the list is rebuilt.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -32,11 +33,35 @@ from evapsph.physics.axisymmetric import image
 from evapsph.physics.gradient_correction import correction_matrix
 from evapsph.physics.kernels import w_and_dwdr
 from evapsph.engine.guard import SimulationUnstable
+from evapsph.engine.records import Rows
 
 #: the longest row a rebuild accepts, as a multiple of the first stride (1.6 times the
 #: lattice's count): past it particles have crowded together and the run stops, rather
 #: than growing the list without bound
 ROW_GROWTH_MAX = 8
+
+
+class Cells(NamedTuple):
+    """The particles binned into cells (:func:`bin_particles`): the sorted order, each
+    cell's first sorted index, each particle's cell, the sorted positions; the grid's
+    shape, its origin's x and the cell side."""
+    order: np.ndarray
+    cell_start: np.ndarray
+    cell_of: np.ndarray
+    xs: np.ndarray
+    ncx: int
+    ncy: int
+    origin_x: float
+    side: float
+
+
+class Kernel(NamedTuple):
+    """The kernel a refresh evaluates: its id, h, normalisation, support radius and W(0)."""
+    kernel_id: int
+    h: float
+    norm: float
+    support: float
+    w0: float
 
 
 @njit(cache=True)
@@ -81,10 +106,15 @@ def entry(code, axis):
 
 
 @njit(cache=True, inline="always")
-def _scan_cells(px, py, cx, cy, skip, mirrored, xs, order, cell_start, ncx, ncy, r2max, k, kmax, nbr):
+def _scan_cells(px, py, cx, cy, skip, mirrored, cells, r2max, k, kmax, nbr):
     """Append to nbr[k:kmax] the particles of the 3 x 3 cells around (cx, cy) within the
     radius of (px, py) (sorted index ``skip`` left out), as j or, ``mirrored``, -(j + 1);
     returns the new count (past kmax: overflow)."""
+    xs = cells.xs
+    order = cells.order
+    cell_start = cells.cell_start
+    ncx = cells.ncx
+    ncy = cells.ncy
     for ny in range(max(cy - 1, 0), min(cy + 2, ncy)):
         for nx in range(max(cx - 1, 0), min(cx + 2, ncx)):
             c = ny * ncx + nx
@@ -99,12 +129,18 @@ def _scan_cells(px, py, cx, cy, skip, mirrored, xs, order, cell_start, ncx, ncy,
 
 
 @njit(cache=True, parallel=True)
-def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, end, nbr, axis, origin_x, cell):
+def fill_neighbours(cells, radius, stride, end, nbr, axis):
     """Fill each particle's row with the candidates within ``radius`` (support + skin);
     returns the largest count (> stride: overflow, rebuild with a larger stride). With
     ``axis``, a particle within ``radius`` of x = 0 also lists the mirror images of the
     particles near its own image (-x_i, y_i), its own image included, as -(j + 1):
     |x_i - image(a)| = |(-x_i, y_i) - x_a|, so the cells scanned are those around i's image."""
+    xs = cells.xs
+    order = cells.order
+    cell_of = cells.cell_of
+    ncx = cells.ncx
+    origin_x = cells.origin_x
+    side = cells.side
     n = xs.shape[0]
     r2max = radius * radius
     counts = np.zeros(n, np.int64)
@@ -117,10 +153,10 @@ def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, en
         yi = xs[ai, 1]
         k0 = i * stride
         kmax = k0 + stride
-        k = _scan_cells(xi, yi, cx, cy, ai, False, xs, order, cell_start, ncx, ncy, r2max, k0, kmax, nbr)
+        k = _scan_cells(xi, yi, cx, cy, ai, False, cells, r2max, k0, kmax, nbr)
         if axis and xi < radius:
-            cxm = min(max(int((-xi - origin_x) / cell), 0), ncx - 1)
-            k = _scan_cells(-xi, yi, cxm, cy, -1, True, xs, order, cell_start, ncx, ncy, r2max, k, kmax, nbr)
+            cxm = min(max(int((-xi - origin_x) / side), 0), ncx - 1)
+            k = _scan_cells(-xi, yi, cxm, cy, -1, True, cells, r2max, k, kmax, nbr)
         counts[i] = k - k0
         end[i] = min(k, kmax)
     return counts.max()
@@ -128,9 +164,8 @@ def fill_neighbours(xs, order, cell_start, cell_of, ncx, ncy, radius, stride, en
 
 def _refresh_kernel(AXIS):
     @njit(cache=True, parallel=True)
-    def refresh_kernel(x, start, end, nbr, kernel_id, h, norm, support, w, g,
-                       V, field, w0, normalise, smoothed, eta2, lap_corr, grad_corr):
-        """W_ij and g_ij = W'/r for every listed pair at the current positions (zero beyond
+    def refresh_kernel(x, rows, kernel, V, field, normalise, smoothed, eta2, lap_corr, grad_corr):
+        """W_ij and g_ij = W'/r of ``kernel`` into ``rows`` for every listed pair at the current positions (zero beyond
         the support), and, while W_ij is at hand, the kernel sum of a particle field (the
         smoothed colour of eq. 13): smoothed_i = sum_j V_j f_j W_ij (self included),
         divided by sum_j V_j W_ij if ``normalise``. If ``lap_corr`` has an entry per
@@ -140,6 +175,16 @@ def _refresh_kernel(AXIS):
         (2.6 % without eta, docs/theory.md; both measured in the tests). If ``grad_corr`` has a
         row per particle, it gets the gradient correction L_i = -M_i^{-1} of
         :mod:`evapsph.physics.gradient_correction`, M_i = sum_j V_j r_ij (x) grad_i W_ij."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        w = rows.w
+        g = rows.g
+        kernel_id = kernel.kernel_id
+        h = kernel.h
+        norm = kernel.norm
+        support = kernel.support
+        w0 = kernel.w0
         r2max = support * support
         want = lap_corr.size == x.shape[0]
         want_L = grad_corr.shape[0] == x.shape[0]
@@ -235,6 +280,7 @@ class NeighbourList:
         self.n = -1
         self.rebuilds = 0
         self.w0 = w_and_dwdr(self.kernel_id, 0.0, self.h, self.norm)[0]
+        self.kernel = Kernel(self.kernel_id, self.h, self.norm, self.radius, self.w0)
 
     def _allocate(self, n):
         size = n * self.stride
@@ -250,12 +296,10 @@ class NeighbourList:
         n = x.shape[0]
         if n != self.n:
             self._allocate(n)
-        order, cell_start, cell_of, xs = bin_particles(
-            x, self.origin[0], self.origin[1], self.list_radius, self.ncx, self.ncy)
+        cells = Cells(*bin_particles(x, self.origin[0], self.origin[1], self.list_radius, self.ncx, self.ncy),
+                      self.ncx, self.ncy, float(self.origin[0]), self.list_radius)
         while True:
-            most = fill_neighbours(xs, order, cell_start, cell_of, self.ncx, self.ncy,
-                                   self.list_radius, self.stride, self.end, self.nbr, self.axis,
-                                   self.origin[0], self.list_radius)
+            most = fill_neighbours(cells, self.list_radius, self.stride, self.end, self.nbr, self.axis)
             if most <= self.stride:
                 break
             if most > self.stride_max:
@@ -275,15 +319,19 @@ class NeighbourList:
         and, if given, ``lap_corr`` and ``grad_corr`` (see :func:`_refresh_kernel`)."""
         if self.needs_rebuild(x):
             self.rebuild(x)
-        REFRESH_KERNEL[self.axis](x, self.start, self.end, self.nbr, self.kernel_id, self.h, self.norm, self.radius,
-                       self.w, self.g, V, field, self.w0, normalise, smoothed, eta2,
-                       lap_corr if lap_corr is not None else _NONE,
-                       grad_corr if grad_corr is not None else _NONE_ROWS)
+        REFRESH_KERNEL[self.axis](x, self.rows, self.kernel, V, field, normalise, smoothed, eta2,
+                                  lap_corr if lap_corr is not None else _NONE,
+                                  grad_corr if grad_corr is not None else _NONE_ROWS)
         return self
 
     def invalidate(self):
         """Force a cell search at the next update (after particles were added or moved)."""
         self.n = -1
+
+    @property
+    def rows(self) -> Rows:
+        """The rows as the pair loops take them (:class:`evapsph.engine.records.Rows`)."""
+        return Rows(self.start, self.end, self.nbr, self.w, self.g)
 
     @property
     def count(self) -> np.ndarray:

@@ -49,11 +49,18 @@ from evapsph.physics.xsph import xsph_pair
 
 def _normals_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def normals_pass(start, end, nbr, g, x, V, cbar, colour, threshold, phase, kgc, L, normal, unit_normal, cgrad):
+    def normals_pass(rows, fl, cbar, colour, threshold, kgc, L, normal, unit_normal, cgrad):
         """Eq. (14): colour gradient n_i and the thresholded unit normal; ``cgrad``: eq. (14)
         on the raw colour instead of c_bar (the force distribution of ``csf_gradient = "colour"``),
         with the corrected gradient if ``kgc`` (:mod:`evapsph.physics.gradient_correction`);
         axisymmetric: ``cgrad`` halved for a liquid ring (its share of the gas-liquid pair pressure)."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        g = rows.g
+        x = fl.x
+        V = fl.V
+        phase = fl.phase
         for i in prange(V.size):
             nx = 0.0
             ny = 0.0
@@ -102,8 +109,15 @@ def _normals_pass(AXIS):
 
 def _curvature_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def curvature_pass(start, end, nbr, g, x, V, phase, unit_normal, corrected, kappa):
+    def curvature_pass(rows, fl, unit_normal, corrected, kappa):
         """Eq. (15), with the reproducing normalisation if ``corrected``; zero off the band."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        g = rows.g
+        x = fl.x
+        V = fl.V
+        phase = fl.phase
         for i in prange(V.size):
             nix = unit_normal[i, 0]
             niy = unit_normal[i, 1]
@@ -133,8 +147,13 @@ def _curvature_pass(AXIS):
 
 def _smooth_curvature_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def smooth_curvature_pass(start, end, nbr, w, V, normal, unit_normal, kappa, w0, out):
+    def smooth_curvature_pass(rows, fl, normal, unit_normal, kappa, w0, out):
         """|n|-weighted kernel average of kappa over the band (zero off the band)."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        w = rows.w
+        V = fl.V
         for i in prange(V.size):
             if unit_normal[i, 0] == 0.0 and unit_normal[i, 1] == 0.0:
                 out[i] = 0.0
@@ -154,16 +173,14 @@ def _smooth_curvature_pass(AXIS):
 
 def _force_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def force_pass(start, end, nbr, w, g, x, v, rho, m, V, p, phase, mu_pair, eta2, density_weighted,
-                   full_stress, kgc, L, cross_shift, limited,
-                   as_eps, as_eps2, as_n, as_p0, inv_w_dx,
-                   csf, sigma, rho_liquid, rho_gas, unit_normal, kappa, csf_grad, ring_r, hoop,
-                   acc, acc_st):
+    def force_pass(rows, fl, L, surface, model, out):
         """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration
-        (eq. 16 with the colour gradient ``csf_grad``; ``unit_normal`` marks the band); the
-        pair pressure with the corrected gradient if ``kgc``.
+        (eq. 16 with the colour gradient ``surface.csf_grad``; ``surface.unit_normal`` marks
+        the band) into ``out`` (:class:`evapsph.engine.records.Forces`); the constants in
+        ``model`` (:class:`evapsph.engine.records.ForceModel`); the pair pressure with the
+        corrected gradient ``L`` if ``model.kgc``.
 
-        ``ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
+        ``fl.ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
         pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
         the pressure p r of each member, the viscosity times the pair's mid radius
         (r_i + r_j) / 2 (signed for a mirror image: no flux across the axis), the artificial
@@ -172,6 +189,41 @@ def _force_pass(AXIS):
         no force on a lattice, the ordering force stays, and the sum is -grad p / rho where
         the ring areas vary), and writes its pressure-free weight sum to ``hoop`` (the
         continuity's hoop term, :func:`evapsph.physics.axisymmetric.hoop_density_rate`)."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        w = rows.w
+        g = rows.g
+        x = fl.x
+        v = fl.v
+        rho = fl.rho
+        m = fl.m
+        V = fl.V
+        p = fl.p
+        phase = fl.phase
+        ring_r = fl.ring_r
+        unit_normal = surface.unit_normal
+        kappa = surface.kappa
+        csf_grad = surface.csf_grad
+        mu_pair = model.mu_pair
+        eta2 = model.eta2
+        density_weighted = model.density_weighted
+        full_stress = model.full_stress
+        kgc = model.kgc
+        cross_shift = model.cross_shift
+        limited = model.limited
+        as_eps = model.as_eps
+        as_eps2 = model.as_eps2
+        as_n = model.as_n
+        as_p0 = model.as_p0
+        inv_w_dx = model.inv_w_dx
+        csf = model.csf
+        sigma = model.sigma
+        rho_liquid = model.rho_liquid
+        rho_gas = model.rho_gas
+        acc = out.acc
+        acc_st = out.acc_st
+        hoop = out.hoop
         use_as = as_eps > 0.0 or as_eps2 > 0.0
         for i in prange(rho.size):
             rho_i = rho[i]
@@ -269,8 +321,18 @@ def _force_pass(AXIS):
 
 def _kinematic_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def kinematic_pass(start, end, nbr, w, g, x, v, rho, m, V, xsph_eps, drho, xsph):
+    def kinematic_pass(rows, fl, xsph_eps, drho, xsph):
         """Density rate (eq. 3) and the XSPH position-velocity correction (eq. 21)."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        w = rows.w
+        g = rows.g
+        x = fl.x
+        v = fl.v
+        rho = fl.rho
+        m = fl.m
+        V = fl.V
         for i in prange(rho.size):
             rho_i = rho[i]
             vix = v[i, 0]
@@ -302,10 +364,10 @@ def _kinematic_pass(AXIS):
 
 def _transport_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def transport_pass(start, end, nbr, g, x, v, m, rho, phase, T, Y, k_pair, cp, D, eta2, corr, reservoir,
-                       heat, mass, stefan_mode, h_v, vapour_enthalpy, ring_r, qdot, mdot, dT, interface, ptr,
-                       exchange, rho_ref_gas, vdot, hv_table, hv_used):
-        """Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
+    def transport_pass(rows, fl, corr, model, exchange, out):
+        """The rates into ``out`` (:class:`evapsph.engine.records.TransportRates`), the
+        constants in ``model`` (:class:`evapsph.engine.records.TransportModel`), ``corr`` the
+        Laplacian normalisation c_i. Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
         [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
         interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour) and
         ``ptr``, the momentum that the transferred mass carries in: each pair's mass
@@ -314,16 +376,16 @@ def _transport_pass(AXIS):
         Wall particles get their qdot and mdot too: what the Dirichlet walls absorb.
 
         ``exchange`` > 0 (the open far field's h c_g / K, :mod:`evapsph.physics.open_far_field`):
-        gas-wall pairs also exchange mass by the gas's density excess over ``rho_ref_gas``;
+        gas-wall pairs also exchange mass by the gas's density excess over ``model.rho_ref_gas``;
         that mass carries the composition of the particle it leaves. ``vdot`` gets the
         vapour part of ``mdot`` (all of it without the exchange: the transfer of eqs. 10
         and 12 moves vapour only).
 
-        ``hv_table``: empty, the latent heat is ``h_v``; else h_v(T) tabulated on a grid of
+        ``model.hv_table``: empty, the latent heat is ``model.h_v``; else h_v(T) tabulated on a grid of
         1/T (the library's, :func:`evapsph.physics.saturation.tabulated`). ``hv_used`` gets
         the liquid particles' latent heat, for the energy budget.
 
-        ``ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the
+        ``fl.ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the
         ring's mass per radian. Each pair term is then weighted by |r_i + r_j| / (2 r_i r_j)
         (r_j signed for a mirror image), which turns the planar V_i V_j of eqs. 5, 10, 12 into
         A_i A_j |r_i + r_j|/2 with A = m/(rho r) the meridian areas: Brookshaw's
@@ -332,6 +394,37 @@ def _transport_pass(AXIS):
         amounts and heat and vapour are conserved to round-off (the signed mid radius would
         make the first rows exact for quadratic fields but create heat and vapour there);
         :mod:`evapsph.physics.axisymmetric`."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        g = rows.g
+        x = fl.x
+        v = fl.v
+        m = fl.m
+        rho = fl.rho
+        phase = fl.phase
+        T = fl.T
+        Y = fl.Y
+        ring_r = fl.ring_r
+        k_pair = model.k_pair
+        cp = model.cp
+        D = model.D
+        eta2 = model.eta2
+        reservoir = model.reservoir
+        heat = model.heat
+        mass = model.mass
+        stefan_mode = model.stefan_mode
+        h_v = model.h_v
+        vapour_enthalpy = model.vapour_enthalpy
+        rho_ref_gas = model.rho_ref_gas
+        hv_table = model.hv_table
+        qdot = out.qdot
+        mdot = out.mdot
+        vdot = out.vdot
+        dT = out.dT
+        interface = out.interface
+        ptr = out.ptr
+        hv_used = out.hv_used
         for i in prange(m.size):
             ph_i = phase[i]
             m_i = m[i]
@@ -431,10 +524,19 @@ def _transport_pass(AXIS):
 
 def _surface_band_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def surface_band_pass(start, end, nbr, g, w, x, m, rho, phase, band, share):
+    def surface_band_pass(rows, fl, band, share):
         """Radiation's first pass (:mod:`evapsph.physics.radiation`): ``band`` = V_i |grad c|_i
         on every fluid particle (two-sided colour gradient) and, on gas particles, ``share``
         = sum over liquid neighbours of V_l W_il, the normaliser of the hand-over to them."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        w = rows.w
+        g = rows.g
+        x = fl.x
+        m = fl.m
+        rho = fl.rho
+        phase = fl.phase
         for i in prange(m.size):
             band[i] = 0.0
             share[i] = 0.0
@@ -472,11 +574,19 @@ def _surface_band_pass(AXIS):
 
 def _radiation_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def radiation_pass(start, end, nbr, w, m, rho, phase, T, band, share, cp_l, eps, T_w, heat, area, qrad, dT):
+    def radiation_pass(rows, fl, band, share, cp_l, eps, T_w, heat, area, qrad, dT):
         """Radiation's second pass: each liquid particle's surface area ``area`` (its own
         band plus its part of its gas neighbours', V_i W_ij / share_j of each), the grey-body
         heat it absorbs ``qrad`` [W/m, W/rad], and its share of dT/dt (added to ``dT`` when
         ``heat``): :mod:`evapsph.physics.radiation`."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        w = rows.w
+        m = fl.m
+        rho = fl.rho
+        phase = fl.phase
+        T = fl.T
         for i in prange(m.size):
             area[i] = 0.0
             qrad[i] = 0.0
@@ -497,13 +607,19 @@ def _radiation_pass(AXIS):
 
 
 @njit(cache=True, parallel=True)
-def hoop_curvature_pass(start, end, nbr, w, x, V, normal, unit_normal, w0, kappa):
+def hoop_curvature_pass(rows, fl, normal, unit_normal, w0, kappa):
     """Axisymmetric runs: the azimuthal curvature -n_r / r added to ``kappa`` on the band,
     as the ratio of two band averages with the curvature smoothing's weights V |n| W,
     -<n_r> / <r> (mirror images in both, with n_r and r signed). Far from the axis that
     is -n_r / r smoothed over the kernel; on the axis, where both vanish, it is their
     ratio's limit d n_r / d r, the meridian curvature, as a surface of revolution has
     (:mod:`evapsph.physics.axisymmetric`)."""
+    start = rows.start
+    end = rows.end
+    nbr = rows.nbr
+    w = rows.w
+    x = fl.x
+    V = fl.V
     for i in prange(V.size):
         if unit_normal[i, 0] == 0.0 and unit_normal[i, 1] == 0.0:
             continue

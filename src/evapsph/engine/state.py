@@ -13,7 +13,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID, PHASE_NAMES  # noqa: F401 (re-exported)
-from evapsph.analysis.sound_speeds import sound_speeds
+from evapsph.theory.sound_speeds import sound_speeds
 
 
 @dataclass

@@ -32,11 +32,23 @@ stable over (s^2 + s)/2 explicit steps: fewer passes still (``transport_stepping
 from __future__ import annotations
 
 import functools
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
 
 from evapsph.physics.phases import BOUNDARY, GAS
+
+
+class SuperstepScratch(NamedTuple):
+    """Work arrays of an RKL super-step: each stage's mass, energy and vapour rates, and
+    the step's initial mass, energy and vapour mass."""
+    Lm: np.ndarray
+    LE: np.ndarray
+    LM: np.ndarray
+    m0: np.ndarray
+    E0: np.ndarray
+    M0: np.ndarray
 
 
 def rkl2_span(s: int) -> float:
@@ -111,10 +123,22 @@ def rkl2_weights(s: int) -> np.ndarray:
 
 
 @njit(cache=True, parallel=True)
-def stage_state(dt, w, k, m0, E0, M0, Lm, LE, LM, m, T, Y, M, phase, cp, msum):
-    """Write stage ``k``'s state: m, M, E = m c_p T from the start of the step plus dt times
-    the first k stored rates weighted by ``w``; T = E/(m c_p), Y = M/m (gas). ``msum``
-    receives sum_k w_k Lm_k, the stage's mean mass rate. Walls are Dirichlet: untouched."""
+def stage_state(dt, w, k, st, fl, cp, msum):
+    """Write stage ``k``'s state into ``fl``: m, M, E = m c_p T from the start of the step
+    (``st``, a :class:`SuperstepScratch`) plus dt times the first k stored rates weighted by
+    ``w``; T = E/(m c_p), Y = M/m (gas). ``msum`` receives sum_k w_k Lm_k, the stage's mean
+    mass rate. Walls are Dirichlet: untouched."""
+    Lm = st.Lm
+    LE = st.LE
+    LM = st.LM
+    m0 = st.m0
+    E0 = st.E0
+    M0 = st.M0
+    m = fl.m
+    T = fl.T
+    Y = fl.Y
+    M = fl.M
+    phase = fl.phase
     for i in prange(phase.size):
         ph = phase[i]
         if ph == BOUNDARY:
@@ -137,12 +161,20 @@ def stage_state(dt, w, k, m0, E0, M0, Lm, LE, LM, m, T, Y, M, phase, cp, msum):
 
 
 @njit(cache=True)
-def stage_rates(k, f, wk, m, rho, T, phase, cp, mdot, vdot, qdot, dT, Lm, LE, LM, src, hv_used):
-    """Store the k-th pass's rates times the clock's factor f (mass, vapour mass and
-    E = m c_p T: m c_p dT/dt + c_p mdot T), add its share wk of the density source, and
+def stage_rates(k, f, wk, fl, cp, rates, st, src):
+    """Store the k-th pass's ``rates`` times the clock's factor f (mass, vapour mass and
+    E = m c_p T: m c_p dT/dt + c_p mdot T) in ``st`` (a :class:`SuperstepScratch`), add its share wk of the density source, and
     return its tallies per unit time weighted by wk: mass and vapour absorbed by the walls, heat
     conducted into them, evaporated mass, sum of mdot c_p T, latent heat of the evaporated
     mass at ``hv_used``."""
+    m = fl.m
+    rho = fl.rho
+    T = fl.T
+    phase = fl.phase
+    mdot, vdot, qdot, dT, hv_used = rates.mdot, rates.vdot, rates.qdot, rates.dT, rates.hv_used
+    Lm = st.Lm
+    LE = st.LE
+    LM = st.LM
     absorbed = 0.0
     vapour = 0.0
     wall_heat = 0.0

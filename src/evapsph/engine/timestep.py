@@ -14,8 +14,8 @@ import math
 
 from numba import njit
 
-from evapsph.analysis.theory import wet_bulb
-from evapsph.analysis.sound_speeds import sound_speeds
+from evapsph.theory.solutions import wet_bulb
+from evapsph.theory.sound_speeds import sound_speeds
 from evapsph.physics.saturation import Saturation
 
 from evapsph.physics.phases import BOUNDARY

@@ -13,6 +13,18 @@ from evapsph.physics.merge_split import merge_and_split, split_candidates
 from evapsph.physics.open_far_field import leaving
 
 
+#: every per-particle work array of a :class:`evapsph.engine.solver.Simulation` beyond the state's fields, by
+#: attribute: what a change of the particle count carries over from the particle each new
+#: one came from (:meth:`Topology._reindex`; one-row placeholders,
+#: as planar runs keep for the ring radius and the hoop sums, stay as they are)
+PER_PARTICLE = ("V", "areal_mass", "ring_radius", "hoop", "colour", "cbar", "normal", "colour_gradient",
+                "unit_normal", "kappa", "kappa_raw", "acc", "acc_st", "L", "drho", "xsph", "_rho_tmp",
+                "qdot", "mdot", "vdot", "hv_used", "dT", "interface", "ptr", "lap_corr",
+                "surface_area", "qrad", "band", "band_share")
+#: the records of per-particle work arrays, carried over field by field
+PER_PARTICLE_RECORDS = ("_sub",)
+
+
 class Topology:
     """Merge/split, the outlet and ring refinement of a :class:`Simulation`."""
 
@@ -27,8 +39,8 @@ class Topology:
         order = split_candidates(gamma_m, s.phase, self.m_ref[1], int(light.sum()))
         nl = self.neighbours
         dx = self.cfg.domain.dx
-        n = merge_and_split(s.x, s.v, s.rho, s.m, s.T, s.Y, s.M, s.phase, nl.start, nl.end, nl.nbr, below, order,
-                            0.5 * ev.split_distance * dx, (ev.split_min_distance * dx) ** 2, self.axis)
+        n = merge_and_split(self.fields(), nl.rows, below, order, 0.5 * ev.split_distance * dx,
+                            (ev.split_min_distance * dx) ** 2, self.axis)
         if n:
             self.merges += n
             self.colour[:] = s.phase == LIQUID
@@ -63,8 +75,8 @@ class Topology:
             return 0
         dx = self.cfg.domain.dx
         splits, sites, merges = ring_refinement.plan(
-            s.x, s.m, s.phase, self.props.rho_ref, nl.start, nl.end, nl.nbr, nl.w, self.layout.cell_area,
-            num.ring_split_above, num.ring_merge_below, 0.5 * dx, (0.4 * dx) ** 2, self.axis)
+            self.fields(), nl.rows, self.props.rho_ref, self.layout.cell_area, num.ring_split_above,
+            num.ring_merge_below, 0.5 * dx, (0.4 * dx) ** 2, self.axis)
         if not (splits.size or merges.size):
             return 0
         if s.n + splits.size - merges.shape[0] > self.max_particles:
@@ -82,27 +94,21 @@ class Topology:
         """Take new particle arrays (a changed count): the state's fields from ``fields``,
         and every per-particle work array carried over from the particle each came from
         (``src``: the old index of each new particle)."""
+        if self.mirror is not None:
+            raise RuntimeError("symmetry walls map particle indices: a run with them keeps its particle count")
         n_old = self.state.n
         for k, v in fields.items():
             setattr(self.state, k, v)
 
-        moved = {}  # by id, so that an array held twice (e.g. in _lap_args) stays one array
-
         def carry(a):
-            if not (isinstance(a, np.ndarray) and a.ndim and a.shape[0] == n_old):
-                return a
-            if id(a) not in moved:
-                moved[id(a)] = a[src]
-            return moved[id(a)]
+            return a[src] if a.shape[0] == n_old else a
 
-        for k, v in list(vars(self).items()):
-            if k == "state":
-                continue
-            if isinstance(v, np.ndarray):
-                setattr(self, k, carry(v))
-            elif isinstance(v, tuple):
-                carried = (carry(a) for a in v)
-                setattr(self, k, type(v)(*carried) if hasattr(v, "_fields") else tuple(carried))
+        for k in PER_PARTICLE:
+            setattr(self, k, carry(getattr(self, k)))
+        for k in PER_PARTICLE_RECORDS:
+            if hasattr(self, k):
+                rec = getattr(self, k)
+                setattr(self, k, type(rec)(*(carry(a) for a in rec)))
         self._stages = None
         self.colour = (self.state.phase == LIQUID).astype(np.float64)
         self.neighbours.invalidate()

@@ -243,7 +243,7 @@ def theory_lines(run: RunData, t: np.ndarray) -> dict[str, np.ndarray]:
     (axisymmetric runs: the D^2 law and, with a far field, the sphere in its Dirichlet
     sphere; the 2D law's R_inf is the far field's radius where there is one, else the
     square box's conformal radius)."""
-    from evapsph.analysis import theory as th
+    from evapsph.theory import solutions as th
     from evapsph.physics.saturation import Saturation
 
     cfg, h = run.config, run.history
@@ -300,7 +300,7 @@ def run_reference(run: RunData) -> dict[str, np.ndarray] | None:
 def d2_figure(run: RunData, path: Path) -> Path:
     """d^2/d0^2 with the theory lines (Fig. 13), and the liquid and surface temperatures
     with the wet-bulb limit."""
-    from evapsph.analysis import theory as th
+    from evapsph.theory import solutions as th
     from evapsph.physics.saturation import Saturation
 
     plt = pyplot()

@@ -6,7 +6,7 @@ Why. An evaporating drop's far field at R_inf = 10 R holds most of the particles
 meridian half-plane of the paper's sphere 8760 gas rings against 86 liquid ones. Far from
 the drop the gas only carries the vapour and the heat outward, slowly and steadily. There
 the quasi-steady solution is exact for a drop's slow shrinking (the same assumption as
-the references of :mod:`evapsph.analysis.theory`), so the particles can end at R_c and
+the references of :mod:`evapsph.theory.solutions`), so the particles can end at R_c and
 the shell R_c < r < R_inf becomes a boundary condition.
 
 The outer solution. In steady, radially symmetric flow with a total outward mass flow Q
@@ -52,8 +52,25 @@ leaves out (measured against the particle far field in docs/axisymmetric.md).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from numba import njit, prange
+
+
+class Shell(NamedTuple):
+    """The outer solution's constants: the centre, R_c and R_inf, the geometry (sphere or
+    planar), the gas's rho, D, k and c_p, and the far field's Y_inf and T_inf."""
+    cx: float
+    cy: float
+    R_c: float
+    R_inf: float
+    sphere: bool
+    rho: float
+    D: float
+    k: float
+    cp: float
+    Y_inf: float
+    T_inf: float
 
 
 @njit(cache=True)
@@ -75,9 +92,20 @@ def outer_at(g, g_c, Q, H_c, rho, D, k, beta, Y_inf, T_inf):
 
 
 @njit(cache=True, parallel=True)
-def hold_walls(x, phase, wall, cx, cy, R_c, R_inf, sphere, Q, H_c, rho, D, k, cp, Y_inf, T_inf, Y, T):
-    """The wall particles beyond R_c take the outer solution carrying the vapour flow Q
-    and the conductive heat flow H_c through R_c."""
+def hold_walls(x, phase, wall, shell, Q, H_c, Y, T):
+    """The wall particles beyond R_c take the outer solution of ``shell`` (a :class:`Shell`)
+    carrying the vapour flow Q and the conductive heat flow H_c through R_c."""
+    cx = shell.cx
+    cy = shell.cy
+    R_c = shell.R_c
+    R_inf = shell.R_inf
+    sphere = shell.sphere
+    rho = shell.rho
+    D = shell.D
+    k = shell.k
+    cp = shell.cp
+    Y_inf = shell.Y_inf
+    T_inf = shell.T_inf
     beta = Q * cp / k
     g_c = resistance(R_c, R_inf, sphere)
     for i in prange(x.shape[0]):
@@ -97,21 +125,18 @@ class MatchedFarField:
     def __init__(self, cfg, wall_id: int):
         d, g = cfg.domain, cfg.gas
         c = cfg.droplets[0]
-        self.centre = (float(c.x), float(c.y))
         self.R_c, self.R_inf = float(d.matched_radius), float(d.far_field_radius)
         self.sphere = d.geometry == "axisymmetric"
         self.ring = 2.0 * math.pi if self.sphere else 1.0  # a ring's rates are per radian
-        self.gas_props = (float(g.rho), float(g.D), float(g.k), float(g.cp))
-        self.inf = (float(g.Y0), float(g.T0))
+        self.shell = Shell(float(c.x), float(c.y), self.R_c, self.R_inf, self.sphere, float(g.rho), float(g.D),
+                           float(g.k), float(g.cp), float(g.Y0), float(g.T0))
         self.wall = wall_id
         area = 4.0 * math.pi * self.R_c**2 if self.sphere else 2.0 * math.pi * self.R_c
         self.omega = 1.0 / (1.0 + 4.0 * area * resistance(self.R_c, self.R_inf, self.sphere) / d.dx)
         self.Q, self.H = 0.0, 0.0  # vapour flow [kg/s or kg/(m s)] and conducted heat [W or W/m] through R_c
 
     def apply(self, s) -> None:
-        cx, cy = self.centre
-        hold_walls(s.x, s.phase, self.wall, cx, cy, self.R_c, self.R_inf, self.sphere, self.Q, self.H,
-                   *self.gas_props, *self.inf, s.Y, s.T)
+        hold_walls(s.x, s.phase, self.wall, self.shell, self.Q, self.H, s.Y, s.T)
 
     def absorb(self, s, mdot, qdot) -> None:
         walls = s.phase == self.wall

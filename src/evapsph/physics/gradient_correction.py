@@ -9,7 +9,7 @@ for a linear f on any arrangement. The pair average keeps grad~_i W_ij = -grad~_
 corrected pair pressure stays antisymmetric and momentum is conserved pair by pair.
 
 Why it is here: a uniform pressure p gives a lattice particle the virial stress
-p V sum_j r_ij (x) grad_i W_ij = p M_i (:mod:`evapsph.analysis.lattice`), which depends on how the
+p V sum_j r_ij (x) grad_i W_ij = p M_i (:mod:`evapsph.theory.lattice`), which depends on how the
 lattice is strained: an elastic shear modulus G in proportion to p (0.235 p on the square
 lattice at h = 1.3 dx), the mode-2 period deficit of the default. With the corrected
 gradient the same stress is p M_i L_i^T = -p I under any homogeneous strain, so G = 0.

@@ -78,8 +78,10 @@ def _split_site(s, start, end, nbr, x, phase, half, dmin2, axis):
 
 
 @njit(cache=True)
-def merge_and_split(x, v, rho, m, T, Y, M, phase, start, end, nbr, merge_below, split_order, half, dmin2, axis):
+def merge_and_split(fl, rows, merge_below, split_order, half, dmin2, axis):
     """Merge every light liquid particle that finds a split partner; returns the count.
+    ``fl``: the particle fields (:class:`evapsph.engine.records.Fields`; x, v, rho, m, T, Y, M
+    and phase are read and written), ``rows`` the neighbour rows.
 
     With ``axis`` (axisymmetric runs, m the ring's mass per radian) "light" compares the
     areal mass m / r with ``merge_below``, and a split keeps its daughters off the axis;
@@ -89,6 +91,17 @@ def merge_and_split(x, v, rho, m, T, Y, M, phase, start, end, nbr, merge_below, 
 
     ``split_order``: gas particle indices, heaviest first. Rows (start, end, nbr) are
     the current neighbour list; positions are the current ones."""
+    x = fl.x
+    v = fl.v
+    rho = fl.rho
+    m = fl.m
+    T = fl.T
+    Y = fl.Y
+    M = fl.M
+    phase = fl.phase
+    start = rows.start
+    end = rows.end
+    nbr = rows.nbr
     n_done = 0
     next_split = 0
     for a in range(m.size):

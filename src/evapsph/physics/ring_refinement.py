@@ -87,13 +87,22 @@ def _crowded(px, py, skip, start, end, nbr, x, dmin2):
 
 
 @njit(cache=True)
-def plan(x, m, phase, rho_ref, start, end, nbr, w, area, split_above, merge_below, half, dmin2, axis):
-    """Which rings split (and where) and which merge, in one sequential, deterministic pass.
+def plan(fl, rows, rho_ref, area, split_above, merge_below, half, dmin2, axis):
+    """Which rings split (and where) and which merge, in one sequential, deterministic pass,
+    from the particle fields ``fl`` (x, m, phase) and the neighbour rows ``rows``
+    (:mod:`evapsph.engine.records`).
 
     Returns (splits, sites, merges): ``splits`` the indices of the rings that split,
     ``sites`` their daughters' positions (k, 4) = (r1, z1, r2, z2), ``merges`` (k, 2) rows
     (a, b): ring a merges into ring b. No ring takes part twice. ``axis`` False: planar
     particles, whose areal mass is m / (rho_ref area) (the open far field's refinement)."""
+    x = fl.x
+    m = fl.m
+    phase = fl.phase
+    start = rows.start
+    end = rows.end
+    nbr = rows.nbr
+    w = rows.w
     n = m.size
     gamma = np.empty(n)
     for i in range(n):

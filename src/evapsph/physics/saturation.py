@@ -32,6 +32,7 @@ default 0.95). Water (h_v = 2.3e6 J/kg): Y_s(353 K) = 0.3544, Y_s(321 K) = 0.074
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -48,6 +49,24 @@ LAWS = {"clausius-clapeyron": 0, "antoine": 1, "library": 2}
 NO_TABLE = np.zeros(0)
 #: Antoine's pressure units in Pa
 PRESSURE_UNITS = {"Pa": 1.0, "kPa": 1e3, "bar": 1e5, "MPa": 1e6, "atm": P_ATM, "mmHg": P_ATM / 760.0}
+
+
+class SaturationLaw(NamedTuple):
+    """A saturation law as the particle loops take it: the law's id (:data:`LAWS`), the
+    latent heat, the molar masses of vapour and carrier, the boiling point, the pressure
+    ratio (p_atm / p; Antoine: unit / p; the library: 1 / p), the cap, Antoine's A, B (in
+    natural logarithms) and C (kelvin), and the library's table of ln p_sat."""
+    law: int
+    h_v: float
+    M_v: float
+    M_a: float
+    T_b: float
+    p_ratio: float
+    cap: float
+    A: float
+    B: float
+    C: float
+    table: np.ndarray
 
 
 @njit(cache=True)
@@ -68,11 +87,14 @@ def make_table(u, f) -> np.ndarray:
 
 
 @njit(cache=True)
-def mole_fraction(T, law, h_v, M_v, T_b, p_ratio, A, B, C, table):
-    """Saturation mole fraction X_s. Clausius-Clapeyron (law 0): ``p_ratio`` = p_atm / p;
+def mole_fraction(T, sat):
+    """Saturation mole fraction X_s of the law ``sat`` (a :class:`SaturationLaw`).
+    Clausius-Clapeyron (law 0): ``p_ratio`` = p_atm / p;
     Antoine (law 1): X_s = p_ratio exp(A - B / (T + C)), with ``p_ratio`` = unit / p and A, B
     in natural logarithms; the library (law 2): X_s = p_ratio exp(ln p_sat(T)), ``table`` of
     ln p_sat [Pa] on a uniform grid of 1/T and ``p_ratio`` = 1 / p."""
+    law, h_v, M_v, T_b, p_ratio, A, B, C, table = sat.law, sat.h_v, sat.M_v, sat.T_b, sat.p_ratio, sat.A, sat.B, \
+        sat.C, sat.table
     if law == 1:
         return math.exp(A - B / (T + C)) * p_ratio
     if law == 2:
@@ -81,24 +103,26 @@ def mole_fraction(T, law, h_v, M_v, T_b, p_ratio, A, B, C, table):
 
 
 @njit(cache=True)
-def mass_fraction(T, law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C, table):
-    """Y_s(T), capped at ``cap``."""
-    X = min(mole_fraction(T, law, h_v, M_v, T_b, p_ratio, A, B, C, table), 1.0)
+def mass_fraction(T, sat):
+    """Y_s(T) of the law ``sat`` (a :class:`SaturationLaw`), capped at ``sat.cap``."""
+    M_v = sat.M_v
+    M_a = sat.M_a
+    X = min(mole_fraction(T, sat), 1.0)
     Y = X * M_v / (X * M_v + (1.0 - X) * M_a)
-    return min(Y, cap)
+    return min(Y, sat.cap)
 
 
 @njit(cache=True)
-def update_liquid_Y(T, phase, law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C, table, Y):
-    """Y_i <- Y_s(T_i) on every liquid particle (step 'Y_s(T_l)' of section 10)."""
+def update_liquid_Y(T, phase, sat, Y):
+    """Y_i <- Y_s(T_i) of the law ``sat`` on every liquid particle (step 'Y_s(T_l)' of section 10)."""
     for i in range(T.size):
         if phase[i] == LIQUID:
-            Y[i] = mass_fraction(T[i], law, h_v, M_v, M_a, T_b, p_ratio, cap, A, B, C, table)
+            Y[i] = mass_fraction(T[i], sat)
 
 
 @njit(cache=True)
 def ramp_liquid_Y(Y, phase, Y0, frac):
-    """The surface start-up (analysis/start_up.py): the liquid's Y_s moved to
+    """The surface start-up (theory/start_up.py): the liquid's Y_s moved to
     Y0 + frac (Y_s - Y0), frac = t / t_r < 1."""
     for i in range(Y.size):
         if phase[i] == LIQUID:
@@ -125,8 +149,9 @@ class Saturation:
             law, table = 2, make_table(u, np.log(curve[1]))
             if len(curve) > 2 and curve[2] is not None:
                 self.latent_table = make_table(u, curve[2])
-        self.args = (law, float(h_v), float(M_v), float(M_a), float(T_b), float(p_ratio), float(cap),
-                     float(A), float(B), float(C), table)
+        #: the law as the loops take it
+        self.law = SaturationLaw(law, float(h_v), float(M_v), float(M_a), float(T_b), float(p_ratio), float(cap),
+                                 float(A), float(B), float(C), table)
 
     @classmethod
     def from_config(cls, cfg) -> "Saturation":
@@ -145,8 +170,8 @@ class Saturation:
 
     def __call__(self, T):
         T = np.asarray(T, dtype=np.float64)
-        out = np.vectorize(lambda t: mass_fraction(t, *self.args))(T)
+        out = np.vectorize(lambda t: mass_fraction(t, self.law))(T)
         return float(out) if out.ndim == 0 else out
 
     def update(self, state) -> None:
-        update_liquid_Y(state.T, state.phase, *self.args, state.Y)
+        update_liquid_Y(state.T, state.phase, self.law, state.Y)

@@ -22,10 +22,20 @@ from evapsph.physics.phases import BOUNDARY
 
 
 @njit(cache=True, parallel=True)
-def fluid_wall_pressure(start, end, nbr, w, x, rho, phase, rho_w, c_w, p_ref, gx, gy, p):
-    """Overwrite the walls' entries of ``p`` with the fluid's extrapolated pressure, and
-    their density with the one the walls' equation of state gives it (rho_w + (p - p_r) /
-    c_w^2), so that a wall's volume m / rho matches its pressure as the fluid's does."""
+def fluid_wall_pressure(rows, fl, rho_w, c_w, p_ref, gx, gy):
+    """Overwrite the walls' entries of ``fl.p`` with the fluid's extrapolated pressure, and
+    their density ``fl.rho`` with the one the walls' equation of state gives it (rho_w + (p - p_r) /
+    c_w^2), so that a wall's volume m / rho matches its pressure as the fluid's does.
+    ``rows``: the neighbour rows (:class:`evapsph.engine.records.Rows`), ``fl`` the
+    particle fields (:class:`evapsph.engine.records.Fields`)."""
+    start = rows.start
+    end = rows.end
+    nbr = rows.nbr
+    w = rows.w
+    x = fl.x
+    rho = fl.rho
+    phase = fl.phase
+    p = fl.p
     for i in prange(p.size):
         if phase[i] != BOUNDARY:
             continue

@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from evapsph.io.output import atomic_write_text, load, wait_for_run
-from evapsph.studies.runner import run
+from evapsph.driver.runner import run
 
 RESOLUTIONS = {2401: 5e-5, 3721: 4e-5, 6561: 3e-5, 14641: 2e-5}
 SPACINGS = (2, 3, 6, 8, 9, 10)
@@ -76,7 +76,7 @@ def statements(single) -> list[str]:
     temperature, d^2 against the paper's two 3D D^2-law lifetimes, and the lifetimes of the
     quasi-steady reference at the extreme surface temperatures: the 2D drop in its box
     (planar runs) or the sphere in its far field (axisymmetric runs)."""
-    from evapsph.analysis import theory as th
+    from evapsph.theory import solutions as th
     from evapsph.physics.saturation import Saturation
 
     cfg, h = single.config, single.history
@@ -179,7 +179,7 @@ def _spheres(out: Path, rep: "_Report", ends: dict, quick: bool, quiet: bool, po
     """The paper's evaporation experiments with the drops as spheres (the axisymmetric
     mode): the C study beside the planar one, then the single sphere over the paper's
     3 s against the 3D D^2 law."""
-    from evapsph.analysis.theory import two_sphere_rate_ratio
+    from evapsph.theory.solutions import two_sphere_rate_ratio
 
     inter_end, ev_end = ends["interacting"], ends["evaporation"]
     frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []

@@ -14,8 +14,8 @@ import math
 import numpy as np
 
 from evapsph.analysis import diagnostics as dg
-from evapsph.analysis.lattice import predicted_mode2_error
-from evapsph.analysis.theory import lamb_decay_rate_sphere, lamb_period_sphere
+from evapsph.theory.lattice import predicted_mode2_error
+from evapsph.theory.solutions import lamb_decay_rate_sphere, lamb_period_sphere
 from evapsph.config import load_config
 from evapsph.engine.solver import Simulation, SimulationUnstable
 from evapsph.physics.phases import BOUNDARY, LIQUID
@@ -132,7 +132,7 @@ def oscillating_sphere(end_time: float = 3e-3, amplitude: float = 0.05, **over) 
     potential flow of its axisymmetric mode 2: its period from the zero crossings of the
     ring-mass moment sum m (z^2 - r^2 / 2) against Lamb's (theory.lamb_period_sphere), within
     10 % (the check's criterion; measured -4 %). The deficit that the liquid lattice's
-    shear modulus predicts for the sphere (:func:`evapsph.analysis.lattice.mode2_period_ratio_sphere`,
+    shear modulus predicts for the sphere (:func:`evapsph.theory.lattice.mode2_period_ratio_sphere`,
     -11.9 %), which the scheme with the hoop weight V_j^2 r_j matched, Lamb's period, the
     damped-sine fit's period and decay rate and Lamb's viscous decay rate 5 nu / R^2 go in
     ``details``."""

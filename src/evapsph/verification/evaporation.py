@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from evapsph.analysis import theory as th
+from evapsph.theory import solutions as th
 from evapsph.config import load_config
 from evapsph.engine.geometry import build_particles, mirror_map
 from evapsph.engine.solver import Simulation

@@ -146,16 +146,16 @@ def select_groups(groups: list, only: list[str]) -> list:
 
 
 def _lattice_table() -> list[str]:
-    """G/p of the initial lattices under the pair pressure (evapsph.analysis.lattice), and the
+    """G/p of the initial lattices under the pair pressure (evapsph.theory.lattice), and the
     mode-2 period the liquid's share of it predicts for R = 0.3 mm at p_r + sigma/R."""
-    from evapsph.analysis.lattice import mode2_period_ratio, shear_modulus
+    from evapsph.theory.lattice import mode2_period_ratio, shear_modulus
 
     cfg = load_config("oscillating-droplet")
     R, sigma = 3e-4, cfg.liquid.sigma
     p = cfg.numerics.p_ref + sigma / R
     lines = ["## Lattice elasticity under the pair pressure", "",
              "Shear modulus G/p of the initial particle lattice under a uniform pressure "
-             "(`evapsph.analysis.lattice.shear_modulus`), and the mode-2 period error that the liquid's "
+             "(`evapsph.theory.lattice.shear_modulus`), and the mode-2 period error that the liquid's "
              f"share predicts, (1 + 2 G R / (3 sigma))^(-1/2) - 1, for R = 0.3 mm at p = {p:.0f} Pa. "
              "A negative modulus is an unstable arrangement, for which the prediction does not hold.", "",
              "| kernel, h/dx | lattice, strain direction | G/p | predicted mode-2 period error |",
@@ -172,7 +172,7 @@ def _lattice_table() -> list[str]:
 
 def _amplitude_table(quick: bool) -> list[str]:
     """The mode-2 period against the starting amplitude (amplitude_study) as a table."""
-    from evapsph.analysis.lattice import predicted_mode2_error
+    from evapsph.theory.lattice import predicted_mode2_error
 
     predicted = predicted_mode2_error(load_config("oscillating-droplet"), 3e-4)
     amps = (0.025, 0.2) if quick else (0.025, 0.05, 0.1, 0.2)

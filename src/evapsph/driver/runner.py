@@ -272,7 +272,7 @@ def _announce(sim: Simulation, out: Path, progress: bool) -> None:
     import sys
 
     from evapsph.engine.clock import assess
-    from evapsph.analysis.sound_speeds import sound_speeds
+    from evapsph.theory.sound_speeds import sound_speeds
 
     line = f"flow step {sim.choose_dt():.3g} s, bound by the {sim.binding_limit()} limit; {sound_speeds(sim.cfg).note}"
     note = assess(sim.cfg)

@@ -7,7 +7,7 @@ defaults) take the speeds a case's physical properties set, at the start:
 * the capillary speed u_c = sqrt(sigma / (rho_l R)) of the smallest drop (R its
   equivalent radius), in both phases;
 * the drops' initial speed, |velocity| + the mode's amplitude, in both phases;
-* the Stefan outflow at the surface, K u_s, in the gas (:func:`evapsph.analysis.outflow.stefan_outflow`; K the
+* the Stefan outflow at the surface, K u_s, in the gas (:func:`evapsph.theory.outflow.stefan_outflow`; K the
   evaporation clock), which a drop near boiling or in a fast-diffusing gas makes the
   largest speed of the run;
 
@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from evapsph.analysis.outflow import stefan_outflow
+from evapsph.theory.outflow import stefan_outflow
 
 #: the largest Mach number "auto" allows
 MACH = 0.1

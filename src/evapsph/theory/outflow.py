@@ -2,16 +2,16 @@
 
 u_s = D ln(1 + B) / (R ln(R_inf / R)) at the surface of a cylinder (R (1 - R / R_inf) for
 a sphere), at the liquid's initial temperature: the speed that the drop's vapour pushes
-the gas away with. The sound speeds (:mod:`evapsph.analysis.sound_speeds`), the clock's
+the gas away with. The sound speeds (:mod:`evapsph.theory.sound_speeds`), the clock's
 check (:mod:`evapsph.engine.clock`) and the surface's start-up
-(:mod:`evapsph.analysis.start_up`) read it.
+(:mod:`evapsph.theory.start_up`) read it.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
-from evapsph.analysis import theory
+from evapsph.theory import solutions as theory
 from evapsph.physics.saturation import Saturation
 
 

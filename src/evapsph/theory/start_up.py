@@ -19,7 +19,7 @@ in which the fill's outflow delta / t_r stays at Mach 0.1 of the gas,
     t_r = K_0 delta / (0.1 c_g)   where that exceeds the fill time dx^2 / D, else 0,
 
 with K_0 the evaporation clock's factor at t = 0 (1 when the clock ramps, the default) and
-c_g the gas's sound speed (:mod:`evapsph.analysis.sound_speeds`). It goes to zero with dx,
+c_g the gas's sound speed (:mod:`evapsph.theory.sound_speeds`). It goes to zero with dx,
 so a resolution study converges to the model without it, and the 1D reference
 (:mod:`evapsph.analysis.transient_drop`) takes the same ramp, so the two solve the same
 problem. The paper's drops fill slower than that by diffusion, and get none.
@@ -28,8 +28,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from evapsph.analysis.outflow import stefan_outflow
-from evapsph.analysis.sound_speeds import MACH, sound_speeds
+from evapsph.theory.outflow import stefan_outflow
+from evapsph.theory.sound_speeds import MACH, sound_speeds
 
 
 @dataclass(frozen=True)
