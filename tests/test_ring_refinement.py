@@ -177,4 +177,5 @@ def test_every_per_particle_array_is_in_the_registry():
         held = {k for k, v in vars(sim).items()
                 if rows(v) or (isinstance(v, tuple) and any(rows(a) for a in v))}
         placeholders = set() if sim.axis else {"ring_radius", "hoop"}  # one row in planar runs
+        placeholders |= set() if sim.variable_properties else {"k_local", "D_local", "mu_local"}  # one row: the phases' k, D
         assert held == (set(PER_PARTICLE) | set(PER_PARTICLE_RECORDS)) - placeholders

@@ -247,6 +247,10 @@ class Evaporation(_Section):
         "interface", "-", "Y_s (liquid) and the wall T, Y held at the interface: pair coefficient doubled, gas-side "
         "resistance only, as harmonic k gives for k_l >> k_g (default); 'centre': at the particle centres (eq. 10 as printed)")
     vapour_enthalpy: bool = _f(False, "-", "gas particles also receive the vapour's sensible heat (T_l - T_g) mdot/m_g")
+    variable_properties: bool = _f(
+        False, "-", "the conductivity and viscosity of each phase and the gas's diffusivity follow each particle's "
+        "temperature, from the named fluids (needs [liquid] fluid and [gas] fluid; a typed k, mu or D stays constant; "
+        "physics/properties.py, docs/fluids.md)")
     merge_split: bool = _f(True, "-", "merge liquid particles below merge_ratio m_ref, split as many heavy gas particles")
     merge_ratio: float = _f(0.5, "-", "gamma = m/m_ref below which a liquid particle merges", gt=0, lt=1)
     split_distance: float = _f(0.6, "dx", "separation of the two daughters of a split (the paper: 0.5)", ge=0.2, le=1.0)
@@ -281,6 +285,7 @@ class Config(_Section):
     # source, and the liquid's tabulated saturation curve (T, p_sat, h_v) for saturation = "library"
     _sources: dict = PrivateAttr(default_factory=dict)
     _curve: tuple | None = PrivateAttr(default=None)
+    _tables: dict | None = PrivateAttr(default=None)
 
     def __eq__(self, other) -> bool:
         """Equal cases have equal keys; where their numbers came from does not count."""
@@ -297,6 +302,12 @@ class Config(_Section):
     def saturation_curve(self) -> tuple | None:
         """The named liquid's (T, p_sat, h_v) on a grid uniform in 1/T, where [liquid] saturation = "library"."""
         return self._curve
+
+    @property
+    def property_tables(self) -> dict | None:
+        """Where [evaporation] variable_properties: the temperature grid ``T`` and, on it, the
+        liquid's ``k_liquid``, the gas's ``k_gas`` and ``D`` (evapsph.fluids.resolve)."""
+        return self._tables
 
     @model_validator(mode="after")
     def _geometry(self):
@@ -505,7 +516,7 @@ def from_dict(data: dict) -> Config:
         cfg = Config.model_validate(resolved.data)
     except ValidationError as err:
         raise ConfigError(_first_error(err, resolved.data)) from None
-    cfg._sources, cfg._curve = resolved.sources, resolved.curve
+    cfg._sources, cfg._curve, cfg._tables = resolved.sources, resolved.curve, resolved.tables
     return cfg
 
 

@@ -43,6 +43,7 @@ from evapsph.physics.mass_transfer import stefan_Y, transfer_pair
 from evapsph.physics.momentum import cross_phase_liquid_pressure, pressure_viscous_pair
 from evapsph.physics.open_far_field import exchange_pair
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
+from evapsph.physics.properties import pair_conductivity, pair_viscosity
 from evapsph.physics.surface_tension import csf_acceleration, curvature_pair, normal_pair
 from evapsph.physics.xsph import xsph_pair
 
@@ -173,12 +174,13 @@ def _smooth_curvature_pass(AXIS):
 
 def _force_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def force_pass(rows, fl, L, surface, model, out):
+    def force_pass(rows, fl, L, surface, model, local, out):
         """Pressure, viscous and artificial-stress acceleration, and the CSF acceleration
         (eq. 16 with the colour gradient ``surface.csf_grad``; ``surface.unit_normal`` marks
         the band) into ``out`` (:class:`evapsph.engine.records.Forces`); the constants in
         ``model`` (:class:`evapsph.engine.records.ForceModel`); the pair pressure with the
-        corrected gradient ``L`` if ``model.kgc``.
+        corrected gradient ``L`` if ``model.kgc``; with ``model.variable`` the pair viscosity
+        from each particle's ``local.mu`` (:mod:`evapsph.physics.properties`).
 
         ``fl.ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
         pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
@@ -221,6 +223,8 @@ def _force_pass(AXIS):
         sigma = model.sigma
         rho_liquid = model.rho_liquid
         rho_gas = model.rho_gas
+        variable = model.variable
+        mu_loc = local.mu
         acc = out.acc
         acc_st = out.acc_st
         hoop = out.hoop
@@ -284,7 +288,8 @@ def _force_pass(AXIS):
                 qy = ryk
                 if kgc:
                     qx, qy = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rxk, ryk)
-                ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a * w_i, p_b * w_j, mu_pair[ph_i, phase[j]] * w_ij,
+                mu_ij = pair_viscosity(mu_loc[i], mu_loc[j]) if variable else mu_pair[ph_i, phase[j]]
+                ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a * w_i, p_b * w_j, mu_ij * w_ij,
                                                gk, rxk, ryk, qx, qy, vix - sj * v[j, 0], viy - v[j, 1], eta2,
                                                density_weighted, full_stress)
                 fx += ax
@@ -364,10 +369,12 @@ def _kinematic_pass(AXIS):
 
 def _transport_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def transport_pass(rows, fl, corr, model, exchange, out):
+    def transport_pass(rows, fl, corr, model, local, exchange, out):
         """The rates into ``out`` (:class:`evapsph.engine.records.TransportRates`), the
         constants in ``model`` (:class:`evapsph.engine.records.TransportModel`), ``corr`` the
-        Laplacian normalisation c_i. Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
+        Laplacian normalisation c_i; with ``model.variable`` each particle's k and D from
+        ``local`` (:class:`evapsph.engine.records.LocalProperties`,
+        :mod:`evapsph.physics.properties`) instead of the phases'. Heat rate ``qdot_i`` = m_i c_p,i dT_i/dt of conduction [W/m], mass rate ``mdot_i``
         [kg/(m s)], the full dT_i/dt (conduction + latent + optional vapour enthalpy), the
         interface flag (1: liquid with a gas neighbour, 2: gas with a liquid neighbour) and
         ``ptr``, the momentum that the transferred mass carries in: each pair's mass
@@ -418,6 +425,9 @@ def _transport_pass(AXIS):
         vapour_enthalpy = model.vapour_enthalpy
         rho_ref_gas = model.rho_ref_gas
         hv_table = model.hv_table
+        variable = model.variable
+        k_loc = local.k
+        D_loc = local.D
         qdot = out.qdot
         mdot = out.mdot
         vdot = out.vdot
@@ -455,7 +465,10 @@ def _transport_pass(AXIS):
                 if AXIS:
                     F *= 0.5 * abs(xi + sj * ring_r[j]) / (xi * ring_r[j])  # unsigned toward an image: conservative
                 if heat:
-                    q += m_i * conduction_pair(m[j], rho_i, rho[j], k_pair[ph_i, ph_j], T_i, T[j], F)
+                    k_ij = k_pair[ph_i, ph_j]
+                    if variable:
+                        k_ij = pair_conductivity(k_loc[i], k_loc[j], ph_i == BOUNDARY, ph_j == BOUNDARY, reservoir)
+                    q += m_i * conduction_pair(m[j], rho_i, rho[j], k_ij, T_i, T[j], F)
                 if ph_i == ph_j and ph_i != GAS:
                     continue
                 if ph_i == LIQUID or ph_j == LIQUID:
@@ -467,14 +480,17 @@ def _transport_pass(AXIS):
                     # gas-liquid (eq. 10): rho D of the pair and Y* from the gas side
                     if ph_i == GAS:
                         ys = stefan_Y(stefan_mode, Y_i, Y[j])
-                        rd = 2.0 * reservoir * D[GAS] * rho_i
+                        rd = 2.0 * reservoir * (D_loc[i] if variable else D[GAS]) * rho_i
                     else:
                         ys = stefan_Y(stefan_mode, Y[j], Y_i)
-                        rd = 2.0 * reservoir * D[GAS] * rho[j]
+                        rd = 2.0 * reservoir * (D_loc[j] if variable else D[GAS]) * rho[j]
                 elif mass:
                     # gas-gas and gas-wall (eq. 12, pair-mean Stefan factor)
                     ys = 0.5 * (Y_i + Y[j])
-                    rd = D[ph_i] * rho_i + D[ph_j] * rho[j]
+                    if variable:
+                        rd = D_loc[i] * rho_i + D_loc[j] * rho[j]
+                    else:
+                        rd = D[ph_i] * rho_i + D[ph_j] * rho[j]
                     if ph_i == BOUNDARY or ph_j == BOUNDARY:
                         rd *= reservoir
                 else:

@@ -70,6 +70,7 @@ class ForceModel(NamedTuple):
     sigma: float
     rho_liquid: float
     rho_gas: float
+    variable: bool             # mu per particle (variable_properties) instead of by phase
 
 
 class Forces(NamedTuple):
@@ -94,6 +95,15 @@ class TransportModel(NamedTuple):
     vapour_enthalpy: bool
     rho_ref_gas: float         # the open far field's reference density
     hv_table: np.ndarray       # h_v(T) on a grid of 1/T (empty: h_v)
+    variable: bool             # k and D per particle (variable_properties) instead of by phase
+
+
+class LocalProperties(NamedTuple):
+    """Each particle's conductivity, diffusivity and viscosity at its temperature
+    (:mod:`evapsph.physics.properties`; one entry each when the properties are the phases')."""
+    k: np.ndarray
+    D: np.ndarray
+    mu: np.ndarray
 
 
 class TransportRates(NamedTuple):

@@ -46,7 +46,12 @@ from evapsph.engine.restart import Restart
 from evapsph.engine.topology import Topology
 from evapsph.engine.transport import Transport
 from evapsph.engine.integrate import force_sums, kick, kick_transfer, wall_sum, drift
-from evapsph.engine.records import Fields, ForceModel, Forces, Surface
+from evapsph.engine.records import Fields, ForceModel, Forces, LocalProperties, Surface
+from evapsph.physics.properties import update_properties
+from evapsph.physics.saturation import make_table
+
+#: the tables of the variable properties, in update_properties' order
+PROPERTY_TABLES = ("k_liquid", "k_gas", "D", "mu_liquid", "mu_gas")
 
 
 class Simulation(Transport, Topology, Restart, Audits):
@@ -102,12 +107,19 @@ class Simulation(Transport, Topology, Restart, Audits):
         self._rho_tmp = np.empty(n)
         self.csf_on = bool(num.surface_tension and cfg.liquid.sigma > 0)
         self.eta2 = (num.eta * self.h) ** 2
+        # [evaporation] variable_properties: k, D and mu per particle from the fluids' tables (physics/properties.py)
+        tables = cfg.property_tables if cfg.evaporation.enabled and cfg.evaporation.variable_properties else None
+        self.variable_properties = tables is not None
+        self.property_tables = tuple(make_table(tables["T"], tables[key]) for key in PROPERTY_TABLES) if tables else ()
+        self.k_local = np.zeros(n if tables else 1)
+        self.D_local = np.zeros(n if tables else 1)
+        self.mu_local = np.zeros(n if tables else 1)
         self.force_model = ForceModel(
             pair_table(self.props.mu), self.eta2, num.pressure_average == "density",
             num.viscosity == "full", self.kgc, self.csf_on and num.cross_phase_pressure != "plain",
             num.cross_phase_pressure == "balanced", num.artificial_stress_eps, num.artificial_stress_eps2,
             num.artificial_stress_n, num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0,
-            1.0 / self.w_dx, self.csf_on, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho)
+            1.0 / self.w_dx, self.csf_on, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, self.variable_properties)
         self.limits = fixed_limits(cfg, self.h)
         self.dt_fixed = min(self.limits.values())
         self.gravity = tuple(float(g) for g in cfg.domain.gravity)
@@ -136,6 +148,7 @@ class Simulation(Transport, Topology, Restart, Audits):
         """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
         s, nl, num = self.state, self.neighbours, self.cfg.numerics
         self.refresh_neighbours()
+        self._update_local(s.phase)
         if self.fluid_walls:
             # the walls take the fluid's pressure (and the density and volume that go with it)
             fluid_wall_pressure(nl.rows, self.fields(), self.props.rho_ref[BOUNDARY], self.props.c[BOUNDARY],
@@ -162,10 +175,22 @@ class Simulation(Transport, Topology, Restart, Audits):
         s, num = self.state, self.cfg.numerics
         csf_grad = self.colour_gradient if num.csf_gradient == "colour" else self.normal
         self.passes.force_pass(self.neighbours.rows, self.fields(), self.L,
-                               Surface(self.unit_normal, self.kappa, csf_grad), self.force_model,
+                               Surface(self.unit_normal, self.kappa, csf_grad), self.force_model, self.local(),
                                Forces(self.acc, self.acc_st, self.hoop))
         if self.axis:
-            hoop_viscous(s.x, s.v, s.rho, s.phase, self.props.mu, self.acc)
+            if self.variable_properties:
+                hoop_viscous(s.x, s.v, s.rho, s.phase, self.mu_local, True, self.acc)
+            else:
+                hoop_viscous(s.x, s.v, s.rho, s.phase, self.props.mu, False, self.acc)
+
+    def local(self) -> LocalProperties:
+        """Each particle's k, D and mu (:class:`evapsph.engine.records.LocalProperties`)."""
+        return LocalProperties(self.k_local, self.D_local, self.mu_local)
+
+    def _update_local(self, phase) -> None:
+        """With variable properties, each particle's k, D and mu at its temperature now."""
+        if self.variable_properties:
+            update_properties(self.state.T, phase, *self.property_tables, self.k_local, self.D_local, self.mu_local)
 
     def fields(self, m=None, phase=None) -> Fields:
         """The particle fields as the loops take them (:class:`evapsph.engine.records.Fields`):

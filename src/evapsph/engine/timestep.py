@@ -42,21 +42,26 @@ def surface_bound(cfg, heat: bool) -> float:
 
 
 def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[str, float]:
-    """The limits that do not change during a run, by name."""
+    """The limits that do not change during a run, by name (with variable properties, at
+    the largest k and D of their tables)."""
     liq, gas, num = cfg.liquid, cfg.gas, cfg.numerics
     speeds = sound_speeds(cfg)
     c_max = max(speeds.liquid, speeds.gas)
     lim = {"acoustic": num.cfl * h / c_max}
-    nu = max(liq.mu / liq.rho, gas.mu / gas.rho)
+    k_l, k_g, D, mu_l, mu_g = liq.k, gas.k, gas.D, liq.mu, gas.mu
+    tables = cfg.property_tables if cfg.evaporation.enabled and cfg.evaporation.variable_properties else None
+    if tables:  # the largest each takes over the run's temperatures (physics/properties.py)
+        k_l, k_g, D, mu_l, mu_g = (float(max(tables[key])) for key in ("k_liquid", "k_gas", "D", "mu_liquid", "mu_gas"))
+    nu = max(mu_l / liq.rho, mu_g / gas.rho)
     if nu > 0:
         lim["viscous"] = 0.125 * h * h / nu
     if heat:
-        alpha = max(liq.k / (liq.rho * liq.cp), gas.k / (gas.rho * gas.cp))
+        alpha = max(k_l / (liq.rho * liq.cp), k_g / (gas.rho * gas.cp))
         lim["conduction"] = 0.125 * h * h / alpha
     if mass:
-        if gas.D > 0:
+        if D > 0:
             # the Stefan factor 1/(1 - Y) of eqs. 10, 12 multiplies the diffusivity
-            lim["diffusion"] = 0.125 * h * h * (1.0 - surface_bound(cfg, heat)) / gas.D
+            lim["diffusion"] = 0.125 * h * h * (1.0 - surface_bound(cfg, heat)) / D
     if num.surface_tension and liq.sigma > 0:
         rho_bar = 0.5 * (liq.rho + gas.rho)
         lim["capillary"] = 0.25 * math.sqrt(rho_bar * h**3 / (2 * math.pi * liq.sigma))

@@ -20,7 +20,8 @@ from evapsph.physics.open_far_field import leaving
 PER_PARTICLE = ("V", "areal_mass", "ring_radius", "hoop", "colour", "cbar", "normal", "colour_gradient",
                 "unit_normal", "kappa", "kappa_raw", "acc", "acc_st", "L", "drho", "xsph", "_rho_tmp",
                 "qdot", "mdot", "vdot", "hv_used", "dT", "interface", "ptr", "lap_corr",
-                "surface_area", "qrad", "band", "band_share")
+                "surface_area", "qrad", "band", "band_share", "k_local", "D_local",
+                "mu_local")
 #: the records of per-particle work arrays, carried over field by field
 PER_PARTICLE_RECORDS = ("_sub",)
 

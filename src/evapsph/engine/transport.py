@@ -190,7 +190,8 @@ class Transport:
             self.k_pair[LIQUID, BOUNDARY] = self.k_pair[BOUNDARY, LIQUID] = 4.0 * self.props.k[LIQUID]
         self.transport_model = TransportModel(
             self.k_pair, self.props.cp, self.props.D, self.eta2, self.reservoir, ev.heat_transfer, ev.mass_transfer,
-            STEFAN_Y[ev.stefan_Y], cfg.liquid.latent_heat, ev.vapour_enthalpy, self.props.rho_ref[GAS], self.hv_table)
+            STEFAN_Y[ev.stefan_Y], cfg.liquid.latent_heat, ev.vapour_enthalpy, self.props.rho_ref[GAS], self.hv_table,
+            self.variable_properties)
         self.limits = fixed_limits(cfg, self.h, heat=ev.heat_transfer, mass=ev.mass_transfer)
         if self.frozen:
             self.limits = {k: v for k, v in self.limits.items() if k in TRANSPORT_LIMITS}
@@ -251,7 +252,8 @@ class Transport:
             phase = s.phase.copy()
             phase[w] = s.phase[src]
         rows, fl = self.neighbours.rows, self.fields(phase=phase)
-        self.passes.transport_pass(rows, fl, self.lap_corr, self.transport_model,
+        self._update_local(phase)
+        self.passes.transport_pass(rows, fl, self.lap_corr, self.transport_model, self.local(),
                                    self.exchange / self.clock_factor() if self.exchange else 0.0, self.rates())
         if self.emissivity > 0.0:
             self.passes.surface_band_pass(rows, fl, self.band, self.band_share)

@@ -162,6 +162,12 @@ def _transport(key: str, name: str, T: float, p: float, section: str, liquid: bo
     return hit
 
 
+def transport(key: str, name: str, T: float, p: float, section: str, liquid: bool) -> float:
+    """The viscosity ("mu") or thermal conductivity ("k") of ``name`` at (T, p): CoolProp's,
+    else Perry's for a liquid."""
+    return _transport(key, name, T, p, section, liquid)[0]
+
+
 def liquid(name: str, T: float, p: float) -> dict[str, tuple[float, str]]:
     """The [liquid] keys of ``name`` as a liquid at T (its T0) and the gas pressure p."""
     T_c, p_c = critical_point(name)

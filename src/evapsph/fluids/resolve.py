@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from evapsph.fluids import library
 
 TYPED, DEFAULT = "typed", "default"
@@ -24,6 +26,7 @@ class Resolved:
     data: dict
     sources: dict[tuple[str, str], str] = field(default_factory=dict)
     curve: tuple | None = None
+    tables: dict | None = None
 
 
 def _number(value) -> bool:
@@ -83,6 +86,46 @@ def resolve(data: dict, defaults: dict[str, dict]) -> Resolved:
         curve = (T, p_sat, None if typed else h_v)
         sources[("liquid", "saturation")] = (f"{library.library_version()}, {names['liquid']} saturation curve"
                                              + ("" if typed else " and h_v(T)"))
+    tables = None
+    evap = data.get("evaporation", {})
+    if isinstance(evap, dict) and evap.get("variable_properties") is True:
+        if set(names) != {"liquid", "gas"}:
+            raise library.FluidError("[evaporation] variable_properties needs both fluids by name: set [liquid] fluid "
+                                     "and [gas] fluid (or variable_properties = false)")
+        tables = property_tables(names, liq, gas, state("liquid", liq, "T0"), state("gas", gas, "T0"), p, sources)
     if names:
         out["liquid"], out["gas"] = liq, gas
-    return Resolved(out, sources, curve)
+    return Resolved(out, sources, curve, tables)
+
+
+#: points of the temperature grid of the variable properties, and its margin beyond the
+#: case's two temperatures [K]
+GRID_POINTS = 64
+GRID_MARGIN = 20.0
+
+
+def property_tables(names, liq, gas, T_l, T_g, p, sources) -> dict:
+    """k and mu of the liquid and of the gas and the gas's D on a uniform temperature grid
+    from GRID_MARGIN below the colder of the two T0 to GRID_MARGIN above the hotter: the
+    liquid's from the library up to 0.5 K below its boiling point at p (held beyond), the
+    carrier's from the library, D from Fuller's correlation at (T, p). A typed k or D is
+    constant on the grid. Their sources say so."""
+    lo = max(min(T_l, T_g) - GRID_MARGIN, library.props("Tmin", names["liquid"]))
+    hi = max(T_l, T_g) + GRID_MARGIN
+    T = np.linspace(lo, hi, GRID_POINTS)
+    T_sat = library.saturation_temperature(names["liquid"], p)
+    T_liq = np.minimum(T, T_sat - 0.5) if T_sat is not None else T
+
+    def column(section, raw, key, values):
+        if sources.get((section, key)) == TYPED:
+            return np.full(T.size, float(raw[key]))
+        sources[(section, key)] += f"; as {key}(T) from {lo:g} to {hi:g} K"
+        return np.asarray(values, dtype=np.float64)
+
+    k_l = column("liquid", liq, "k", [library.transport("k", names["liquid"], t, p, "liquid", True) for t in T_liq])
+    k_g = column("gas", gas, "k", [library.transport("k", names["gas"], t, p, "gas", False) for t in T])
+    D = column("gas", gas, "D", [library.pair_diffusivity(names["liquid"], names["gas"], t, p, liq["molar_mass"],
+                                                          gas["molar_mass"]) for t in T])
+    mu_l = column("liquid", liq, "mu", [library.transport("mu", names["liquid"], t, p, "liquid", True) for t in T_liq])
+    mu_g = column("gas", gas, "mu", [library.transport("mu", names["gas"], t, p, "gas", False) for t in T])
+    return {"T": T, "k_liquid": k_l, "k_gas": k_g, "D": D, "mu_liquid": mu_l, "mu_gas": mu_g}

@@ -22,6 +22,7 @@ module                        what it computes                                 p
 :mod:`evapsph.physics.axisymmetric`          hoop terms and the axis of the (r, z) mode       -
 :mod:`evapsph.physics.ring_refinement`       splitting and merging rings (r, z mode)          -
 :mod:`evapsph.physics.far_field`             the matched far field's outer solution (option)  -
+:mod:`evapsph.physics.properties`            k(T) and D(T) per particle (option)              -
 :mod:`.phases`                the phase ids (gas, liquid, boundary)            -
 ============================  ===============================================  ==========
 

@@ -128,13 +128,15 @@ def hoop_density_rate(x, v, rho, V, phase, hoop, drho):
 
 
 @njit(cache=True, parallel=True)
-def hoop_viscous(x, v, rho, phase, mu, acc):
-    """The vector Laplacian's hoop term, a_r -= (mu / rho) u_r / r^2 (``mu`` per phase)."""
+def hoop_viscous(x, v, rho, phase, mu, per_particle, acc):
+    """The vector Laplacian's hoop term, a_r -= (mu / rho) u_r / r^2 (``mu`` per phase, or
+    per particle if ``per_particle``: the variable properties)."""
     for i in prange(rho.size):
         ph = phase[i]
         if ph != BOUNDARY:
             r = x[i, 0]
-            acc[i, 0] -= mu[ph] / rho[i] * v[i, 0] / (r * r)
+            mu_i = mu[i] if per_particle else mu[ph]
+            acc[i, 0] -= mu_i / rho[i] * v[i, 0] / (r * r)
 
 
 @njit(cache=True, parallel=True)
