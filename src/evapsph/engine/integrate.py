@@ -10,6 +10,25 @@ from evapsph.physics.phases import BOUNDARY
 
 
 @njit(cache=True)
+def wall_uptake(weight, f, rates, phase):
+    """What the Dirichlet walls took up in a transport pass, times ``weight`` (dt, or a
+    super-step stage's weight): mass and vapour (f mdot, f vdot) and the heat conducted
+    into them (f qdot)."""
+    mdot = rates.mdot
+    vdot = rates.vdot
+    qdot = rates.qdot
+    absorbed = 0.0
+    vapour = 0.0
+    wall_heat = 0.0
+    for i in range(phase.size):
+        if phase[i] == BOUNDARY:
+            absorbed += weight * (f * mdot[i])
+            vapour += weight * (f * vdot[i])
+            wall_heat += weight * (f * qdot[i])
+    return absorbed, vapour, wall_heat
+
+
+@njit(cache=True)
 def kick(dt, v, phase, acc, acc_st, gx, gy):
     for i in range(phase.size):
         if phase[i] != BOUNDARY:

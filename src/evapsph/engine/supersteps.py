@@ -37,6 +37,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
+from evapsph.engine.integrate import wall_uptake
 from evapsph.physics.phases import BOUNDARY, GAS
 
 
@@ -171,13 +172,11 @@ def stage_rates(k, f, wk, fl, cp, rates, st, src):
     rho = fl.rho
     T = fl.T
     phase = fl.phase
-    mdot, vdot, qdot, dT, hv_used = rates.mdot, rates.vdot, rates.qdot, rates.dT, rates.hv_used
+    mdot, vdot, dT, hv_used = rates.mdot, rates.vdot, rates.dT, rates.hv_used
     Lm = st.Lm
     LE = st.LE
     LM = st.LM
-    absorbed = 0.0
-    vapour = 0.0
-    wall_heat = 0.0
+    absorbed, vapour, wall_heat = wall_uptake(wk, f, rates, phase)
     evaporated = 0.0
     enthalpy = 0.0
     latent = 0.0
@@ -185,9 +184,6 @@ def stage_rates(k, f, wk, fl, cp, rates, st, src):
         ph = phase[i]
         md = f * mdot[i]
         if ph == BOUNDARY:
-            absorbed += wk * md
-            vapour += wk * (f * vdot[i])
-            wall_heat += wk * (f * qdot[i])
             continue
         c = cp[ph]
         Lm[k, i] = md

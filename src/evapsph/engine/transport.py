@@ -39,7 +39,7 @@ from numba import njit
 
 from evapsph.theory.start_up import surface_ramp
 from evapsph.config import ConfigError
-from evapsph.engine.integrate import force_sums, kick_transfer, wall_sum
+from evapsph.engine.integrate import force_sums, kick_transfer, wall_sum, wall_uptake
 from evapsph.engine.records import TransportModel, TransportRates
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID
 from evapsph.engine.supersteps import (SuperstepScratch, rkl1_stages, rkl1_weights, rkl2_stages, rkl2_weights,
@@ -80,10 +80,8 @@ def integrate_transfer(dt, f, fl, rates, cp, frozen, drho):
     Y = fl.Y
     M = fl.M
     phase = fl.phase
-    mdot, vdot, qdot, dT, hv_used = rates.mdot, rates.vdot, rates.qdot, rates.dT, rates.hv_used
-    absorbed = 0.0
-    vapour = 0.0
-    wall_heat = 0.0
+    mdot, vdot, dT, hv_used = rates.mdot, rates.vdot, rates.dT, rates.hv_used
+    absorbed, vapour, wall_heat = wall_uptake(dt, f, rates, phase)
     evaporated = 0.0
     enthalpy = 0.0
     latent = 0.0
@@ -91,9 +89,6 @@ def integrate_transfer(dt, f, fl, rates, cp, frozen, drho):
         ph = phase[i]
         md = f * mdot[i]
         if ph == BOUNDARY:
-            absorbed += dt * md
-            vapour += dt * (f * vdot[i])
-            wall_heat += dt * (f * qdot[i])
             continue
         T[i] += dt * (f * dT[i])
         if ph == GAS:
