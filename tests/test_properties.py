@@ -85,3 +85,64 @@ def test_variable_properties_keep_the_budgets_of_an_evaporating_drop():
 def test_variable_properties_need_both_fluids_by_name():
     with pytest.raises(evapsph.ConfigError, match=r"variable_properties needs both fluids by name"):
         evapsph.load_config("single-evaporation", ["evaporation.variable_properties=true"])
+
+
+def _heptane_sphere(variable: bool, **evaporation):
+    """A 0.3 mm n-heptane sphere at 300 K in nitrogen at 741 K and 0.1 MPa, far field 4 R."""
+    R = 3e-4
+    return evapsph.load_config({
+        "liquid": {"fluid": "n-heptane", "T0": 300.0}, "gas": {"fluid": "nitrogen", "T0": 741.0},
+        "droplets": [{"x": 0.0, "y": 4 * R, "radius": R}],
+        "domain": {"width": 4 * R, "height": 8 * R, "dx": 3e-5, "geometry": "axisymmetric", "far_field_radius": 4 * R},
+        "evaporation": {"enabled": True, "variable_properties": variable, **evaporation}})
+
+
+def test_the_1d_reference_takes_the_variable_properties():
+    """The 1D reference (analysis/transient_drop.py) reads k_l, k_g and D at the face
+    temperatures. Its budgets still close; tables of constants give the constant model's
+    history; and the heptane sphere heats slower with k(T) and D(T) than with the hot gas's
+    constants, as the gas next to the drop is cooler: liquid mean T at 10 ms 304.67 K
+    against 305.53 K, and the evaporated mass at 50 ms half the constant model's (1.60e-9
+    against 3.31e-9 in the history's units)."""
+    from dataclasses import replace
+
+    from evapsph.analysis.transient_drop import TransientDrop, problem_from_config
+
+    times = np.linspace(0.0, 0.05, 6)
+    var = problem_from_config(_heptane_sphere(True))
+    const = problem_from_config(_heptane_sphere(False))
+    assert var.tables is not None and const.tables is None
+    a = TransientDrop(var).run(0.05, times)
+    b = TransientDrop(const).run(0.05, times)
+    assert a["energy_error"][-1] < 1e-10 and a["vapour_error"][-1] < 1e-10
+    assert a["liquid_T_mean"][1] < b["liquid_T_mean"][1] - 0.5
+    assert a["evaporated_mass"][-1] < 0.6 * b["evaporated_mass"][-1]
+    flat = tuple(np.full(var.tables[0].size, v) for v in (const.k_l, const.k_g, const.D))
+    c = TransientDrop(replace(const, tables=(var.tables[0], *flat))).run(0.05, times)
+    np.testing.assert_allclose(c["liquid_T_mean"], b["liquid_T_mean"], rtol=1e-9)
+    np.testing.assert_allclose(c["evaporated_mass"], b["evaporated_mass"], rtol=1e-6)
+
+
+@pytest.mark.slow
+def test_the_sph_sphere_and_the_1d_reference_see_the_same_effect_of_the_variable_properties():
+    """The heptane sphere (R/dx = 10, frozen: nothing moves) with and without k(T), mu(T) and
+    D(T), in SPH and in the 1D reference, to 10 ms. Both lag the reference by the same ~1 K
+    in the liquid's mean T (the frozen SPH gas has no Stefan flow; the reference's does), so
+    the check is the change the variable properties make. Measured: the liquid's mean T
+    falls by 0.904 K (SPH) and 0.897 K (reference); the evaporated mass is 0.501 (SPH) and
+    0.460 (reference) of the constant model's. About 8 min on 2 cores."""
+    from evapsph.analysis.diagnostics import history_row
+    from evapsph.analysis.transient_drop import transient_drop
+
+    out = {}
+    for variable in (True, False):
+        cfg = _heptane_sphere(variable, frozen=True)
+        ref = transient_drop(cfg, t_end=0.01, times=np.array([0.0, 0.01]))
+        sim = evapsph.Simulation(cfg)
+        sim.advance(0.01)
+        out[variable] = (history_row(sim)["liquid_T_mean"], sim.evaporated_mass / sim.liquid_mass0,
+                         ref["liquid_T_mean"][-1], ref["evaporated_mass"][-1] / ref["liquid_mass"][0])
+    (T_v, e_v, Tr_v, er_v), (T_c, e_c, Tr_c, er_c) = out[True], out[False]
+    assert T_v - T_c == pytest.approx(Tr_v - Tr_c, abs=0.05)
+    assert Tr_v - Tr_c < -0.5  # the effect is there to be measured
+    assert e_v / e_c == pytest.approx(er_v / er_c, abs=0.06)

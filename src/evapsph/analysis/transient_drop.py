@@ -76,6 +76,18 @@ class DropProblem:
     mass_transfer: bool = True
     frozen: bool = False    # the interface held at R0 (the SPH frozen mode's reference)
     surface_ramp: float = 0.0  # start-up: Y at the surface rises from Y_inf to Y_s(T) over this time [s]
+    #: variable properties: (T grid, k_l, k_g, D) on it, linear between the points and held at
+    #: the ends as the SPH model's tables (physics/properties.py); None: the constants above
+    tables: tuple | None = None
+
+    def conductivity_l(self, T):
+        return np.interp(T, self.tables[0], self.tables[1]) if self.tables else self.k_l
+
+    def conductivity_g(self, T):
+        return np.interp(T, self.tables[0], self.tables[2]) if self.tables else self.k_g
+
+    def diffusivity(self, T):
+        return np.interp(T, self.tables[0], self.tables[3]) if self.tables else self.D
 
     @property
     def solid_angle(self) -> float:
@@ -121,11 +133,13 @@ def problem_from_config(cfg) -> DropProblem:
         raise NotRepresentable(f"case '{name}': the 1D reference needs a round outer boundary: set [domain] "
                           "far_field_radius (or, planar, centre the drop in a square box)")
     liq, gas = cfg.liquid, cfg.gas
+    t = cfg.property_tables if ev.variable_properties else None
+    tables = (t["T"], t["k_liquid"], t["k_gas"], t["D"]) if t else None
     return DropProblem(n=2 if axis else 1, R0=drop.radius, R_inf=R_inf, rho_l=liq.rho, cp_l=liq.cp, k_l=liq.k,
                        rho_g=gas.rho, cp_g=gas.cp, k_g=gas.k, D=gas.D, T_l0=liq.T0, T_inf=gas.T0, Y_inf=gas.Y0,
                        h_v=liq.latent_heat, saturation=Saturation.from_config(cfg).law,
                        heat_transfer=ev.heat_transfer, mass_transfer=ev.mass_transfer, frozen=ev.frozen,
-                       surface_ramp=surface_ramp(cfg).time)
+                       surface_ramp=surface_ramp(cfg).time, tables=tables)
 
 
 def _d1_coeffs(d1, d2):
@@ -192,7 +206,7 @@ class TransientDrop:
             T_s = p.T_l0
             Y_s = p.surface_Y(T_s, self._t) if p.mass_transfer else 0.0
             dY = ag[0] * Y_s + ag[1] * Yg[0] + ag[2] * Yg[1]
-            m = -p.rho_g * p.D * dY / (1.0 - Y_s) if p.mass_transfer else 0.0
+            m = -p.rho_g * p.diffusivity(T_s) * dY / (1.0 - Y_s) if p.mass_transfer else 0.0
             return T_s, Y_s, m, 0.0, 0.0, dY
         al = _d1_coeffs(rlc[-1] - R, rlc[-2] - R)
         gl = al[1] * Tl[-1] + al[2] * Tl[-2]   # dT/dr (liquid) = al0 T_s + gl
@@ -201,8 +215,9 @@ class TransientDrop:
 
         def residual(T_s):
             Y_s = p.surface_Y(T_s, self._t) if p.mass_transfer else 0.0
-            m = -p.rho_g * p.D * (ag[0] * Y_s + cY) / (1.0 - Y_s) if p.mass_transfer else 0.0
-            return p.k_g * (ag[0] * T_s + gg) - p.k_l * (al[0] * T_s + gl) - m * p.h_v, Y_s, m
+            m = -p.rho_g * p.diffusivity(T_s) * (ag[0] * Y_s + cY) / (1.0 - Y_s) if p.mass_transfer else 0.0
+            return (p.conductivity_g(T_s) * (ag[0] * T_s + gg) - p.conductivity_l(T_s) * (al[0] * T_s + gl)
+                    - m * p.h_v), Y_s, m
 
         # F(T_s) falls monotonically (conduction away from T_s, evaporation grows with it): Newton from the
         # last root, safeguarded by bisection on a bracket grown until it changes sign
@@ -258,12 +273,25 @@ class TransientDrop:
         face = np.empty(self.Ng + 1)
         face[1:-1] = phi[:-1] + (phi[1:] - phi[:-1]) * (rg[1:-1] - rgc[:-1]) / (rgc[1:] - rgc[:-1])
         face[0], face[-1] = phi_s, phi_inf
+        if callable(diff):  # a coefficient of the face temperature (variable properties)
+            diff = diff(self._face_T)
         grad = np.empty(self.Ng + 1)
         grad[1:-1] = (phi[1:] - phi[:-1]) / (rgc[1:] - rgc[:-1])
         grad[0] = dphi_s
         a = _d1_coeffs(rgc[-1] - rg[-1], rgc[-2] - rg[-1])
         grad[-1] = a[0] * phi_inf + a[1] * phi[-1] + a[2] * phi[-2]
         return (u_A - w_A) * face - diff * A * grad
+
+    def _gas_face_T(self, f):
+        """The temperature at the gas faces (the interface's T_s, the far field's T_inf), where
+        the variable properties are read."""
+        if not (self.p.tables and self.p.heat_transfer):
+            return np.full(self.Ng + 1, self.p.T_inf if self.p.heat_transfer else self.p.T_l0)
+        rg, rgc, Tg = f["rg"], f["rgc"], f["Tg"]
+        face = np.empty(self.Ng + 1)
+        face[1:-1] = Tg[:-1] + (Tg[1:] - Tg[:-1]) * (rg[1:-1] - rgc[:-1]) / (rgc[1:] - rgc[:-1])
+        face[0], face[-1] = f["T_s"], self.p.T_inf
+        return face
 
     def rhs(self, t, y):
         p = self.p
@@ -276,14 +304,15 @@ class TransientDrop:
         # gas faces: u A = the Stefan flow's volume flux (constant in r), w A the faces' motion
         G = m * An * ((1.0 / p.rho_g) - (0.0 if p.frozen else 1.0 / p.rho_l))
         w_A = (1.0 - self.eta) * dR * f["rg"] ** n
-        FY = self._gas_fluxes(f, f["Yg"], f["Y_s"], f["dYg"], p.Y_inf, p.D, G, w_A)
+        self._face_T = self._gas_face_T(f) if p.tables else None
+        FY = self._gas_fluxes(f, f["Yg"], f["Y_s"], f["dYg"], p.Y_inf, p.diffusivity if p.tables else p.D, G, w_A)
         FY[0] = m * An / p.rho_g  # the interface's species balance, exactly
         dy[self.i_qg] = FY[:-1] - FY[1:]
         acc = np.zeros(4)
         acc[0] = m * An
         acc[1] = p.rho_g * FY[-1]
         if p.heat_transfer:
-            al, ag = p.k_l / (p.rho_l * p.cp_l), p.k_g / (p.rho_g * p.cp_g)
+            ag = (lambda T: p.conductivity_g(T) / (p.rho_g * p.cp_g)) if p.tables else p.k_g / (p.rho_g * p.cp_g)
             FT = self._gas_fluxes(f, f["Tg"], f["T_s"], f["dTg"], p.T_inf, ag, G, w_A)
             dy[self.i_eg] = FT[:-1] - FT[1:]
             # liquid faces: at rest, the faces move with xi dR/dt
@@ -295,6 +324,7 @@ class TransientDrop:
             grad = np.zeros(self.Nl + 1)
             grad[1:-1] = (Tl[1:] - Tl[:-1]) / (rlc[1:] - rlc[:-1])
             grad[-1] = f["dTl"]
+            al = p.conductivity_l(face) / (p.rho_l * p.cp_l)
             FL = -(self.xi * dR) * Al * face - al * Al * grad
             dy[self.i_el] = FL[:-1] - FL[1:]
             # energy: what leaves through R_inf, and the interface's sink m [h_v - (c_g - c_l) T_s] that
@@ -325,6 +355,11 @@ class TransientDrop:
             for k in (-2, -1, 0, 1, 2):
                 ok = (idx + k >= sl.start) & (idx + k < sl.stop)
                 S[idx[ok], idx[ok] + k] = 1
+        if self.p.tables and self.p.heat_transfer:  # the vapour's faces read D at the gas's face temperatures
+            q, e = np.arange(self.i_qg.start, self.i_qg.stop), np.arange(self.i_eg.start, self.i_eg.stop)
+            for k in (-1, 0, 1):
+                ok = (np.arange(q.size) + k >= 0) & (np.arange(q.size) + k < q.size)
+                S[q[ok], e[np.flatnonzero(ok) + k]] = 1
         dense = [0]
         for sl, take in ((self.i_el, slice(-3, None)), (self.i_qg, slice(0, 3)), (self.i_eg, slice(0, 3))):
             dense += list(np.arange(sl.start, sl.stop)[take])
