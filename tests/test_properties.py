@@ -49,21 +49,29 @@ def test_steady_conduction_follows_the_kirchhoff_solution():
     is linear in y while T is not. Measured at dx = 0.1 mm, 20 rows, 0.2 s (steady: the same
     at 0.4 s): Phi's largest residual from a line 0.22 % of its span, T's 20.1 K from its
     line. The same strip with constant k: Phi 5.0 % off a line, T 0.8 K."""
-    sim = strip(8, 10, 10, 1e-4, heat=True, mass=False, T_l=300.0, T_g=700.0, liquid=False, extra=FLUIDS)
-    assert sim.variable_properties
-    sim.advance(0.2)
-    y, T = _column_profile(sim, sim.state.T)
-    table = sim.property_tables[1]
+    profiles = {}
+    for variable in ("true", "false"):
+        sim = strip(8, 10, 10, 1e-4, heat=True, mass=False, T_l=300.0, T_g=700.0, liquid=False,
+                    extra=[*FLUIDS[:2], f"evaporation.variable_properties={variable}"])
+        sim.advance(0.2)
+        profiles[variable] = _column_profile(sim, sim.state.T)
+        if sim.variable_properties:
+            table = sim.property_tables["k"][1]  # the gas's k(T)
     grid = np.linspace(290.0, 710.0, 4201)
     k = np.array([table_value(t, table) for t in grid])
     phi_grid = np.concatenate(([0.0], np.cumsum(0.5 * (k[1:] + k[:-1]) * np.diff(grid))))
-    phi = np.interp(T, grid, phi_grid)
 
-    def residual(f):
+    def residual(y, f):
         return float(np.abs(f - np.polyval(np.polyfit(y, f, 1), y)).max())
 
-    assert residual(phi) < 0.01 * (phi.max() - phi.min())
-    assert residual(T) > 5.0  # the profile is curved: k(T) mattered
+    for variable, (y, T) in profiles.items():
+        phi = np.interp(T, grid, phi_grid)
+        if variable == "true":
+            assert residual(y, phi) < 0.01 * np.ptp(phi)
+            assert residual(y, T) > 5.0  # the profile is curved: k(T) mattered
+        else:  # constant k: T is a line, so int k dT is not
+            assert residual(y, phi) > 0.03 * np.ptp(phi)
+            assert residual(y, T) < 2.0
 
 
 def test_variable_properties_keep_the_budgets_of_an_evaporating_drop():

@@ -305,8 +305,9 @@ class Config(_Section):
 
     @property
     def property_tables(self) -> dict | None:
-        """Where [evaporation] variable_properties: the temperature grid ``T`` and, on it, the
-        liquid's ``k_liquid``, the gas's ``k_gas`` and ``D`` (evapsph.fluids.resolve)."""
+        """Where an evaporating case sets [evaporation] variable_properties: the temperature grid
+        ``T`` and, on it, ``k_liquid``, ``mu_liquid``, ``k_gas``, ``mu_gas`` and ``D``
+        (evapsph.fluids.resolve); else None."""
         return self._tables
 
     @model_validator(mode="after")

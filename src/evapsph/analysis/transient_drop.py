@@ -133,7 +133,7 @@ def problem_from_config(cfg) -> DropProblem:
         raise NotRepresentable(f"case '{name}': the 1D reference needs a round outer boundary: set [domain] "
                           "far_field_radius (or, planar, centre the drop in a square box)")
     liq, gas = cfg.liquid, cfg.gas
-    t = cfg.property_tables if ev.variable_properties else None
+    t = cfg.property_tables
     tables = (t["T"], t["k_liquid"], t["k_gas"], t["D"]) if t else None
     return DropProblem(n=2 if axis else 1, R0=drop.radius, R_inf=R_inf, rho_l=liq.rho, cp_l=liq.cp, k_l=liq.k,
                        rho_g=gas.rho, cp_g=gas.cp, k_g=gas.k, D=gas.D, T_l0=liq.T0, T_inf=gas.T0, Y_inf=gas.Y0,

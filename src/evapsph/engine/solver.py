@@ -47,11 +47,8 @@ from evapsph.engine.topology import Topology
 from evapsph.engine.transport import Transport
 from evapsph.engine.integrate import force_sums, kick, kick_transfer, wall_sum, drift
 from evapsph.engine.records import Fields, ForceModel, Forces, LocalProperties, Surface
-from evapsph.physics.properties import update_properties
+from evapsph.physics.properties import local_property
 from evapsph.physics.saturation import make_table
-
-#: the tables of the variable properties, in update_properties' order
-PROPERTY_TABLES = ("k_liquid", "k_gas", "D", "mu_liquid", "mu_gas")
 
 
 class Simulation(Transport, Topology, Restart, Audits):
@@ -85,7 +82,6 @@ class Simulation(Transport, Topology, Restart, Audits):
                                         cfg.domain.dx, axis=self.axis)
         n = particles.n
         self.V = np.empty(n)
-        # the pair sums' mass: the state's m (planar), or the areal m / r of a ring (axisymmetric)
         # the mass the pair sums take: m / r (per radian, per unit meridian area) in
         # axisymmetric runs, m itself in planar ones
         self.areal_mass = np.empty(n) if self.axis else particles.m
@@ -108,9 +104,13 @@ class Simulation(Transport, Topology, Restart, Audits):
         self.csf_on = bool(num.surface_tension and cfg.liquid.sigma > 0)
         self.eta2 = (num.eta * self.h) ** 2
         # [evaporation] variable_properties: k, D and mu per particle from the fluids' tables (physics/properties.py)
-        tables = cfg.property_tables if cfg.evaporation.enabled and cfg.evaporation.variable_properties else None
+        tables = cfg.property_tables
         self.variable_properties = tables is not None
-        self.property_tables = tuple(make_table(tables["T"], tables[key]) for key in PROPERTY_TABLES) if tables else ()
+        # (liquid, gas) table of each property; a liquid particle's D is 0
+        self.property_tables = {key: (make_table(tables["T"], tables[liquid] if liquid else 0.0 * tables["D"]),
+                                      make_table(tables["T"], tables[gas]))
+                                for key, liquid, gas in (("k", "k_liquid", "k_gas"), ("D", None, "D"),
+                                                         ("mu", "mu_liquid", "mu_gas"))} if tables else {}
         self.k_local = np.zeros(n if tables else 1)
         self.D_local = np.zeros(n if tables else 1)
         self.mu_local = np.zeros(n if tables else 1)
@@ -142,13 +142,13 @@ class Simulation(Transport, Topology, Restart, Audits):
         self.shepard_every = 0 if self.frozen else num.shepard_every
         self.merging = self.evaporation and self.cfg.evaporation.merge_split and not self.frozen
 
-
     # --- the models, in order -------------------------------------------------------
     def compute_rates(self):
         """Neighbour list, smoothed colour, normals, then forces and CSF (steps 1-3)."""
         s, nl, num = self.state, self.neighbours, self.cfg.numerics
         self.refresh_neighbours()
-        self._update_local(s.phase)
+        if self.variable_properties:
+            local_property(s.T, s.phase, *self.property_tables["mu"], self.mu_local)
         if self.fluid_walls:
             # the walls take the fluid's pressure (and the density and volume that go with it)
             fluid_wall_pressure(nl.rows, self.fields(), self.props.rho_ref[BOUNDARY], self.props.c[BOUNDARY],
@@ -178,19 +178,12 @@ class Simulation(Transport, Topology, Restart, Audits):
                                Surface(self.unit_normal, self.kappa, csf_grad), self.force_model, self.local(),
                                Forces(self.acc, self.acc_st, self.hoop))
         if self.axis:
-            if self.variable_properties:
-                hoop_viscous(s.x, s.v, s.rho, s.phase, self.mu_local, True, self.acc)
-            else:
-                hoop_viscous(s.x, s.v, s.rho, s.phase, self.props.mu, False, self.acc)
+            hoop_viscous(s.x, s.v, s.rho, s.phase, self.mu_local if self.variable_properties else self.props.mu,
+                         self.variable_properties, self.acc)
 
     def local(self) -> LocalProperties:
         """Each particle's k, D and mu (:class:`evapsph.engine.records.LocalProperties`)."""
         return LocalProperties(self.k_local, self.D_local, self.mu_local)
-
-    def _update_local(self, phase) -> None:
-        """With variable properties, each particle's k, D and mu at its temperature now."""
-        if self.variable_properties:
-            update_properties(self.state.T, phase, *self.property_tables, self.k_local, self.D_local, self.mu_local)
 
     def fields(self, m=None, phase=None) -> Fields:
         """The particle fields as the loops take them (:class:`evapsph.engine.records.Fields`):
@@ -198,7 +191,6 @@ class Simulation(Transport, Topology, Restart, Audits):
         s = self.state
         return Fields(s.x, s.v, s.rho, s.m if m is None else m, self.V, s.p, s.phase if phase is None else phase,
                       s.T, s.Y, s.M, self.ring_radius)
-
 
     def refresh_neighbours(self):
         """Volumes, then the pair kernel values with the smoothed colour (and the
@@ -213,7 +205,6 @@ class Simulation(Transport, Topology, Restart, Audits):
         lap = (self.eta2, self.lap_corr) if self.laplacian_correction else ()
         self.neighbours.update(s.x, self.V, self.colour, self.cfg.numerics.colour_normalised, self.cbar,
                                *lap, grad_corr=self.L if self.kgc else None)
-
 
     def choose_dt(self, dt_max: float = math.inf) -> float:
         """The flow step: the smallest limit, and at most ``dt_max`` of transport time
@@ -243,7 +234,6 @@ class Simulation(Transport, Topology, Restart, Audits):
             a_max = max_acceleration(self.acc, self.acc_st, self.state.phase, *self.gravity)
             lim["body force"] = force_limit(a_max, self.h)
         return min(lim, key=lim.get)
-
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one step (at most ``dt_max``); returns the step taken."""

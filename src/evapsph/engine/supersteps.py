@@ -182,9 +182,9 @@ def stage_rates(k, f, wk, fl, cp, rates, st, src):
     latent = 0.0
     for i in range(phase.size):
         ph = phase[i]
-        md = f * mdot[i]
         if ph == BOUNDARY:
             continue
+        md = f * mdot[i]
         c = cp[ph]
         Lm[k, i] = md
         LE[k, i] = f * (m[i] * c * dT[i]) + md * c * T[i]

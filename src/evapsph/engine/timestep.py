@@ -49,7 +49,7 @@ def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[
     c_max = max(speeds.liquid, speeds.gas)
     lim = {"acoustic": num.cfl * h / c_max}
     k_l, k_g, D, mu_l, mu_g = liq.k, gas.k, gas.D, liq.mu, gas.mu
-    tables = cfg.property_tables if cfg.evaporation.enabled and cfg.evaporation.variable_properties else None
+    tables = cfg.property_tables
     if tables:  # the largest each takes over the run's temperatures (physics/properties.py)
         k_l, k_g, D, mu_l, mu_g = (float(max(tables[key])) for key in ("k_liquid", "k_gas", "D", "mu_liquid", "mu_gas"))
     nu = max(mu_l / liq.rho, mu_g / gas.rho)

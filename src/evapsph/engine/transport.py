@@ -48,6 +48,7 @@ from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits
 from evapsph.physics.energy import conductivity_table
 from evapsph.physics.far_field import MatchedFarField
 from evapsph.physics.mass_transfer import STEFAN_Y
+from evapsph.physics.properties import local_property
 from evapsph.physics.saturation import NO_TABLE, Saturation, ramp_liquid_Y
 
 # Most transport sub-steps one flow step may take (engine/clock.py): past it
@@ -87,9 +88,9 @@ def integrate_transfer(dt, f, fl, rates, cp, frozen, drho):
     latent = 0.0
     for i in range(m.size):
         ph = phase[i]
-        md = f * mdot[i]
         if ph == BOUNDARY:
             continue
+        md = f * mdot[i]
         T[i] += dt * (f * dT[i])
         if ph == GAS:
             M[i] += dt * (f * vdot[i])
@@ -247,7 +248,9 @@ class Transport:
             phase = s.phase.copy()
             phase[w] = s.phase[src]
         rows, fl = self.neighbours.rows, self.fields(phase=phase)
-        self._update_local(phase)
+        if self.variable_properties:  # k and D at the temperatures of this pass (the viscosity: compute_rates)
+            local_property(s.T, phase, *self.property_tables["k"], self.k_local)
+            local_property(s.T, phase, *self.property_tables["D"], self.D_local)
         self.passes.transport_pass(rows, fl, self.lap_corr, self.transport_model, self.local(),
                                    self.exchange / self.clock_factor() if self.exchange else 0.0, self.rates())
         if self.emissivity > 0.0:
@@ -359,9 +362,7 @@ class Transport:
         if self._stages is None or self._stages[0].shape[0] < stages or self._stages[0].shape[1] != n:
             self._stages = SuperstepScratch(*(np.zeros((stages, n)) for _ in range(3)), *(np.empty(n) for _ in range(3)))
         st, sub = self._stages, self._sub
-        m0 = st.m0
-        E0 = st.E0
-        M0 = st.M0
+        m0, E0, M0 = st.m0, st.E0, st.M0
         msum, ptr_sum, src, tmp2 = sub.mdot_sum, sub.ptr_sum, sub.src, sub.tmp2
         cp = self.props.cp
         m0[:] = s.m

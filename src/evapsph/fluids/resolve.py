@@ -88,7 +88,7 @@ def resolve(data: dict, defaults: dict[str, dict]) -> Resolved:
                                              + ("" if typed else " and h_v(T)"))
     tables = None
     evap = data.get("evaporation", {})
-    if isinstance(evap, dict) and evap.get("variable_properties") is True:
+    if isinstance(evap, dict) and evap.get("enabled") is True and evap.get("variable_properties") is True:
         if set(names) != {"liquid", "gas"}:
             raise library.FluidError("[evaporation] variable_properties needs both fluids by name: set [liquid] fluid "
                                      "and [gas] fluid (or variable_properties = false)")
@@ -108,8 +108,8 @@ def property_tables(names, liq, gas, T_l, T_g, p, sources) -> dict:
     """k and mu of the liquid and of the gas and the gas's D on a uniform temperature grid
     from GRID_MARGIN below the colder of the two T0 to GRID_MARGIN above the hotter: the
     liquid's from the library up to 0.5 K below its boiling point at p (held beyond), the
-    carrier's from the library, D from Fuller's correlation at (T, p). A typed k or D is
-    constant on the grid. Their sources say so."""
+    carrier's from the library, D from Fuller's correlation at (T, p). A typed k, mu or D
+    is constant on the grid. Their sources say so."""
     lo = max(min(T_l, T_g) - GRID_MARGIN, library.props("Tmin", names["liquid"]))
     hi = max(T_l, T_g) + GRID_MARGIN
     T = np.linspace(lo, hi, GRID_POINTS)

@@ -21,37 +21,26 @@ budgets close to round-off as with constant properties. With ``reservoir_exchang
 """
 from __future__ import annotations
 
-import math
-
 from numba import njit, prange
 
 from evapsph.physics.phases import LIQUID
+from evapsph.physics.saturation import tabulated
 
 
 @njit(cache=True, inline="always")
 def table_value(T, table):
     """``table`` = [T_0, 1/dT, f_0, f_1, ...] (:func:`evapsph.physics.saturation.make_table`)
-    at T: linear between the points, held at the ends."""
-    n = table.size - 2
-    s = min(max((T - table[0]) * table[1], 0.0), n - 1.0)
-    k = min(int(math.floor(s)), n - 2)
-    w = s - k
-    return (1.0 - w) * table[2 + k] + w * table[3 + k]
+    at T: :func:`evapsph.physics.saturation.tabulated`, held at the grid's ends."""
+    top = table[0] + (table.size - 3) / table[1]
+    return tabulated(min(max(T, table[0]), top), table)
 
 
 @njit(cache=True, parallel=True)
-def update_properties(T, phase, k_liquid, k_gas, D_gas, mu_liquid, mu_gas, k, D, mu):
-    """Each particle's k, D and mu at its temperature: the liquid's tables for liquid
-    particles (D = 0), the gas's for gas and wall particles."""
+def local_property(T, phase, liquid, gas, out):
+    """``out_i``: a property at each particle's temperature, from the ``liquid`` table for a
+    liquid particle and the ``gas`` table for a gas or wall particle."""
     for i in prange(T.size):
-        if phase[i] == LIQUID:
-            k[i] = table_value(T[i], k_liquid)
-            D[i] = 0.0
-            mu[i] = table_value(T[i], mu_liquid)
-        else:
-            k[i] = table_value(T[i], k_gas)
-            D[i] = table_value(T[i], D_gas)
-            mu[i] = table_value(T[i], mu_gas)
+        out[i] = table_value(T[i], liquid if phase[i] == LIQUID else gas)
 
 
 @njit(cache=True, inline="always")
