@@ -341,3 +341,36 @@ def test_validate_reports_each_group_as_it_runs():
     assert [t for t, _ in done] == ["one", "two"]
     assert lines[0] == "[1/2] one ..." and lines[1].startswith("[1/2] one: 1/1 pass;") and "left" in lines[1]
     assert lines[3].startswith("[2/2] two: 0/0 pass;")
+
+
+def test_validate_resume_takes_a_stored_group_only_under_the_same_code_and_quick(tmp_path):
+    from evapsph.verification.checks import Check
+    from evapsph.verification.report import GroupStore, run_groups
+
+    ran = []
+
+    def group(name, value):
+        return (name, lambda: ran.append(name) or [Check(name, value, 1.0, 0.1)])
+
+    run_groups([group("Static drop", 1.0), group("Frozen drops near boiling", 1.5)], None,
+               GroupStore(tmp_path, quick=False, fresh=True))
+    assert ran == ["Static drop", "Frozen drops near boiling"]
+    ran.clear()
+    store = GroupStore(tmp_path, quick=False)
+    lines = []
+    done = run_groups([group("Static drop", 9.0), group("Frozen drops near boiling", 9.0), group("New", 1.0)],
+                      lines.append, store)
+    assert ran == ["New"] and store.reused == 2
+    assert [c.measured for _, cs in done for c in cs] == [1.0, 1.5, 1.0]  # the stored, not the new thunks'
+    assert "stored by an earlier sitting" in lines[0]
+    ran.clear()
+    run_groups([group("Static drop", 2.0)], None, GroupStore(tmp_path, quick=True))  # other --quick: runs
+    other = GroupStore(tmp_path, quick=False)
+    other.digest = "another source"
+    run_groups([group("Static drop", 2.0)], None, other)  # other code: runs
+    fresh = GroupStore(tmp_path, quick=False, fresh=True)
+    run_groups([group("Static drop", 3.0)], None, fresh)  # a fresh sitting runs and replaces it
+    assert ran == ["Static drop"] * 3 and fresh.reused == 0
+    assert GroupStore(tmp_path, quick=False).get("Static drop")[0].measured == 3.0
+    (tmp_path / "new.pkl").write_bytes(b"cut sh")  # a file a killed sitting left half-written
+    assert GroupStore(tmp_path, quick=False).get("New") is None

@@ -56,6 +56,9 @@ def parser() -> argparse.ArgumentParser:
     v.add_argument("--quick", action="store_true", help="shorter runs (about 20 min on 2 cores)")
     v.add_argument("--only", nargs="+", metavar="WORD",
                    help="run only the groups whose title contains one of these words (e.g. --only sphere)")
+    v.add_argument("--resume", action="store_true",
+                   help="take each group that an earlier sitting into the same --out finished, under the same "
+                        "source code and --quick, from OUT/groups/ instead of running it again")
 
     pl = sub.add_parser("plot", help="(re)make the figures of a run directory, or compare several")
     pl.add_argument("dir", nargs="+", help="run directory; several: comparison plots (Figs. 8, 16)")
@@ -199,7 +202,7 @@ def _dispatch(args) -> int:
     if args.command == "validate":
         from evapsph.verification.report import validate
 
-        report = validate(Path(args.out), quick=args.quick, only=args.only,
+        report = validate(Path(args.out), quick=args.quick, only=args.only, resume=args.resume,
                           progress=lambda line: print(line, file=sys.stderr, flush=True))
         print(f"report: {report}")
         return 0
