@@ -129,3 +129,30 @@ def test_the_paper_reports_each_section_as_it_is_written(tmp_path):
     rep.add("single", ["## Section 4.2: single drop"])
     assert lines[0].startswith("[1/5] Section 4.1: surface tension: written to") and "min so far" in lines[0]
     assert lines[1].startswith("[2/5] Section 4.2: single drop")
+
+
+def test_a_segment_keeps_its_time_at_each_checkpoint_and_the_report_marks_untimed_steps(tmp_path):
+    """timing.json holds the segment in progress from its first checkpoint (a killed
+    segment keeps its time to there), a resumed segment adds its own, and the paper's wall
+    table says "at least" for a run whose timed steps fall short of its history's."""
+    import json
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from evapsph.driver.runner import _Timing
+
+    t = _Timing(tmp_path, resume=False)
+    rates = {"wall_s": 1.0, "steps": 10, "particles": 100, "steps_per_s": 10.0, "particle_steps_per_s": 1e3,
+             "steady_steps_per_s": 10.0, "steady_particle_steps_per_s": 1e3}
+    t.write(rates)
+    t.write(dict(rates, wall_s=2.0, steps=20))  # the same segment, later: replaced, not added
+    kept = json.loads((tmp_path / "timing.json").read_text())
+    assert len(kept["segments"]) == 1 and kept["steps"] == 20 and kept["wall_s"] == 2.0
+    _Timing(tmp_path, resume=True).write(dict(rates, wall_s=3.0, steps=30))
+    kept = json.loads((tmp_path / "timing.json").read_text())
+    assert len(kept["segments"]) == 2 and kept["steps"] == 50 and kept["wall_s"] == 5.0
+    run = SimpleNamespace(timing=kept, history={"step": np.array([0, 40, 80])})
+    w = paper_mod._wall(run)
+    assert w == 5.0 and w.untimed == 30
+    assert paper_mod._wall(SimpleNamespace(timing=kept, history={"step": np.array([0, 50])})).untimed == 0

@@ -61,6 +61,9 @@ class Domain(_Section):
         "gas out to far_field_radius is the quasi-steady outer solution with Stefan flow, held on the walls there and "
         "carrying on the vapour and heat they absorb (physics/far_field.py; docs/axisymmetric.md); 0 = particles out "
         "to far_field_radius", ge=0)
+    liquid_depth: float = _f(
+        0.0, "m", "a liquid pool: the box's lattice sites below this height are liquid, at rest at p_r (a flat surface "
+        "has no Laplace jump), beside any [[droplets]]; 0 = none. Not with evaporation", ge=0)
     lattice: Literal["square", "hexagonal"] = _f(
         "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
@@ -82,6 +85,10 @@ class Liquid(_Section):
     k: float = _f(0.6, "W/(m K)", "thermal conductivity", ge=0)
     cp: float = _f(4180.0, "J/(kg K)", "specific heat", gt=0)
     sigma: float = _f(0.0728, "N/m", "surface tension (water at 20 C; missing from the paper's Table 1)", ge=0)
+    sigma_T: float = _f(
+        0.0, "N/(m K)", "d sigma / dT: sigma(T) = sigma + sigma_T (T - T0) at each particle, with the Marangoni stress "
+        "of its gradient along the surface (physics/marangoni.py); 0 = a constant sigma, or with [evaporation] "
+        "variable_properties the named liquid's sigma(T)")
     T0: float = _f(353.0, "K", "initial temperature", gt=0)
     latent_heat: float = _f(2.3e6, "J/kg", "latent heat of vaporisation h_v", gt=0)
     molar_mass: float = _f(0.018, "kg/mol", "molar mass of the vapour M_v", gt=0)
@@ -349,6 +356,14 @@ class Config(_Section):
                                  f"outside the {d.width:g} x {d.height:g} m domain; move it or shrink it (SI units)")
             if 2 * a < 2 * d.dx:
                 raise ValueError(f"[[droplets]] #{n + 1} is smaller than 2 dx; refine [domain] dx or enlarge the drop")
+        if d.liquid_depth:
+            if not 2 * d.dx <= d.liquid_depth <= d.height - 2 * d.dx:
+                raise ValueError(f"[domain] liquid_depth = {d.liquid_depth:g} m leaves less than 2 dx of liquid or of gas "
+                                 f"in the {d.height:g} m box; choose a depth between {2 * d.dx:g} and "
+                                 f"{d.height - 2 * d.dx:g} m")
+            if self.evaporation.enabled:
+                raise ValueError("[domain] liquid_depth: a pool does not evaporate yet (the evaporation's diagnostics "
+                                 "read drops); set liquid_depth = 0 or [evaporation] enabled = false")
         if d.far_field_radius:
             self._check_far_field(axis)
         elif d.matched_radius:

@@ -167,7 +167,9 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
     write_status(out, "running")
     _announce(sim, out, progress)
     bar = Progress(cfg.run.end_time, sim.state.n, progress, cfg.run.name, t0=sim.t, steps0=sim.step_count)
+    timing = _Timing(out, resume)
     loop = _Loop(sim, writer, bar, cfg, out, counters)
+    loop.timing = timing
     status, message = "complete", ""
     try:
         with _Signals() as sig:
@@ -199,7 +201,7 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
         bar.close()
         writer.close()
         write_status(out, status, message)
-        _write_timing(out, bar.rates(), resume)
+        timing.write(bar.rates())
     if cfg.output.figures and writer.n_frames and status not in ("interrupted", "failed"):
         _figures(out)
     data = load(out)
@@ -231,25 +233,33 @@ def _figures(out: Path) -> None:
         print(f"evapsph: {line}", file=sys.stderr)
 
 
-def _write_timing(out: Path, rates: dict, resume: bool) -> None:
+class _Timing:
     """``timing.json``: the wall time and step rates of each segment of the run (one per
-    start or resume) and their total."""
-    import json
+    start or resume) and their total. The segment in progress is written at every
+    checkpoint and at the end, so a segment that is killed keeps its time to its last
+    checkpoint."""
 
-    path = out / "timing.json"
-    segments = []
-    if resume and path.exists():
-        try:
-            segments = json.loads(path.read_text()).get("segments", [])
-        except (ValueError, OSError):
-            segments = []
-    segments.append({k: round(v, 6) if isinstance(v, float) else v for k, v in rates.items()})
-    wall = sum(seg["wall_s"] for seg in segments)
-    steps = sum(seg["steps"] for seg in segments)
-    total = {"wall_s": round(wall, 3), "steps": steps,
-             "particle_steps_per_s": round(steps * rates["particles"] / wall, 1) if wall > 0 else 0.0,
-             "steady_particle_steps_per_s": segments[-1]["steady_particle_steps_per_s"], "segments": segments}
-    atomic_write_text(path, json.dumps(total, indent=1) + "\n")
+    def __init__(self, out: Path, resume: bool):
+        import json
+
+        self.path = out / "timing.json"
+        self.prior = []
+        if resume and self.path.exists():
+            try:
+                self.prior = json.loads(self.path.read_text()).get("segments", [])
+            except (ValueError, OSError):
+                self.prior = []
+
+    def write(self, rates: dict) -> None:
+        import json
+
+        segments = self.prior + [{k: round(v, 6) if isinstance(v, float) else v for k, v in rates.items()}]
+        wall = sum(seg["wall_s"] for seg in segments)
+        steps = sum(seg["steps"] for seg in segments)
+        total = {"wall_s": round(wall, 3), "steps": steps,
+                 "particle_steps_per_s": round(steps * rates["particles"] / wall, 1) if wall > 0 else 0.0,
+                 "steady_particle_steps_per_s": segments[-1]["steady_particle_steps_per_s"], "segments": segments}
+        atomic_write_text(self.path, json.dumps(total, indent=1) + "\n")
 
 
 def _passes_note(sim, K: float) -> str:
@@ -302,6 +312,7 @@ class _Loop:
         self.fresh = counters is None
         self.last_checkpoint_step = -1
         self.last_good = None
+        self.timing = None
 
     def checkpoint(self) -> None:
         """Write the restart point; a state that fails its check is never written."""
@@ -311,6 +322,9 @@ class _Loop:
         self.writer.flush_history()
         write_checkpoint(self.out, self.sim, extra)
         self.last_checkpoint_step = self.sim.step_count
+        if self.timing is not None:
+            self.bar.sample(self.sim.step_count)
+            self.timing.write(self.bar.rates())
         self.last_check_wall = time.monotonic()
 
     def _checked(self) -> None:

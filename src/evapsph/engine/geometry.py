@@ -6,7 +6,8 @@ each with the volume dx^2 and the mass rho0 dx^2. ``"hexagonal"``: rows of a tri
 lattice with the same area per particle (nearest neighbours 1.075 dx apart, rows 0.931 dx
 apart), its spacings stretched by less than half a spacing over the box so that it fills
 the box exactly; each particle carries that cell's area (within a few per cent of dx^2).
-A drop claims the lattice sites inside its shape; the walls are the sites outside the box,
+A drop claims the lattice sites inside its shape, a pool (``liquid_depth``) those below its
+surface; the walls are the sites outside the box,
 at least ``boundary_layers`` dx deep on every side.
 
 Why a choice of lattice: under a uniform pressure p the pair pressure of eq. 4 makes the
@@ -145,6 +146,10 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     v = np.zeros((n, 2))
     num = cfg.numerics
     speeds = sound_speeds(cfg)
+    if d.liquid_depth:  # a pool at rest: its flat surface has no Laplace jump
+        sel = in_box & (pts[:, 1] < d.liquid_depth)
+        phase[sel] = LIQUID
+        rho[sel] = density_for_pressure(num.p_ref, cfg.liquid.rho, speeds.liquid, num.p_ref)
     for drop in cfg.droplets:
         sel = in_box & inside(drop, pts) & (phase != LIQUID)
         phase[sel] = LIQUID

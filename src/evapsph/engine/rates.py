@@ -6,6 +6,8 @@ geometry's set (the passes below by name).
 1. :func:`normals_pass`  -- colour gradient and unit normal, eq. (14)
    (the smoothed colour of eq. 13 is summed during the neighbour build);
 2. :func:`curvature_pass` -- eq. (15), then :func:`smooth_curvature_pass` (band average);
+   with a variable sigma, :func:`marangoni_pass` -- the band's tangential grad sigma
+   (:mod:`evapsph.physics.marangoni`);
 3. :func:`force_pass`    -- before the velocity kick:
    CSF (eq. 16, with the band-smoothed curvature, :mod:`evapsph.physics.surface_tension`),
    pressure and viscosity (eq. 4, :mod:`evapsph.physics.momentum`; optionally with the corrected
@@ -39,6 +41,7 @@ from evapsph.physics.energy import conduction_pair, latent_rate
 from evapsph.physics.radiation import net_flux
 from evapsph.physics.saturation import tabulated
 from evapsph.physics.gradient_correction import corrected_offset
+from evapsph.physics.marangoni import marangoni_acceleration
 from evapsph.physics.mass_transfer import stefan_Y, transfer_pair
 from evapsph.physics.momentum import cross_phase_liquid_pressure, pressure_viscous_pair
 from evapsph.physics.open_far_field import exchange_pair
@@ -180,7 +183,10 @@ def _force_pass(AXIS):
         the band) into ``out`` (:class:`evapsph.engine.records.Forces`); the constants in
         ``model`` (:class:`evapsph.engine.records.ForceModel`); the pair pressure with the
         corrected gradient ``L`` if ``model.kgc``; with ``model.variable`` the pair viscosity
-        from each particle's ``local.mu`` (:mod:`evapsph.physics.properties`).
+        from each particle's ``local.mu`` (:mod:`evapsph.physics.properties`); with
+        ``model.marangoni`` each particle's ``surface.sigma`` in the CSF and the Laplace jump, and
+        the band's Marangoni acceleration ``surface.acc_marangoni`` added to the CSF's
+        (:mod:`evapsph.physics.marangoni`).
 
         ``fl.ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
         pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
@@ -207,6 +213,8 @@ def _force_pass(AXIS):
         unit_normal = surface.unit_normal
         kappa = surface.kappa
         csf_grad = surface.csf_grad
+        sigma_loc = surface.sigma
+        acc_m = surface.acc_marangoni
         mu_pair = model.mu_pair
         eta2 = model.eta2
         density_weighted = model.density_weighted
@@ -224,6 +232,7 @@ def _force_pass(AXIS):
         rho_liquid = model.rho_liquid
         rho_gas = model.rho_gas
         variable = model.variable
+        marangoni = model.marangoni
         mu_loc = local.mu
         acc = out.acc
         acc_st = out.acc_st
@@ -278,17 +287,23 @@ def _force_pass(AXIS):
                     # the gas's pressure, which cancels the pair's gas half (the ring feels its own
                     # half, weight r_i); a gas ring takes the pair with its own weight r_i
                     if ph_i == LIQUID:
-                        p_a = cross_phase_liquid_pressure(p_a, sigma * kappa[i], p_b, limited)
+                        p_a = cross_phase_liquid_pressure(p_a, (sigma_loc[i] if marangoni else sigma) * kappa[i],
+                                                          p_b, limited)
                         p_h = p_b
                     else:
-                        p_b = cross_phase_liquid_pressure(p_b, sigma * kappa[j], p_a, limited)
+                        p_b = cross_phase_liquid_pressure(p_b, (sigma_loc[j] if marangoni else sigma) * kappa[j],
+                                                          p_a, limited)
                         if AXIS:
                             w_j = w_i
                 qx = rxk
                 qy = ryk
                 if kgc:
                     qx, qy = corrected_offset(lxx, lxy, lyy, L, j, wall_i, phase[j] == BOUNDARY, rxk, ryk)
-                mu_ij = pair_viscosity(mu_loc[i], mu_loc[j]) if variable else mu_pair[ph_i, phase[j]]
+                if variable:  # a pair with a wall takes its fluid member's (physics.momentum.pair_table)
+                    mu_ij = pair_viscosity(mu_loc[j] if wall_i else mu_loc[i],
+                                           mu_loc[i] if phase[j] == BOUNDARY else mu_loc[j])
+                else:
+                    mu_ij = mu_pair[ph_i, phase[j]]
                 ax, ay = pressure_viscous_pair(Vi2, Vj2, rho_i, rho_j, p_a * w_i, p_b * w_j, mu_ij * w_ij,
                                                gk, rxk, ryk, qx, qy, vix - sj * v[j, 0], viy - v[j, 1], eta2,
                                                density_weighted, full_stress)
@@ -314,7 +329,11 @@ def _force_pass(AXIS):
             if AXIS:
                 hoop[i, 0] = hx
                 hoop[i, 1] = hy
-            if do_csf:
+            if do_csf and marangoni:
+                ax, ay = csf_acceleration(sigma_loc[i], kappa[i], csf_grad[i, 0], csf_grad[i, 1], rho_liquid, rho_gas)
+                acc_st[i, 0] = ax + acc_m[i, 0]
+                acc_st[i, 1] = ay + acc_m[i, 1]
+            elif do_csf:
                 kap = kappa[i]
                 acc_st[i, 0], acc_st[i, 1] = csf_acceleration(sigma, kap, csf_grad[i, 0], csf_grad[i, 1],
                                                               rho_liquid, rho_gas)
@@ -322,6 +341,56 @@ def _force_pass(AXIS):
                 acc_st[i, 0] = 0.0
                 acc_st[i, 1] = 0.0
     return force_pass
+
+
+def _marangoni_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def marangoni_pass(rows, fl, sigma, unit_normal, cgrad, liquid_scale, rho_sum, kgc, L, acc):
+        """The Marangoni acceleration ``acc`` of each band particle (where the unit normal is
+        not zero; zero elsewhere): grad sigma_i = sum_j V_j (sigma_j - sigma_i) grad_i W_ij
+        (through ``L`` if ``kgc``), its tangential part spread by |cgrad_i| (the force's colour
+        gradient, times ``liquid_scale`` on a liquid particle: 2 where the axisymmetric colour
+        gradient is halved for the pair pressure, which does not answer a tangential stress).
+        A mirror image across the axis (axisymmetric runs) carries its particle's sigma."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        g = rows.g
+        x = fl.x
+        V = fl.V
+        phase = fl.phase
+        for i in prange(sigma.size):
+            ax = 0.0
+            ay = 0.0
+            nix = unit_normal[i, 0]
+            niy = unit_normal[i, 1]
+            if (nix != 0.0 or niy != 0.0) and phase[i] != BOUNDARY:
+                s_i = sigma[i]
+                xi = x[i, 0]
+                yi = x[i, 1]
+                lxx = L[i, 0]
+                lxy = L[i, 1]
+                lyy = L[i, 2]
+                gx = 0.0
+                gy = 0.0
+                for k in range(start[i], end[i]):
+                    if g[k] == 0.0:  # listed but beyond the support (the Verlet skin)
+                        continue
+                    j, sj = entry(nbr[k], AXIS)
+                    qx = xi - sj * x[j, 0]
+                    qy = yi - x[j, 1]
+                    if kgc:
+                        qx, qy = corrected_offset(lxx, lxy, lyy, L, j, False, phase[j] == BOUNDARY, qx, qy)
+                    c = V[j] * (sigma[j] - s_i) * g[k]
+                    gx += c * qx
+                    gy += c * qy
+                delta = (cgrad[i, 0] ** 2 + cgrad[i, 1] ** 2) ** 0.5
+                if phase[i] == LIQUID:
+                    delta *= liquid_scale
+                ax, ay = marangoni_acceleration(gx, gy, nix, niy, delta, rho_sum)
+            acc[i, 0] = ax
+            acc[i, 1] = ay
+    return marangoni_pass
 
 
 def _kinematic_pass(AXIS):
@@ -656,14 +725,14 @@ def hoop_curvature_pass(rows, fl, normal, unit_normal, w0, kappa):
 #: planar variant reads its neighbour entries as particles and multiplies by no ring
 #: weight (with the decode in every pair the planar step cost 1.1 x more,
 #: benchmarks/README.md), and the axisymmetric one decodes the mirror images
-_FACTORIES = (_normals_pass, _curvature_pass, _smooth_curvature_pass, _force_pass, _kinematic_pass, _transport_pass,
-              _surface_band_pass, _radiation_pass)
+_FACTORIES = (_normals_pass, _curvature_pass, _smooth_curvature_pass, _force_pass, _marangoni_pass, _kinematic_pass,
+              _transport_pass, _surface_band_pass, _radiation_pass)
 PLANAR = SimpleNamespace(**{f.__name__[1:]: f(False) for f in _FACTORIES})
 AXISYMMETRIC = SimpleNamespace(**{f.__name__[1:]: f(True) for f in _FACTORIES}, hoop_curvature_pass=hoop_curvature_pass)
 
 
 def passes(axisymmetric: bool) -> SimpleNamespace:
     """The pair passes for a geometry: ``normals_pass``, ``curvature_pass``,
-    ``smooth_curvature_pass``, ``force_pass``, ``kinematic_pass``, ``transport_pass``,
+    ``smooth_curvature_pass``, ``force_pass``, ``marangoni_pass``, ``kinematic_pass``, ``transport_pass``,
     ``surface_band_pass``, ``radiation_pass`` (and, axisymmetric, ``hoop_curvature_pass``)."""
     return AXISYMMETRIC if axisymmetric else PLANAR

@@ -45,10 +45,14 @@ class Fields(NamedTuple):
 
 class Surface(NamedTuple):
     """The interface's geometry for the CSF force: the unit normal (zero off the band),
-    the curvature and the colour gradient the force is distributed by."""
+    the curvature and the colour gradient the force is distributed by; with a variable
+    sigma (``ForceModel.marangoni``) each particle's sigma and the band's Marangoni
+    acceleration (physics/marangoni.py; one entry each otherwise)."""
     unit_normal: np.ndarray
     kappa: np.ndarray
     csf_grad: np.ndarray
+    sigma: np.ndarray
+    acc_marangoni: np.ndarray
 
 
 class ForceModel(NamedTuple):
@@ -71,6 +75,7 @@ class ForceModel(NamedTuple):
     rho_liquid: float
     rho_gas: float
     variable: bool             # mu per particle (variable_properties) instead of by phase
+    marangoni: bool            # sigma per particle (Surface.sigma) and the Marangoni stress
 
 
 class Forces(NamedTuple):

@@ -52,7 +52,7 @@ class Restart:
             self.latent_released = self.cfg.liquid.latent_heat * self.evaporated_mass
         if "flow_t" not in snap["scalars"]:  # a checkpoint from before the ramp
             self.flow_t = self.t / self.K
-        self.colour[:] = self.state.phase == LIQUID
+        self.paint_colour()
         nl = self.neighbours
         if "nl/nbr" in snap:
             nl.stride = int(snap["scalars"]["nl_stride"])

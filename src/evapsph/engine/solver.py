@@ -47,6 +47,7 @@ from evapsph.engine.topology import Topology
 from evapsph.engine.transport import Transport
 from evapsph.engine.integrate import force_sums, kick, kick_transfer, wall_sum, drift
 from evapsph.engine.records import Fields, ForceModel, Forces, LocalProperties, Surface
+from evapsph.physics.marangoni import linear_surface_tension, tabulated_surface_tension
 from evapsph.physics.properties import local_property
 from evapsph.physics.saturation import make_table
 
@@ -87,7 +88,8 @@ class Simulation(Transport, Topology, Restart, Audits):
         self.areal_mass = np.empty(n) if self.axis else particles.m
         self.ring_radius = np.empty(n if self.axis else 1)  # the pair terms' ring weight r (read in axisymmetric runs only)
         self.hoop = np.zeros((n, 2) if self.axis else (1, 2))
-        self.colour = (particles.phase == LIQUID).astype(np.float64)
+        self.colour = np.empty(n)
+        self.paint_colour()
         self.cbar = np.zeros(n)
         self.normal = np.zeros((n, 2))
         self.colour_gradient = np.zeros((n, 2))
@@ -111,6 +113,14 @@ class Simulation(Transport, Topology, Restart, Audits):
                                       make_table(tables["T"], tables[gas]))
                                 for key, liquid, gas in (("k", "k_liquid", "k_gas"), ("D", None, "D"),
                                                          ("mu", "mu_liquid", "mu_gas"))} if tables else {}
+        # sigma(T) and its Marangoni stress (physics/marangoni.py): the linear law of a
+        # nonzero sigma_T, else with variable_properties the liquid's table where it varies
+        liq = cfg.liquid
+        self.sigma_table = (make_table(tables["T"], tables["sigma"]) if tables is not None and liq.sigma_T == 0.0
+                            and np.ptp(tables["sigma"]) > 0.0 else None)
+        self.marangoni = self.csf_on and (liq.sigma_T != 0.0 or self.sigma_table is not None)
+        self.sigma_local = np.zeros(n if self.marangoni else 1)
+        self.acc_marangoni = np.zeros((n, 2) if self.marangoni else (1, 2))
         self.k_local = np.zeros(n if tables else 1)
         self.D_local = np.zeros(n if tables else 1)
         self.mu_local = np.zeros(n if tables else 1)
@@ -119,7 +129,8 @@ class Simulation(Transport, Topology, Restart, Audits):
             num.viscosity == "full", self.kgc, self.csf_on and num.cross_phase_pressure != "plain",
             num.cross_phase_pressure == "balanced", num.artificial_stress_eps, num.artificial_stress_eps2,
             num.artificial_stress_n, num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0,
-            1.0 / self.w_dx, self.csf_on, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, self.variable_properties)
+            1.0 / self.w_dx, self.csf_on, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, self.variable_properties,
+            self.marangoni)
         self.limits = fixed_limits(cfg, self.h)
         self.dt_fixed = min(self.limits.values())
         self.gravity = tuple(float(g) for g in cfg.domain.gravity)
@@ -167,7 +178,22 @@ class Simulation(Transport, Topology, Restart, Audits):
                                                   self.kappa)
             else:
                 self.kappa[:] = self.kappa_raw
+            if self.marangoni:
+                self.surface_tension_field()
         self.compute_forces()
+
+    def surface_tension_field(self):
+        """Each particle's sigma at its temperature, and the Marangoni acceleration of the
+        band from its gradient (physics/marangoni.py)."""
+        s, num, liq = self.state, self.cfg.numerics, self.cfg.liquid
+        if self.sigma_table is not None:
+            tabulated_surface_tension(s.T, self.sigma_table, self.sigma_local)
+        else:
+            linear_surface_tension(s.T, liq.sigma, liq.sigma_T, liq.T0, self.sigma_local)
+        colour = num.csf_gradient == "colour"
+        self.passes.marangoni_pass(self.neighbours.rows, self.fields(), self.sigma_local, self.unit_normal,
+                                  self.colour_gradient if colour else self.normal, 2.0 if self.axis and colour else 1.0,
+                                  liq.rho + self.cfg.gas.rho, self.kgc, self.L, self.acc_marangoni)
 
     def compute_forces(self):
         """Pressure, viscosity, artificial stress and CSF accelerations (step 3), from the
@@ -175,11 +201,22 @@ class Simulation(Transport, Topology, Restart, Audits):
         s, num = self.state, self.cfg.numerics
         csf_grad = self.colour_gradient if num.csf_gradient == "colour" else self.normal
         self.passes.force_pass(self.neighbours.rows, self.fields(), self.L,
-                               Surface(self.unit_normal, self.kappa, csf_grad), self.force_model, self.local(),
+                               Surface(self.unit_normal, self.kappa, csf_grad, self.sigma_local, self.acc_marangoni),
+                               self.force_model, self.local(),
                                Forces(self.acc, self.acc_st, self.hoop))
         if self.axis:
             hoop_viscous(s.x, s.v, s.rho, s.phase, self.mu_local if self.variable_properties else self.props.mu,
                          self.variable_properties, self.acc)
+
+    def paint_colour(self):
+        """The colour c of eq. (13): 1 on liquid, 0 on gas; a wall takes 1 below a pool's
+        surface (``domain.liquid_depth``), so that the pool's walls are no interface (a
+        contact angle of 90 degrees), and 0 elsewhere."""
+        s = self.state
+        np.copyto(self.colour, s.phase == LIQUID)
+        depth = self.cfg.domain.liquid_depth
+        if depth:
+            self.colour[(s.phase == BOUNDARY) & (s.x[:, 1] < depth)] = 1.0
 
     def local(self) -> LocalProperties:
         """Each particle's k, D and mu (:class:`evapsph.engine.records.LocalProperties`)."""

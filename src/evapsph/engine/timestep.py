@@ -64,8 +64,28 @@ def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[
             lim["diffusion"] = 0.125 * h * h * (1.0 - surface_bound(cfg, heat)) / D
     if num.surface_tension and liq.sigma > 0:
         rho_bar = 0.5 * (liq.rho + gas.rho)
-        lim["capillary"] = 0.25 * math.sqrt(rho_bar * h**3 / (2 * math.pi * liq.sigma))
+        lim["capillary"] = 0.25 * math.sqrt(rho_bar * h**3 / (2 * math.pi * largest_sigma(cfg, heat)))
     return lim
+
+
+def largest_sigma(cfg, heat: bool = False) -> float:
+    """The largest sigma of the run: the typed one; with sigma_T's linear law
+    (physics/marangoni.py) its largest over the temperatures the run starts with and, with
+    heat transfer, the wet bulb its surface cools toward; with the liquid's sigma(T) table,
+    the table's largest."""
+    liq, gas, tables = cfg.liquid, cfg.gas, cfg.property_tables
+    if liq.sigma_T != 0.0:
+        temps = [liq.T0, gas.T0]
+        if heat:
+            try:
+                temps.append(wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D),
+                                      Saturation.from_config(cfg), gas.Y0)[0])
+            except ValueError:  # no wet bulb (a saturated gas)
+                pass
+        return max(liq.sigma + liq.sigma_T * (T - liq.T0) for T in temps)
+    if tables is not None:
+        return max(liq.sigma, float(max(tables["sigma"])))
+    return liq.sigma
 
 
 @njit(cache=True)

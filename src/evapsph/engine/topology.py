@@ -21,7 +21,7 @@ PER_PARTICLE = ("V", "areal_mass", "ring_radius", "hoop", "colour", "cbar", "nor
                 "unit_normal", "kappa", "kappa_raw", "acc", "acc_st", "L", "drho", "xsph", "_rho_tmp",
                 "qdot", "mdot", "vdot", "hv_used", "dT", "interface", "ptr", "lap_corr",
                 "surface_area", "qrad", "band", "band_share", "k_local", "D_local",
-                "mu_local")
+                "mu_local", "sigma_local", "acc_marangoni")
 #: the records of per-particle work arrays, carried over field by field
 PER_PARTICLE_RECORDS = ("_sub",)
 
@@ -44,7 +44,7 @@ class Topology:
                             (ev.split_min_distance * dx) ** 2, self.axis)
         if n:
             self.merges += n
-            self.colour[:] = s.phase == LIQUID
+            self.paint_colour()
             nl.invalidate()
         return n
 
@@ -111,5 +111,6 @@ class Topology:
                 rec = getattr(self, k)
                 setattr(self, k, type(rec)(*(carry(a) for a in rec)))
         self._stages = None
-        self.colour = (self.state.phase == LIQUID).astype(np.float64)
+        self.colour = np.empty(self.state.n)
+        self.paint_colour()
         self.neighbours.invalidate()

@@ -105,11 +105,12 @@ GRID_MARGIN = 20.0
 
 
 def property_tables(names, liq, gas, T_l, T_g, p, sources) -> dict:
-    """k and mu of the liquid and of the gas and the gas's D on a uniform temperature grid
+    """k and mu of the liquid and of the gas, the gas's D and the liquid's sigma on a uniform temperature grid
     from GRID_MARGIN below the colder of the two T0 to GRID_MARGIN above the hotter: the
     liquid's from the library up to 0.5 K below its boiling point at p (held beyond), the
-    carrier's from the library, D from Fuller's correlation at (T, p). A typed k, mu or D
-    is constant on the grid. Their sources say so."""
+    carrier's from the library, D from Fuller's correlation at (T, p). A typed k, mu, D or
+    sigma is constant on the grid (a typed sigma_T: sigma is its linear law, the solver's).
+    Their sources say so."""
     lo = max(min(T_l, T_g) - GRID_MARGIN, library.props("Tmin", names["liquid"]))
     hi = max(T_l, T_g) + GRID_MARGIN
     T = np.linspace(lo, hi, GRID_POINTS)
@@ -128,4 +129,8 @@ def property_tables(names, liq, gas, T_l, T_g, p, sources) -> dict:
                                                           gas["molar_mass"]) for t in T])
     mu_l = column("liquid", liq, "mu", [library.transport("mu", names["liquid"], t, p, "liquid", True) for t in T_liq])
     mu_g = column("gas", gas, "mu", [library.transport("mu", names["gas"], t, p, "gas", False) for t in T])
-    return {"T": T, "k_liquid": k_l, "k_gas": k_g, "D": D, "mu_liquid": mu_l, "mu_gas": mu_g}
+    # sigma(T) of the saturated liquid; a typed sigma_T's linear law is the solver's instead
+    linear = sources.get(("liquid", "sigma_T")) == TYPED
+    sigma = (np.full(T.size, float(liq["sigma"])) if linear else
+             column("liquid", liq, "sigma", [library.props("I", names["liquid"], "T", t, "Q", 0) for t in T_liq]))
+    return {"T": T, "k_liquid": k_l, "k_gas": k_g, "D": D, "mu_liquid": mu_l, "mu_gas": mu_g, "sigma": sigma}

@@ -91,8 +91,20 @@ def harmonic_mean(a, b):
 
 
 def pair_table(values):
-    """Harmonic means of a per-phase property for every pair of phases."""
+    """Harmonic means of a per-phase viscosity for every pair of phases; a pair with a wall
+    takes its fluid member's (a no-slip wall of the fluid that touches it: a pool's liquid
+    on its walls; the walls' own entry, the gas's, is the wall-wall pair's)."""
     import numpy as np
 
+    from evapsph.physics.phases import BOUNDARY
+
     n = len(values)
-    return np.array([[harmonic_mean(values[a], values[b]) for b in range(n)] for a in range(n)])
+
+    def of(a, b):
+        if b == BOUNDARY and a != BOUNDARY:
+            b = a
+        elif a == BOUNDARY and b != BOUNDARY:
+            a = b
+        return harmonic_mean(values[a], values[b])
+
+    return np.array([[of(a, b) for b in range(n)] for a in range(n)])

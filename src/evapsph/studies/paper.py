@@ -61,9 +61,22 @@ def _not_complete(runs) -> list[str]:
         f"- {label}: {d.status}" + (f", {d.message}" if d.message else "") for label, d in bad]
 
 
-def _wall(data) -> float:
-    """The run's wall time from its ``timing.json`` (NaN if it wrote none)."""
-    return float(data.timing.get("wall_s", float("nan")))
+class Wall(float):
+    """A run's wall time [s], with ``untimed``: the steps its ``timing.json`` does not cover
+    (a segment killed before it recorded its time), 0 where it covers them all."""
+
+    untimed: int = 0
+
+
+def _wall(data) -> Wall:
+    """The run's wall time from its ``timing.json`` (NaN if it wrote none), and how many of
+    its history's steps no segment timed."""
+    timing = data.timing
+    w = Wall(timing.get("wall_s", float("nan")))
+    steps = data.history.get("step")
+    if timing and steps is not None and len(steps):
+        w.untimed = max(0, int(steps[-1]) - int(timing.get("steps", 0)))
+    return w
 
 
 #: the paper's quantitative statements on the single drop (section 4.2)
@@ -343,7 +356,7 @@ class _Report:
         self.log = log  # hears a line as each section is written
         self.header = header
         self.sections: dict[str, list[str]] = {}
-        self.walls: list[tuple[str, float]] = []
+        self.walls: list[tuple[str, Wall]] = []
         self.t0 = time.perf_counter()
 
     def add(self, name: str, lines: list[str]) -> None:
@@ -365,9 +378,12 @@ class _Report:
             lines += ["## Still running", "", "Not finished when this report was written (run `evapsph paper` "
                       "again to resume them): " + "; ".join(todo) + ".", ""]
         lines += ["## Wall time of each experiment", "", "| experiment | wall [s] |", "|---|---|"]
-        lines += [f"| {name} | {w:.0f} |" for name, w in self.walls]
+        lines += [f"| {name} | {w:.0f}" + (f" (at least: {w.untimed} steps were run by segments killed before "
+                                            "they recorded their time)" if getattr(w, "untimed", 0) else "") + " |"
+                  for name, w in self.walls]
         total = sum(w for _, w in self.walls if np.isfinite(w))
-        lines += [f"| all runs | {total:.0f} ({total / 3600:.2f} h) |", "",
+        short = any(getattr(w, "untimed", 0) for _, w in self.walls)
+        lines += [f"| all runs | {'at least ' if short else ''}{total:.0f} ({total / 3600:.2f} h) |", "",
                   f"This invocation took {time.perf_counter() - self.t0:.0f} s (runs that were complete are "
                   "skipped).", ""]
         atomic_write_text(self.path, "\n".join(lines))

@@ -21,7 +21,8 @@ grows without limit), so the rate depends on the distance to the Dirichlet bound
 ln(R_inf/R), and d^2 is not linear in time. In the paper's 2.4 mm box the 2D lifetime
 is about twice the 3D one (8.40 s against 4.28 s at Y_s = 0.3545).
 
-Also: the wet-bulb temperature, the Stefan tube flux, transient 1D Stefan diffusion,
+Also: the wet-bulb temperature, the Stefan tube flux, transient 1D Stefan diffusion, the
+thermocapillary flow of two layers (:func:`thermocapillary_layers`),
 the contact temperature of two media and the erf profiles.
 """
 from __future__ import annotations
@@ -221,3 +222,22 @@ def contact_profile(x, t, T_far, T_c, alpha):
 def diffusion_step(x, t, Y_left, Y_right, D):
     """1D diffusion of a step at x = 0."""
     return 0.5 * (Y_left + Y_right) + 0.5 * (Y_right - Y_left) * erf(np.asarray(x) / (2.0 * math.sqrt(D * t)))
+
+
+def thermocapillary_layers(s, H_l, H_g, mu_l, mu_g, tau):
+    """The steady parallel flow u(s) of two layers in a closed channel driven by a uniform
+    surface-tension gradient tau = d sigma / dx along their flat interface (s = 0; the liquid
+    in -H_l <= s <= 0 on a wall, the gas in 0 <= s <= H_g under one), away from the channel's
+    ends: Stokes flow with no slip on both walls, the tangential stress balance
+    mu_g u_g'(0) - mu_l u_l'(0) + tau = 0, continuous u at the interface and no net flux in
+    either layer (the ends are closed). Each layer's pressure gradient makes its profile a
+    parabola:
+
+        u_l = u_s (1 + 4 s/H_l + 3 s^2/H_l^2),  u_g = u_s (1 - 4 s/H_g + 3 s^2/H_g^2),
+        u_s = tau / (4 (mu_l/H_l + mu_g/H_g)),
+
+    the interface moving toward higher sigma at u_s, each layer returning beneath it."""
+    s = np.asarray(s, dtype=np.float64)
+    u_s = tau / (4.0 * (mu_l / H_l + mu_g / H_g))
+    a = np.where(s < 0.0, s / H_l, -s / H_g)
+    return u_s * (1.0 + 4.0 * a + 3.0 * a * a)

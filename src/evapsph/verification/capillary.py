@@ -372,3 +372,67 @@ def _shape_checks(name, sim, rows, area0, r_expected, ringing=False):
                        "an option, not the default" if ringing and sim.cfg.numerics.gradient_correction else ""),
         Check(f"{name}: mean interface radius vs expected", float(np.nanmean(r_final)), r_expected, 0.05, "m"),
     ]
+
+
+def thermocapillary_layers(h_over_dx: float = 10, end_time: float = 4e-4, delta_T: float = 20.0,
+                           every: float | None = None, **over) -> list[Check]:
+    """The Marangoni stress against the parallel thermocapillary flow of two layers
+    (:func:`evapsph.theory.solutions.thermocapillary_layers`), the case
+    ``thermocapillary-layers``: a liquid pool of depth H under a gas layer as deep, in a
+    closed box four times as wide, with the temperature T0 + delta_T (x/L - 1/2) held in space
+    (set in every particle before each step; no heat transfer). The layers' equal viscosities
+    (1 Pa s) make the pressure gradients of the two return flows equal, so that the flat
+    interface is the steady one; Re = 1e-4 (Stokes flow); the viscous time H^2 rho/mu is
+    62 us, and the flow is steady from about 0.2 ms. Measured at ``end_time`` on the rows of
+    the middle fifth of the box, where the ends' corner flows have decayed: the interface's
+    speed (the mean of the liquid's top row and the gas's first, against the theory's mean
+    there) and the largest deviation of the profile from the parabolas, over the theory's
+    interface speed u_s."""
+    from evapsph.theory.solutions import thermocapillary_layers as theory
+
+    base = load_config("thermocapillary-layers")
+    H = 0.5 * base.domain.height
+    dx = H / h_over_dx
+    sets = [f"domain.dx={dx!r}"] + [f"{k}={v}" for k, v in over.items()]
+    cfg = load_config("thermocapillary-layers", sets)
+    liq, gas = cfg.liquid, cfg.gas
+    width = cfg.domain.width
+    tau = liq.sigma_T * delta_T / width
+    sim = Simulation(cfg)
+    n_rows = round(cfg.domain.height / dx)
+
+    def hold_temperature():  # the field in space, not carried by the particles (no heat transfer)
+        sim.state.T[:] = liq.T0 + delta_T * (sim.state.x[:, 0] / width - 0.5)
+
+    def profile(s):
+        x, v = s.state.x, s.state.v
+        sel = (s.state.phase != BOUNDARY) & (np.abs(x[:, 0] - width / 2) < 0.1 * width)
+        rows = np.clip(np.floor(x[sel, 1] / dx).astype(int), 0, n_rows - 1)
+        n = np.maximum(np.bincount(rows, minlength=n_rows), 1)
+        return (s.t, np.bincount(rows, x[sel, 1], minlength=n_rows) / n,
+                np.bincount(rows, v[sel, 0], minlength=n_rows) / n)
+
+    every = every or end_time / 20
+    samples = [profile(sim)]
+    while sim.t < end_time * (1 - 1e-12):
+        hold_temperature()
+        sim.step(min(len(samples) * every, end_time) - sim.t)
+        if sim.t >= len(samples) * every * (1 - 1e-12):
+            sim.check()
+            samples.append(profile(sim))
+    _, y, u = samples[-1]
+    u_th = theory(y - H, H, H, liq.mu, gas.mu, tau)
+    u_s = float(theory(0.0, H, H, liq.mu, gas.mu, tau))
+    top = round(h_over_dx) - 1  # the liquid's top row; the gas's first is above it
+    name = f"thermocapillary layers H/dx={h_over_dx:g}{variant_suffix(cfg)}"
+    # the profile in the middle fifth (the report's panel: u against y, the theory as a line)
+    series = {"y [mm]": 1e3 * y, "u [mm/s]": 1e3 * u, "u [mm/s] exact": 1e3 * u_th}
+    details = {"u_s": u_s, "tau": tau, "H": H, "y": y, "u": u, "u_theory": u_th,
+               "t": np.array([r[0] for r in samples]),
+               "u_interface": np.array([0.5 * (r[2][top] + r[2][top + 1]) for r in samples])}
+    coarse = h_over_dx < 10
+    return [Check(f"{name}: interface speed", float(0.5 * (u[top] + u[top + 1])),
+                  float(0.5 * (u_th[top] + u_th[top + 1])), 0.3 if coarse else 0.1, "m/s",
+                  details=details, series=series),
+            Check(f"{name}: largest deviation of u from the parabolas / u_s", float(np.max(np.abs(u - u_th)) / max(abs(u_s), 1e-300)),
+                  0.0, 0.4 if coarse else 0.15, "", kind="max", details=details, series=series)]

@@ -14,7 +14,7 @@ from evapsph.config import ConfigError, load_config
 from evapsph.io.output import atomic_write_text, elapsed_and_left, save_figure
 from evapsph.verification.capillary import (VISCOUS_MU, amplitude_study, coalescence, merged_drop_ringing,
                                             merged_sphere_ringing, oscillating_drop, oscillating_sphere, square_drop, static_drop,
-                                            static_sphere, viscous_decay)
+                                            static_sphere, thermocapillary_layers, viscous_decay)
 from evapsph.verification.checks import Check, guard
 
 
@@ -70,6 +70,9 @@ def validate(out: Path, quick: bool = False, only: list[str] | None = None, prog
     # (the roundness at 5 ms above is what the paper states, not what physics does)
     groups.append(("Merged drop ringing (Fig. 5 to 20 ms)",
                    lambda: guard("merged drop ringing", merged_drop_ringing, 1e-2 if quick else 2e-2)))
+    groups.append(("Thermocapillary layers (Marangoni stress)",
+                   lambda: guard("thermocapillary layers H/dx=10", thermocapillary_layers, 10)
+                   + guard("thermocapillary layers H/dx=15", thermocapillary_layers, 15)))
     groups.append(("Sphere capillarity (axisymmetric)",
                    lambda: guard("static sphere", static_sphere, 3e-3 if quick else 5e-3)
                    + guard("oscillating sphere", oscillating_sphere, 3e-3 if quick else 4e-3)
