@@ -154,5 +154,5 @@ def test_a_segment_keeps_its_time_at_each_checkpoint_and_the_report_marks_untime
     assert len(kept["segments"]) == 2 and kept["steps"] == 50 and kept["wall_s"] == 5.0
     run = SimpleNamespace(timing=kept, history={"step": np.array([0, 40, 80])})
     w = paper_mod._wall(run)
-    assert w == 5.0 and w.untimed == 30
+    assert w == 5.0 and w.untimed == 30 and w.steps == 80
     assert paper_mod._wall(SimpleNamespace(timing=kept, history={"step": np.array([0, 50])})).untimed == 0

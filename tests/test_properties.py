@@ -154,3 +154,45 @@ def test_the_sph_sphere_and_the_1d_reference_see_the_same_effect_of_the_variable
     assert T_v - T_c == pytest.approx(Tr_v - Tr_c, abs=0.05)
     assert Tr_v - Tr_c < -0.5  # the effect is there to be measured
     assert e_v / e_c == pytest.approx(er_v / er_c, abs=0.06)
+
+
+def test_the_gas_mixture_rules_against_their_limits_and_coolprops_humid_air():
+    """Wilke's viscosity and the Wassiljewa-Mason-Saxena conductivity of a vapour-carrier
+    mixture: the pure species at Y = 0 and 1, one species with itself, and water vapour in
+    air at 350 K against CoolProp's humid-air transport (Herrmann, Kretzschmar & Gatley
+    2009): within 2.5 % (mu) and 3.5 % (k) up to a relative humidity of 60 % (Y = 0.17;
+    measured 1.5 % and 2.2 % there)."""
+    from CoolProp.CoolProp import PropsSI
+    from CoolProp.HumidAirProp import HAPropsSI
+
+    from evapsph.physics.properties import mixture_value
+
+    assert mixture_value(1.0, 2.0, 3e-5, 2e-5, 0.0, 0.1, 0.03) == 2.0
+    assert mixture_value(1.0, 2.0, 3e-5, 2e-5, 1.0, 0.1, 0.03) == pytest.approx(1.0, rel=1e-12)
+    assert mixture_value(0.5, 0.5, 2e-5, 2e-5, 0.37, 0.03, 0.03) == pytest.approx(0.5, rel=1e-12)
+    T, p, Mw, Ma = 350.0, 101325.0, 0.018015268, 0.028965
+    mu_a, k_a = PropsSI("V", "T", T, "P", p, "Air"), PropsSI("L", "T", T, "P", p, "Air")
+    mu_v, k_v = (library.vapour_transport(key, "Water", T, p) for key in ("mu", "k"))
+    for rh in (0.1, 0.3, 0.6):
+        W = HAPropsSI("W", "T", T, "P", p, "R", rh)
+        Y = W / (1 + W)
+        mu = mixture_value(mu_v, mu_a, mu_v, mu_a, Y, Mw, Ma)
+        k = mixture_value(k_v, k_a, mu_v, mu_a, Y, Mw, Ma)
+        assert mu == pytest.approx(HAPropsSI("mu", "T", T, "P", p, "R", rh), rel=0.025)
+        assert k == pytest.approx(HAPropsSI("k", "T", T, "P", p, "R", rh), rel=0.035)
+        assert mu < mu_a and k < k_a  # the lighter, less viscous, less conducting vapour
+
+
+def test_the_gas_takes_the_vapour_into_its_k_and_mu():
+    cfg = evapsph.load_config("examples/ethanol-drop.toml", ["evaporation.variable_properties=true",
+                                                             "domain.dx=8e-5"])
+    t = cfg.property_tables
+    assert "k_vapour" in t and "mixed with Ethanol vapour" in cfg.sources[("gas", "mu")]
+    sim = evapsph.Simulation(cfg)
+    gas = sim.state.phase == evapsph.engine.state.GAS
+    sim.state.Y[gas] = 0.3
+    sim.local_property("k", sim.state.phase, sim.k_local)
+    carrier = np.array([table_value(T, make_table(t["T"], t["k_gas"])) for T in sim.state.T[gas]])
+    assert np.all(sim.k_local[gas] < 0.9 * carrier)  # ethanol vapour conducts less than air
+    typed = evapsph.load_config("examples/ethanol-drop.toml", ["evaporation.variable_properties=true", "gas.k=0.03"])
+    assert "k_vapour" not in typed.property_tables  # a typed gas k: no mixing

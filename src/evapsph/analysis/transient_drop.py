@@ -79,12 +79,27 @@ class DropProblem:
     #: variable properties: (T grid, k_l, k_g, D) on it, linear between the points and held at
     #: the ends as the SPH model's tables (physics/properties.py); None: the constants above
     tables: tuple | None = None
+    #: the gas's k mixed with the vapour's at Y (physics/properties.py): (k_vapour, mu_gas,
+    #: mu_vapour) on the tables' grid and (M_v, M_a); None: the carrier's k
+    mixture: tuple | None = None
 
     def conductivity_l(self, T):
         return np.interp(T, self.tables[0], self.tables[1]) if self.tables else self.k_l
 
-    def conductivity_g(self, T):
-        return np.interp(T, self.tables[0], self.tables[2]) if self.tables else self.k_g
+    def conductivity_g(self, T, Y=0.0):
+        if not self.tables:
+            return self.k_g
+        k_a = np.interp(T, self.tables[0], self.tables[2])
+        if self.mixture is None:
+            return k_a
+        from evapsph.physics.properties import mixture_values
+
+        grid = self.tables[0]
+        (k_v, mu_a, mu_v), (M_v, M_a) = (np.atleast_1d(np.interp(T, grid, c)) for c in self.mixture[:3]), self.mixture[3:]
+        Y, k_a = np.broadcast_to(np.atleast_1d(np.asarray(Y, dtype=np.float64)), k_v.shape), np.atleast_1d(k_a)
+        out = np.empty(k_v.shape)
+        mixture_values(k_v, k_a, mu_v, mu_a, np.ascontiguousarray(Y), M_v, M_a, out)
+        return out if np.ndim(T) else float(out[0])
 
     def diffusivity(self, T):
         return np.interp(T, self.tables[0], self.tables[3]) if self.tables else self.D
@@ -135,11 +150,13 @@ def problem_from_config(cfg) -> DropProblem:
     liq, gas = cfg.liquid, cfg.gas
     t = cfg.property_tables
     tables = (t["T"], t["k_liquid"], t["k_gas"], t["D"]) if t else None
+    mixture = ((t["k_vapour"], t["mu_gas"], t["mu_vapour"], liq.molar_mass, gas.molar_mass)
+               if t and "k_vapour" in t else None)
     return DropProblem(n=2 if axis else 1, R0=drop.radius, R_inf=R_inf, rho_l=liq.rho, cp_l=liq.cp, k_l=liq.k,
                        rho_g=gas.rho, cp_g=gas.cp, k_g=gas.k, D=gas.D, T_l0=liq.T0, T_inf=gas.T0, Y_inf=gas.Y0,
                        h_v=liq.latent_heat, saturation=Saturation.from_config(cfg).law,
                        heat_transfer=ev.heat_transfer, mass_transfer=ev.mass_transfer, frozen=ev.frozen,
-                       surface_ramp=surface_ramp(cfg).time, tables=tables)
+                       surface_ramp=surface_ramp(cfg).time, tables=tables, mixture=mixture)
 
 
 def _d1_coeffs(d1, d2):
@@ -216,7 +233,7 @@ class TransientDrop:
         def residual(T_s):
             Y_s = p.surface_Y(T_s, self._t) if p.mass_transfer else 0.0
             m = -p.rho_g * p.diffusivity(T_s) * (ag[0] * Y_s + cY) / (1.0 - Y_s) if p.mass_transfer else 0.0
-            return (p.conductivity_g(T_s) * (ag[0] * T_s + gg) - p.conductivity_l(T_s) * (al[0] * T_s + gl)
+            return (p.conductivity_g(T_s, Y_s) * (ag[0] * T_s + gg) - p.conductivity_l(T_s) * (al[0] * T_s + gl)
                     - m * p.h_v), Y_s, m
 
         # F(T_s) falls monotonically (conduction away from T_s, evaporation grows with it): Newton from the
@@ -270,11 +287,9 @@ class TransientDrop:
         convection relative to the moving faces, central, minus diffusion."""
         rg, rgc, n = f["rg"], f["rgc"], self.p.n
         A = rg ** n
-        face = np.empty(self.Ng + 1)
-        face[1:-1] = phi[:-1] + (phi[1:] - phi[:-1]) * (rg[1:-1] - rgc[:-1]) / (rgc[1:] - rgc[:-1])
-        face[0], face[-1] = phi_s, phi_inf
-        if callable(diff):  # a coefficient of the face temperature (variable properties)
-            diff = diff(self._face_T)
+        face = self._at_gas_faces(f, phi, phi_s, phi_inf)
+        if callable(diff):  # a coefficient of the face temperature and vapour fraction (variable properties)
+            diff = diff(self._face_T, self._face_Y)
         grad = np.empty(self.Ng + 1)
         grad[1:-1] = (phi[1:] - phi[:-1]) / (rgc[1:] - rgc[:-1])
         grad[0] = dphi_s
@@ -287,10 +302,20 @@ class TransientDrop:
         the variable properties are read."""
         if not (self.p.tables and self.p.heat_transfer):
             return np.full(self.Ng + 1, self.p.T_inf if self.p.heat_transfer else self.p.T_l0)
-        rg, rgc, Tg = f["rg"], f["rgc"], f["Tg"]
+        return self._at_gas_faces(f, f["Tg"], f["T_s"], self.p.T_inf)
+
+    def _gas_face_Y(self, f):
+        """The vapour fraction at the gas faces (the interface's Y_s, the far field's Y_inf),
+        where the gas's mixed k is read."""
+        return self._at_gas_faces(f, f["Yg"], f["Y_s"], self.p.Y_inf)
+
+    def _at_gas_faces(self, f, phi, phi_s, phi_inf):
+        """A gas field at the gas faces: linear between the cell centres, phi_s at the
+        interface and phi_inf at the far field."""
+        rg, rgc = f["rg"], f["rgc"]
         face = np.empty(self.Ng + 1)
-        face[1:-1] = Tg[:-1] + (Tg[1:] - Tg[:-1]) * (rg[1:-1] - rgc[:-1]) / (rgc[1:] - rgc[:-1])
-        face[0], face[-1] = f["T_s"], self.p.T_inf
+        face[1:-1] = phi[:-1] + (phi[1:] - phi[:-1]) * (rg[1:-1] - rgc[:-1]) / (rgc[1:] - rgc[:-1])
+        face[0], face[-1] = phi_s, phi_inf
         return face
 
     def rhs(self, t, y):
@@ -305,14 +330,16 @@ class TransientDrop:
         G = m * An * ((1.0 / p.rho_g) - (0.0 if p.frozen else 1.0 / p.rho_l))
         w_A = (1.0 - self.eta) * dR * f["rg"] ** n
         self._face_T = self._gas_face_T(f) if p.tables else None
-        FY = self._gas_fluxes(f, f["Yg"], f["Y_s"], f["dYg"], p.Y_inf, p.diffusivity if p.tables else p.D, G, w_A)
+        self._face_Y = self._gas_face_Y(f) if p.mixture is not None else 0.0
+        FY = self._gas_fluxes(f, f["Yg"], f["Y_s"], f["dYg"], p.Y_inf, (lambda T, Y: p.diffusivity(T)) if p.tables
+                              else p.D, G, w_A)
         FY[0] = m * An / p.rho_g  # the interface's species balance, exactly
         dy[self.i_qg] = FY[:-1] - FY[1:]
         acc = np.zeros(4)
         acc[0] = m * An
         acc[1] = p.rho_g * FY[-1]
         if p.heat_transfer:
-            ag = (lambda T: p.conductivity_g(T) / (p.rho_g * p.cp_g)) if p.tables else p.k_g / (p.rho_g * p.cp_g)
+            ag = (lambda T, Y: p.conductivity_g(T, Y) / (p.rho_g * p.cp_g)) if p.tables else p.k_g / (p.rho_g * p.cp_g)
             FT = self._gas_fluxes(f, f["Tg"], f["T_s"], f["dTg"], p.T_inf, ag, G, w_A)
             dy[self.i_eg] = FT[:-1] - FT[1:]
             # liquid faces: at rest, the faces move with xi dR/dt

@@ -48,7 +48,7 @@ from evapsph.engine.transport import Transport
 from evapsph.engine.integrate import force_sums, kick, kick_transfer, wall_sum, drift
 from evapsph.engine.records import Fields, ForceModel, Forces, LocalProperties, Surface
 from evapsph.physics.marangoni import linear_surface_tension, tabulated_surface_tension
-from evapsph.physics.properties import local_property
+from evapsph.physics.properties import local_property, mixture_property
 from evapsph.physics.saturation import make_table
 
 
@@ -121,6 +121,10 @@ class Simulation(Transport, Topology, Restart, Audits):
         self.marangoni = self.csf_on and (liq.sigma_T != 0.0 or self.sigma_table is not None)
         self.sigma_local = np.zeros(n if self.marangoni else 1)
         self.acc_marangoni = np.zeros((n, 2) if self.marangoni else (1, 2))
+        # the gas's k and mu mixed with the vapour's at each particle's Y (physics/properties.py),
+        # where the tables carry the vapour's
+        self.vapour_tables = ({key: make_table(tables["T"], tables[key + "_vapour"]) for key in ("k", "mu")}
+                              if tables is not None and "k_vapour" in tables else None)
         self.k_local = np.zeros(n if tables else 1)
         self.D_local = np.zeros(n if tables else 1)
         self.mu_local = np.zeros(n if tables else 1)
@@ -159,7 +163,7 @@ class Simulation(Transport, Topology, Restart, Audits):
         s, nl, num = self.state, self.neighbours, self.cfg.numerics
         self.refresh_neighbours()
         if self.variable_properties:
-            local_property(s.T, s.phase, *self.property_tables["mu"], self.mu_local)
+            self.local_property("mu", s.phase, self.mu_local)
         if self.fluid_walls:
             # the walls take the fluid's pressure (and the density and volume that go with it)
             fluid_wall_pressure(nl.rows, self.fields(), self.props.rho_ref[BOUNDARY], self.props.c[BOUNDARY],
@@ -217,6 +221,19 @@ class Simulation(Transport, Topology, Restart, Audits):
         depth = self.cfg.domain.liquid_depth
         if depth:
             self.colour[(s.phase == BOUNDARY) & (s.x[:, 1] < depth)] = 1.0
+
+    def local_property(self, key: str, phase, out) -> None:
+        """Each particle's k, mu or D at its temperature (``variable_properties``): the liquid's
+        table on liquid particles; on gas and wall particles the carrier's, mixed for k and mu
+        with the vapour's at the particle's Y where the tables carry the vapour's."""
+        s = self.state
+        liquid, gas = self.property_tables[key]
+        if self.vapour_tables is not None and key != "D":
+            cfg = self.cfg
+            mixture_property(s.T, s.Y, phase, liquid, gas, self.vapour_tables[key], self.property_tables["mu"][1],
+                             self.vapour_tables["mu"], cfg.liquid.molar_mass, cfg.gas.molar_mass, out)
+        else:
+            local_property(s.T, phase, liquid, gas, out)
 
     def local(self) -> LocalProperties:
         """Each particle's k, D and mu (:class:`evapsph.engine.records.LocalProperties`)."""

@@ -52,6 +52,8 @@ def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[
     tables = cfg.property_tables
     if tables:  # the largest each takes over the run's temperatures (physics/properties.py)
         k_l, k_g, D, mu_l, mu_g = (float(max(tables[key])) for key in ("k_liquid", "k_gas", "D", "mu_liquid", "mu_gas"))
+        if "k_vapour" in tables:  # the gas mixed with the vapour: the larger of the two species'
+            k_g, mu_g = max(k_g, float(max(tables["k_vapour"]))), max(mu_g, float(max(tables["mu_vapour"])))
     nu = max(mu_l / liq.rho, mu_g / gas.rho)
     if nu > 0:
         lim["viscous"] = 0.125 * h * h / nu

@@ -48,7 +48,6 @@ from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits
 from evapsph.physics.energy import conductivity_table
 from evapsph.physics.far_field import MatchedFarField
 from evapsph.physics.mass_transfer import STEFAN_Y
-from evapsph.physics.properties import local_property
 from evapsph.physics.saturation import NO_TABLE, Saturation, ramp_liquid_Y
 
 # Most transport sub-steps one flow step may take (engine/clock.py): past it
@@ -249,8 +248,8 @@ class Transport:
             phase[w] = s.phase[src]
         rows, fl = self.neighbours.rows, self.fields(phase=phase)
         if self.variable_properties:  # k and D at the temperatures of this pass (the viscosity: compute_rates)
-            local_property(s.T, phase, *self.property_tables["k"], self.k_local)
-            local_property(s.T, phase, *self.property_tables["D"], self.D_local)
+            self.local_property("k", phase, self.k_local)
+            self.local_property("D", phase, self.D_local)
         self.passes.transport_pass(rows, fl, self.lap_corr, self.transport_model, self.local(),
                                    self.exchange / self.clock_factor() if self.exchange else 0.0, self.rates())
         if self.emissivity > 0.0:

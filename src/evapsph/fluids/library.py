@@ -168,6 +168,19 @@ def transport(key: str, name: str, T: float, p: float, section: str, liquid: boo
     return _transport(key, name, T, p, section, liquid)[0]
 
 
+def vapour_transport(key: str, name: str, T: float, p: float) -> float | None:
+    """The viscosity ("mu") or conductivity ("k") of ``name`` as a gas at T: at p where it is
+    vapour there, else at half its vapour pressure at T (a dilute vapour: a gas's mu and k
+    hardly depend on pressure); None where the library has none."""
+    T_sat = saturation_temperature(name, p)
+    if T_sat is not None and T < T_sat + 0.5:
+        p = 0.5 * props("P", name, "T", T, "Q", 1)
+    try:
+        return float(_cp().PropsSI({"mu": "V", "k": "L"}[key], "T", T, "P", p, name))
+    except ValueError:
+        return None
+
+
 def liquid(name: str, T: float, p: float) -> dict[str, tuple[float, str]]:
     """The [liquid] keys of ``name`` as a liquid at T (its T0) and the gas pressure p."""
     T_c, p_c = critical_point(name)

@@ -110,7 +110,8 @@ def property_tables(names, liq, gas, T_l, T_g, p, sources) -> dict:
     liquid's from the library up to 0.5 K below its boiling point at p (held beyond), the
     carrier's from the library, D from Fuller's correlation at (T, p). A typed k, mu, D or
     sigma is constant on the grid (a typed sigma_T: sigma is its linear law, the solver's).
-    Their sources say so."""
+    The vapour's k and mu as a gas (``k_vapour``, ``mu_vapour``), for the gas's mixture
+    rules, where the library has them and the gas's k and mu are not typed. Their sources say so."""
     lo = max(min(T_l, T_g) - GRID_MARGIN, library.props("Tmin", names["liquid"]))
     hi = max(T_l, T_g) + GRID_MARGIN
     T = np.linspace(lo, hi, GRID_POINTS)
@@ -129,8 +130,18 @@ def property_tables(names, liq, gas, T_l, T_g, p, sources) -> dict:
                                                           gas["molar_mass"]) for t in T])
     mu_l = column("liquid", liq, "mu", [library.transport("mu", names["liquid"], t, p, "liquid", True) for t in T_liq])
     mu_g = column("gas", gas, "mu", [library.transport("mu", names["gas"], t, p, "gas", False) for t in T])
+    tables = {"T": T, "k_liquid": k_l, "k_gas": k_g, "D": D, "mu_liquid": mu_l, "mu_gas": mu_g}
+    # the vapour's k and mu as a gas, for the mixture rules (physics/properties.py), where the
+    # library has both over the grid and the gas's are not typed
+    vap = {key: [library.vapour_transport(key, names["liquid"], t, p) for t in T] for key in ("k", "mu")}
+    typed = [key for key in ("k", "mu") if sources.get(("gas", key)) == TYPED]
+    if not typed and all(v is not None for col in vap.values() for v in col):
+        tables["k_vapour"], tables["mu_vapour"] = (np.asarray(vap[k], dtype=np.float64) for k in ("k", "mu"))
+        sources[("gas", "k")] += f"; mixed with {names['liquid']} vapour at its mole fraction (Wassiljewa, Mason & Saxena)"
+        sources[("gas", "mu")] += f"; mixed with {names['liquid']} vapour at its mole fraction (Wilke)"
     # sigma(T) of the saturated liquid; a typed sigma_T's linear law is the solver's instead
     linear = sources.get(("liquid", "sigma_T")) == TYPED
     sigma = (np.full(T.size, float(liq["sigma"])) if linear else
              column("liquid", liq, "sigma", [library.props("I", names["liquid"], "T", t, "Q", 0) for t in T_liq]))
-    return {"T": T, "k_liquid": k_l, "k_gas": k_g, "D": D, "mu_liquid": mu_l, "mu_gas": mu_g, "sigma": sigma}
+    tables["sigma"] = sigma
+    return tables

@@ -66,6 +66,7 @@ class Wall(float):
     (a segment killed before it recorded its time), 0 where it covers them all."""
 
     untimed: int = 0
+    steps: int = 0
 
 
 def _wall(data) -> Wall:
@@ -75,7 +76,8 @@ def _wall(data) -> Wall:
     w = Wall(timing.get("wall_s", float("nan")))
     steps = data.history.get("step")
     if timing and steps is not None and len(steps):
-        w.untimed = max(0, int(steps[-1]) - int(timing.get("steps", 0)))
+        w.steps = int(steps[-1])
+        w.untimed = max(0, w.steps - int(timing.get("steps", 0)))
     return w
 
 
@@ -378,8 +380,8 @@ class _Report:
             lines += ["## Still running", "", "Not finished when this report was written (run `evapsph paper` "
                       "again to resume them): " + "; ".join(todo) + ".", ""]
         lines += ["## Wall time of each experiment", "", "| experiment | wall [s] |", "|---|---|"]
-        lines += [f"| {name} | {w:.0f}" + (f" (at least: {w.untimed} steps were run by segments killed before "
-                                            "they recorded their time)" if getattr(w, "untimed", 0) else "") + " |"
+        lines += [(f"| {name} | at least {w:.0f} ({w.untimed} of its {w.steps} steps were run by segments killed "
+                   "before they recorded their time) |") if getattr(w, "untimed", 0) else f"| {name} | {w:.0f} |"
                   for name, w in self.walls]
         total = sum(w for _, w in self.walls if np.isfinite(w))
         short = any(getattr(w, "untimed", 0) for _, w in self.walls)
