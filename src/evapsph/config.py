@@ -90,6 +90,9 @@ class Liquid(_Section):
         "of its gradient along the surface (physics/marangoni.py); 0 = a constant sigma, or with [evaporation] "
         "variable_properties the named liquid's sigma(T)")
     T0: float = _f(353.0, "K", "initial temperature", gt=0)
+    expansion_coefficient: float = _f(
+        0.0, "1/K", "thermal expansion beta: the liquid's reference density rho / (1 + beta (T - T0)) at each particle's "
+        "T (physics/equation_of_state.py); 0 = none (the paper's)", ge=-1e-3, le=1e-2)
     latent_heat: float = _f(2.3e6, "J/kg", "latent heat of vaporisation h_v", gt=0)
     molar_mass: float = _f(0.018, "kg/mol", "molar mass of the vapour M_v", gt=0)
     boiling_point: float = _f(373.0, "K", "boiling point T_b at the ambient pressure (Clausius-Clapeyron reference)", gt=0)

@@ -30,7 +30,7 @@ import numpy as np
 
 from evapsph.physics import kernels
 from evapsph.config import Config
-from evapsph.physics.equation_of_state import update_pressure
+from evapsph.physics.equation_of_state import update_pressure, update_pressure_expanding
 from evapsph.engine.geometry import Layout, build_particles
 from evapsph.engine.guard import SimulationUnstable, particle_bound  # noqa: F401 (SimulationUnstable: the engine's error)
 from evapsph.engine.neighbours import NeighbourList
@@ -326,7 +326,12 @@ class Simulation(Transport, Topology, Restart, Audits):
         if self.open_far:
             self.let_out()  # last: like the refinement, it renumbers the particles
         # the equation of state (eq. 8) on the new densities
-        update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
+        liq = self.cfg.liquid
+        if liq.expansion_coefficient:
+            update_pressure_expanding(s.rho, s.phase, s.T, self.props.rho_ref, self.props.c, num.p_ref,
+                                      liq.expansion_coefficient, liq.T0, s.p)
+        else:
+            update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
         return dt
 
     def _step_single(self, dt: float, K: float) -> None:
