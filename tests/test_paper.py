@@ -156,3 +156,23 @@ def test_a_segment_keeps_its_time_at_each_checkpoint_and_the_report_marks_untime
     w = paper_mod._wall(run)
     assert w == 5.0 and w.untimed == 30 and w.steps == 80
     assert paper_mod._wall(SimpleNamespace(timing=kept, history={"step": np.array([0, 50])})).untimed == 0
+
+
+def test_the_quasi_steady_ratio_is_one_for_a_quasi_steady_history_and_its_row_says_from_when():
+    import math
+
+    import numpy as np
+
+    import evapsph
+    from evapsph.theory import solutions as th
+
+    cfg = evapsph.load_config("single-evaporation-axisymmetric")
+    gas, R_inf = cfg.gas, cfg.domain.far_field_radius
+    t = np.linspace(0.0, 1.0, 11)
+    R = np.linspace(3e-4, 2.9e-4, 11)
+    Y = np.linspace(0.3, 0.05, 11)
+    qs = np.array([th.rate_sphere(r, R_inf, gas.rho, gas.D, y, gas.Y0) / (4 * math.pi * r * r) for r, y in zip(R, Y)])
+    ref = {"t": t, "equivalent_radius": R, "interface_Y_mean": Y, "mass_flux": qs * np.where(t < 0.35, 1.1, 1.0)}
+    ratio = paper_mod.quasi_steady_ratio(cfg, ref)
+    assert np.allclose(ratio[t > 0.35], 1.0, rtol=1e-12) and np.allclose(ratio[t < 0.35], 1.1)
+    assert "within 1 % from 0.4 s on" in paper_mod._quasi_steady_row(cfg, ref)

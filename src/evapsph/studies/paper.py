@@ -138,7 +138,50 @@ def _reference_row(single, d2) -> list[str]:
     r2 = ref["d2"] / ref["d2"][0]
     return [f"| the 1D transient reference of this drop (`evapsph reference`) at {ref['t'][-1]:g} s | - | "
             f"d^2/d0^2 {r2[-1]:.4f} ({d2[-1] - r2[-1]:+.4f} of d0^2 ours less its), surface T "
-            f"{ref['interface_T_mean'][-1]:.1f} K, liquid {ref['liquid_T_mean'][-1]:.1f} K |"]
+            f"{ref['interface_T_mean'][-1]:.1f} K, liquid {ref['liquid_T_mean'][-1]:.1f} K |",
+            _quasi_steady_row(single.config, ref)]
+
+
+def quasi_steady_ratio(cfg, ref) -> np.ndarray:
+    """The 1D reference's mass flux over the quasi-steady flux at its own radius and surface
+    vapour fraction at each of its times (the cylinder in the box's equivalent circle for a
+    planar case, the sphere in its far field for an axisymmetric one): how far from
+    quasi-steady the transient drop is."""
+    from evapsph.theory import solutions as th
+
+    gas = cfg.gas
+    if cfg.domain.geometry == "axisymmetric":
+        R_inf = cfg.domain.far_field_radius or math.inf
+
+        def flux(R, Y):
+            return th.rate_sphere(R, R_inf, gas.rho, gas.D, Y, gas.Y0) / (4.0 * math.pi * R * R)
+    else:
+        R_inf = cfg.domain.far_field_radius or th.conformal_radius_square(min(cfg.domain.width, cfg.domain.height))
+
+        def flux(R, Y):
+            return th.rate_2d(R, R_inf, gas.rho, gas.D, Y, gas.Y0) / (2.0 * math.pi * R)
+    qs = np.array([flux(R, Y) if np.isfinite(Y) else np.nan
+                   for R, Y in zip(ref["equivalent_radius"], ref["interface_Y_mean"])])
+    return ref["mass_flux"] / qs
+
+
+#: what the quasi-steady row of the statements measures
+QUASI_STEADY_NOTE = ("The quasi-steady row compares the transient reference with the quasi-steady law at its own "
+                     "radius and surface vapour fraction: above 1, the vapour field is still building up, steeper "
+                     "at the surface than its steady profile; below 1, the surface has cooled and its Y_s fallen "
+                     "faster than the vapour field around it relaxes. Where it is within 1 %, the d^2 law's "
+                     "quasi-steady picture holds at the drop's instantaneous surface state.")
+
+
+def _quasi_steady_row(cfg, ref) -> str:
+    """How far from quasi-steady the reference drop is, and from when it is within 1 %."""
+    t, ratio = ref["t"], quasi_steady_ratio(cfg, ref)
+    at = [(tt, ratio[int(np.argmin(np.abs(t - tt)))]) for tt in (0.01, 0.1, 1.0, float(t[-1])) if tt <= t[-1]]
+    off = np.flatnonzero(~(np.abs(ratio - 1.0) <= 0.01))
+    since = (f"within 1 % from {t[off[-1] + 1]:.3g} s on" if off.size == 0 or off[-1] + 1 < t.size
+             else "not within 1 % by the end")
+    return ("| how far from quasi-steady: the reference's mass flux over the quasi-steady flux at its own radius and "
+            "surface Y | - | " + ", ".join(f"{r:.4f} at {tt:g} s" for tt, r in at) + f"; {since} |")
 
 
 def _extrapolated_lifetime(t: np.ndarray, d2: np.ndarray) -> float:
@@ -459,7 +502,7 @@ def paper(out: "str | Path" = "paper", quick: bool = False, quiet: bool = False,
                            f"liquid T {h['liquid_T_min'][-1]:.2f}-{h['liquid_T_max'][-1]:.2f} K, surface T "
                            f"{np.nanmin(h['interface_T_min']):.2f}-{np.nanmax(h['interface_T_max']):.2f} K. Our lines "
                            "on Fig. 13 add the 2D law, the right reference for a 2D run (see docs/theory.md).", ""]
-                + statements(single))
+                + statements(single) + [QUASI_STEADY_NOTE, ""])
         # --- interacting drops
         inter_end = ends["interacting"]
         frozen = ["evaporation.frozen=true", "domain.dx=5e-05"] if quick else []
