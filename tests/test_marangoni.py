@@ -116,3 +116,14 @@ def test_a_pool_is_liquid_below_its_depth_and_its_walls_are_no_interface():
         evapsph.load_config("thermocapillary-layers", ["domain.liquid_depth=4.9e-4"])
     with pytest.raises(evapsph.ConfigError, match="does not evaporate"):
         evapsph.load_config("thermocapillary-layers", ["evaporation.enabled=true"])
+
+
+def test_the_built_in_case_starts_with_its_temperature_field_and_flows_toward_the_cold_end():
+    cfg = evapsph.load_config("thermocapillary-layers", ["domain.dx=5e-5"])
+    sim = evapsph.Simulation(cfg)
+    s = sim.state
+    W = cfg.domain.width
+    assert np.allclose(s.T, cfg.liquid.T0 + 2e4 * (s.x[:, 0] - W / 2), rtol=0, atol=1e-9)
+    sim.advance(1e-4)  # T carried by the particles (no heat transfer), not held: the same flow
+    band = (np.abs(s.x[:, 1] - cfg.domain.liquid_depth) < cfg.domain.dx) & (np.abs(s.x[:, 0] - W / 2) < 0.1 * W)
+    assert s.v[band, 0].mean() < -1e-4  # m/s, toward the cold end (sigma_T < 0)

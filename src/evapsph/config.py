@@ -68,6 +68,9 @@ class Domain(_Section):
         "square", "-", "initial particle lattice: square (spacing dx) or hexagonal (same area per particle; geometry.py)")
     boundary_layers: int = _f(0, "-", "layers of fixed wall particles; 0 = automatic (>= 3 and >= kernel support)", ge=0, le=20)
     gravity: Pair = _f((0.0, 0.0), "m/s^2", "gravitational acceleration (gx, gy); zero in every paper case")
+    temperature_gradient: Pair = _f(
+        (0.0, 0.0), "K/m", "initial temperature gradient (dT/dx, dT/dy): every particle, walls included, starts at its "
+        "phase's T0 plus this times its offset from the box's centre (a thermocapillary start); (0, 0) = uniform")
     max_particles: int = _f(
         5_000_000, "-", "refuse a domain with more fluid particles than this (a guard against a mistyped dx: a particle "
         "takes about 2.4 kB with evaporation on); raise it on a machine with the memory", ge=1)

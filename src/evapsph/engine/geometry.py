@@ -170,6 +170,9 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     if axis:
         m = m * pts[:, 0]  # a ring's mass per radian: rho A r (solver.py: the areal mass m / r)
     T = np.where(phase == LIQUID, cfg.liquid.T0, cfg.gas.T0).astype(np.float64)
+    gx, gy = d.temperature_gradient
+    if gx or gy:
+        T += gx * (pts[:, 0] - 0.5 * d.width) + gy * (pts[:, 1] - 0.5 * d.height)
     Y = np.where(phase == LIQUID, 0.0, cfg.gas.Y0).astype(np.float64)
     p = np.empty(n)
     for ph, rref, c in ((GAS, cfg.gas.rho, speeds.gas), (LIQUID, cfg.liquid.rho, speeds.liquid)):

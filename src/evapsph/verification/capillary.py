@@ -398,6 +398,7 @@ def thermocapillary_layers(h_over_dx: float = 10, end_time: float = 4e-4, delta_
     liq, gas = cfg.liquid, cfg.gas
     width = cfg.domain.width
     tau = liq.sigma_T * delta_T / width
+    cfg = load_config(cfg, [f"domain.temperature_gradient=[{delta_T / width!r}, 0.0]"])
     sim = Simulation(cfg)
     n_rows = round(cfg.domain.height / dx)
 
