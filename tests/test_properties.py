@@ -109,9 +109,10 @@ def test_the_1d_reference_takes_the_variable_properties():
     """The 1D reference (analysis/transient_drop.py) reads k_l, k_g and D at the face
     temperatures. Its budgets still close; tables of constants give the constant model's
     history; and the heptane sphere heats slower with k(T) and D(T) than with the hot gas's
-    constants, as the gas next to the drop is cooler: liquid mean T at 10 ms 304.67 K
-    against 305.53 K, and the evaporated mass at 50 ms half the constant model's (1.60e-9
-    against 3.31e-9 in the history's units)."""
+    constants, as the gas next to the drop is cooler: liquid mean T at 10 ms 304.48 K (with
+    the vapour mixed into the gas's k; 304.67 K without) against 305.53 K, and the evaporated
+    mass at 50 ms half the constant model's (1.54e-9, 1.60e-9 without mixing, against 3.31e-9
+    in the history's units)."""
     from dataclasses import replace
 
     from evapsph.analysis.transient_drop import TransientDrop, problem_from_config
@@ -136,24 +137,31 @@ def test_the_sph_sphere_and_the_1d_reference_see_the_same_effect_of_the_variable
     """The heptane sphere (R/dx = 10, frozen: nothing moves) with and without k(T), mu(T) and
     D(T), in SPH and in the 1D reference, to 10 ms. Both lag the reference by the same ~1 K
     in the liquid's mean T (the frozen SPH gas has no Stefan flow; the reference's does), so
-    the check is the change the variable properties make. Measured: the liquid's mean T
-    falls by 0.904 K (SPH) and 0.897 K (reference); the evaporated mass is 0.501 (SPH) and
-    0.460 (reference) of the constant model's. About 8 min on 2 cores."""
+    the check is the change the variable properties make. Measured, with the carrier's k and
+    mu alone (``gas_mixture = false``): the liquid's mean T falls by 0.905 K (SPH) and 0.897 K
+    (reference); the evaporated mass is 0.501 (SPH) and 0.460 (reference) of the constant
+    model's. With the vapour mixed in (the default) the drop heats slower still in both,
+    by 0.105 K (SPH) and 0.190 K (reference) more: the SPH gas particle next to the surface
+    takes its k at its own Y, below the surface's Y_s where the reference reads it, so at
+    this resolution SPH sees about half the mixture's effect (a first-order difference at the
+    interface). About 12 min on 2 cores."""
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
 
     out = {}
-    for variable in (True, False):
-        cfg = _heptane_sphere(variable, frozen=True)
+    for arm, (variable, mixture) in {"mixed": (True, True), "carrier": (True, False), "const": (False, True)}.items():
+        cfg = _heptane_sphere(variable, frozen=True, gas_mixture=mixture)
         ref = transient_drop(cfg, t_end=0.01, times=np.array([0.0, 0.01]))
         sim = evapsph.Simulation(cfg)
         sim.advance(0.01)
-        out[variable] = (history_row(sim)["liquid_T_mean"], sim.evaporated_mass / sim.liquid_mass0,
-                         ref["liquid_T_mean"][-1], ref["evaporated_mass"][-1] / ref["liquid_mass"][0])
-    (T_v, e_v, Tr_v, er_v), (T_c, e_c, Tr_c, er_c) = out[True], out[False]
+        out[arm] = (history_row(sim)["liquid_T_mean"], sim.evaporated_mass / sim.liquid_mass0,
+                    ref["liquid_T_mean"][-1], ref["evaporated_mass"][-1] / ref["liquid_mass"][0])
+    (T_v, e_v, Tr_v, er_v), (T_c, e_c, Tr_c, er_c) = out["carrier"], out["const"]
     assert T_v - T_c == pytest.approx(Tr_v - Tr_c, abs=0.05)
     assert Tr_v - Tr_c < -0.5  # the effect is there to be measured
     assert e_v / e_c == pytest.approx(er_v / er_c, abs=0.06)
+    T_m, _, Tr_m, _ = out["mixed"]
+    assert T_m < T_v - 0.05 and Tr_m < Tr_v - 0.05  # the vapour's lower k slows the heating in both
 
 
 def test_the_gas_mixture_rules_against_their_limits_and_coolprops_humid_air():
@@ -196,3 +204,6 @@ def test_the_gas_takes_the_vapour_into_its_k_and_mu():
     assert np.all(sim.k_local[gas] < 0.9 * carrier)  # ethanol vapour conducts less than air
     typed = evapsph.load_config("examples/ethanol-drop.toml", ["evaporation.variable_properties=true", "gas.k=0.03"])
     assert "k_vapour" not in typed.property_tables  # a typed gas k: no mixing
+    off = evapsph.load_config("examples/ethanol-drop.toml", ["evaporation.variable_properties=true",
+                                                             "evaporation.gas_mixture=false"])
+    assert "k_vapour" not in off.property_tables and "mixed" not in off.sources[("gas", "k")]

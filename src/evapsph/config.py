@@ -264,6 +264,9 @@ class Evaporation(_Section):
         False, "-", "the conductivity and viscosity of each phase and the gas's diffusivity follow each particle's "
         "temperature, from the named fluids (needs [liquid] fluid and [gas] fluid; a typed k, mu or D stays constant; "
         "physics/properties.py, docs/fluids.md)")
+    gas_mixture: bool = _f(
+        True, "-", "with variable_properties: the gas's k and mu mixed with the vapour's at each particle's vapour "
+        "fraction (Wilke; Wassiljewa, Mason & Saxena); false: the carrier's alone")
     merge_split: bool = _f(True, "-", "merge liquid particles below merge_ratio m_ref, split as many heavy gas particles")
     merge_ratio: float = _f(0.5, "-", "gamma = m/m_ref below which a liquid particle merges", gt=0, lt=1)
     split_distance: float = _f(0.6, "dx", "separation of the two daughters of a split (the paper: 0.5)", ge=0.2, le=1.0)

@@ -92,7 +92,8 @@ def resolve(data: dict, defaults: dict[str, dict]) -> Resolved:
         if set(names) != {"liquid", "gas"}:
             raise library.FluidError("[evaporation] variable_properties needs both fluids by name: set [liquid] fluid "
                                      "and [gas] fluid (or variable_properties = false)")
-        tables = property_tables(names, liq, gas, state("liquid", liq, "T0"), state("gas", gas, "T0"), p, sources)
+        tables = property_tables(names, liq, gas, state("liquid", liq, "T0"), state("gas", gas, "T0"), p, sources,
+                                 mixture=evap.get("gas_mixture", True) is not False)
     if names:
         out["liquid"], out["gas"] = liq, gas
     return Resolved(out, sources, curve, tables)
@@ -104,14 +105,15 @@ GRID_POINTS = 64
 GRID_MARGIN = 20.0
 
 
-def property_tables(names, liq, gas, T_l, T_g, p, sources) -> dict:
+def property_tables(names, liq, gas, T_l, T_g, p, sources, mixture: bool = True) -> dict:
     """k and mu of the liquid and of the gas, the gas's D and the liquid's sigma on a uniform temperature grid
     from GRID_MARGIN below the colder of the two T0 to GRID_MARGIN above the hotter: the
     liquid's from the library up to 0.5 K below its boiling point at p (held beyond), the
     carrier's from the library, D from Fuller's correlation at (T, p). A typed k, mu, D or
     sigma is constant on the grid (a typed sigma_T: sigma is its linear law, the solver's).
     The vapour's k and mu as a gas (``k_vapour``, ``mu_vapour``), for the gas's mixture
-    rules, where the library has them and the gas's k and mu are not typed. Their sources say so."""
+    rules, where ``mixture``, the library has them and the gas's k and mu are not typed. Their
+    sources say so."""
     lo = max(min(T_l, T_g) - GRID_MARGIN, library.props("Tmin", names["liquid"]))
     hi = max(T_l, T_g) + GRID_MARGIN
     T = np.linspace(lo, hi, GRID_POINTS)
@@ -133,9 +135,10 @@ def property_tables(names, liq, gas, T_l, T_g, p, sources) -> dict:
     tables = {"T": T, "k_liquid": k_l, "k_gas": k_g, "D": D, "mu_liquid": mu_l, "mu_gas": mu_g}
     # the vapour's k and mu as a gas, for the mixture rules (physics/properties.py), where the
     # library has both over the grid and the gas's are not typed
-    vap = {key: [library.vapour_transport(key, names["liquid"], t, p) for t in T] for key in ("k", "mu")}
     typed = [key for key in ("k", "mu") if sources.get(("gas", key)) == TYPED]
-    if not typed and all(v is not None for col in vap.values() for v in col):
+    vap = {key: [library.vapour_transport(key, names["liquid"], t, p) for t in T] for key in ("k", "mu")} \
+        if mixture and not typed else {}
+    if vap and all(v is not None for col in vap.values() for v in col):
         tables["k_vapour"], tables["mu_vapour"] = (np.asarray(vap[k], dtype=np.float64) for k in ("k", "mu"))
         sources[("gas", "k")] += f"; mixed with {names['liquid']} vapour at its mole fraction (Wassiljewa, Mason & Saxena)"
         sources[("gas", "mu")] += f"; mixed with {names['liquid']} vapour at its mole fraction (Wilke)"
