@@ -165,7 +165,8 @@ def test_every_per_particle_array_is_in_the_registry():
     from evapsph.engine.topology import PER_PARTICLE, PER_PARTICLE_RECORDS
     from evapsph.verification.evaporation import STRONG_DROP
 
-    for case, sets in [("single-evaporation-axisymmetric", ["domain.dx=1e-4", "liquid.emissivity=0.5"]),
+    for case, sets in [("single-evaporation-axisymmetric", ["domain.dx=1e-4", "liquid.emissivity=0.5",
+                                                             "liquid.sigma_T=-1e-4"]),
                        ("single-evaporation", [*STRONG_DROP, "domain.dx=5e-5", "domain.far_field_open=true",
                                                "numerics.gradient_correction=true"])]:
         sim = Simulation(load_config(case, sets))
@@ -178,4 +179,5 @@ def test_every_per_particle_array_is_in_the_registry():
                 if rows(v) or (isinstance(v, tuple) and any(rows(a) for a in v))}
         placeholders = set() if sim.axis else {"ring_radius", "hoop"}  # one row in planar runs
         placeholders |= set() if sim.variable_properties else {"k_local", "D_local", "mu_local"}  # one row: the phases' k, D
+        placeholders |= set() if sim.marangoni else {"sigma_local", "acc_marangoni"}  # one row: a constant sigma
         assert held == (set(PER_PARTICLE) | set(PER_PARTICLE_RECORDS)) - placeholders

@@ -14,6 +14,7 @@ AUTO = ['numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"']
 #: the sound speeds every built-in case ran with before "auto" (planar 5 / 20, spheres 5 / 30)
 GIVEN = {name: (5.0, 30.0 if "axisymmetric" in name else 20.0) for name in evapsph.builtin_cases()}
 GIVEN["frozen-evaporation-axisymmetric"] = (5.0, 20.0)  # nothing moves in the frozen mode
+GIVEN["thermocapillary-layers"] = (50.0, 50.0)  # its return flows' pressure (the case's comment)
 
 #: the new user's strong-evaporation drop (verification.evaporation.STRONG_DROP: planar,
 #: isothermal, Y_s = 2/3, D = 2e-3 m^2/s), its sound speeds left to the case
