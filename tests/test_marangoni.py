@@ -127,3 +127,11 @@ def test_the_built_in_case_starts_with_its_temperature_field_and_flows_toward_th
     sim.advance(1e-4)  # T carried by the particles (no heat transfer), not held: the same flow
     band = (np.abs(s.x[:, 1] - cfg.domain.liquid_depth) < cfg.domain.dx) & (np.abs(s.x[:, 0] - W / 2) < 0.1 * W)
     assert s.v[band, 0].mean() < -1e-4  # m/s, toward the cold end (sigma_T < 0)
+
+
+def test_a_sigma_t_that_makes_sigma_negative_is_refused_in_one_line():
+    with pytest.raises(evapsph.ConfigError, match=r"sigma_T = -0.01 N/\(m K\) makes sigma negative at"):
+        evapsph.load_config("thermocapillary-layers", ["liquid.sigma_T=-0.01", "domain.temperature_gradient=[1e6, 0]"])
+    with pytest.raises(evapsph.ConfigError, match="expansion_coefficient"):
+        evapsph.load_config("single-evaporation", ["liquid.expansion_coefficient=-0.001", "liquid.T0=300",
+                                                   "gas.T0=900"])

@@ -365,6 +365,7 @@ class Config(_Section):
                                  f"outside the {d.width:g} x {d.height:g} m domain; move it or shrink it (SI units)")
             if 2 * a < 2 * d.dx:
                 raise ValueError(f"[[droplets]] #{n + 1} is smaller than 2 dx; refine [domain] dx or enlarge the drop")
+        self._check_temperature_laws()
         if d.liquid_depth:
             if not 2 * d.dx <= d.liquid_depth <= d.height - 2 * d.dx:
                 raise ValueError(f"[domain] liquid_depth = {d.liquid_depth:g} m leaves less than 2 dx of liquid or of gas "
@@ -392,6 +393,23 @@ class Config(_Section):
         if self.run.output_interval > self.run.end_time:
             self.run.output_interval = self.run.end_time
         return self
+
+    def _check_temperature_laws(self):
+        """sigma_T's sigma and the expansion's reference density stay positive over the
+        temperatures the case starts with (the two T0 and the initial gradient's extremes)."""
+        d, liq = self.domain, self.liquid
+        if not (liq.sigma_T or liq.expansion_coefficient):
+            return
+        spread = 0.5 * (abs(d.temperature_gradient[0]) * d.width + abs(d.temperature_gradient[1]) * d.height)
+        lo, hi = min(liq.T0, self.gas.T0) - spread, max(liq.T0, self.gas.T0) + spread
+        for T in (lo, hi):
+            if liq.sigma + liq.sigma_T * (T - liq.T0) <= 0:
+                raise ValueError(f"[liquid] sigma_T = {liq.sigma_T:g} N/(m K) makes sigma negative at {T:g} K, a "
+                                 f"temperature of this case; choose |sigma_T| below {liq.sigma / abs(T - liq.T0):.3g}")
+            if 1 + liq.expansion_coefficient * (T - liq.T0) <= 0.5:
+                raise ValueError(f"[liquid] expansion_coefficient = {liq.expansion_coefficient:g} 1/K halves the "
+                                 f"liquid's volume or worse at {T:g} K, a temperature of this case; check its sign "
+                                 "and units (1/K)")
 
     def _check_far_field(self, axis: bool):
         """The far field must hold the drops and fit in the box."""
