@@ -62,7 +62,8 @@ def test_merge_split_conserves_mass_momentum_energy_and_count(system):
     x0, phase0 = x.copy(), phase.copy()
     nl = _nlist(x)
     order = split_candidates(m, phase, 1.2, max(n_light, 1))
-    k = merge_and_split(_fields(x, v, rho, m, T, Y, M, phase), nl.rows, 500.0, order, 0.5 * dist, dmin * dmin, False)
+    k = merge_and_split(_fields(x, v, rho, m, T, Y, M, phase), nl.rows, 500.0, order, 0.5 * dist, dmin * dmin, False,
+                        False, np.zeros((3, 3)))
     assert 0 <= k <= n_light
     assert (phase == LIQUID).sum() + (phase == GAS).sum() == before["n"]        # count constant
     assert np.isclose(m[phase == LIQUID].sum(), before["mass_l"], rtol=1e-14)    # liquid stays liquid
@@ -99,7 +100,7 @@ def _count(system):
     nl = _nlist(x)
     order = split_candidates(m, phase, 1.2, 8)
     return merge_and_split(_fields(x, v, rho, m, T, Y, M, phase), nl.rows, 500.0, order, 0.5 * dist, dmin * dmin,
-                           False)
+                           False, False, np.zeros((3, 3)))
 
 
 def test_heaviest_gas_splits_first():

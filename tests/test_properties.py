@@ -108,11 +108,11 @@ def _heptane_sphere(variable: bool, **evaporation):
 def test_the_1d_reference_takes_the_variable_properties():
     """The 1D reference (analysis/transient_drop.py) reads k_l, k_g and D at the face
     temperatures. Its budgets still close; tables of constants give the constant model's
-    history; and the heptane sphere heats slower with k(T) and D(T) than with the hot gas's
-    constants, as the gas next to the drop is cooler: liquid mean T at 10 ms 304.48 K (with
-    the vapour mixed into the gas's k; 304.67 K without) against 305.53 K, and the evaporated
-    mass at 50 ms half the constant model's (1.54e-9, 1.60e-9 without mixing, against 3.31e-9
-    in the history's units)."""
+    history; and the heptane sphere heats slower with its variable properties than with the
+    hot gas's constants, as the gas next to the drop is cooler: liquid mean T at 10 ms
+    304.45 K (k(T), D(T), c_p(T) and the vapour mixed into the gas's k) against 305.53 K,
+    and the evaporated mass at 50 ms less than half the constant model's (1.53e-9 against
+    3.31e-9 in the history's units)."""
     from dataclasses import replace
 
     from evapsph.analysis.transient_drop import TransientDrop, problem_from_config

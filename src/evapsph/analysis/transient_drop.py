@@ -82,6 +82,27 @@ class DropProblem:
     #: the gas's k mixed with the vapour's at Y (physics/properties.py): (k_vapour, mu_gas,
     #: mu_vapour) on the tables' grid and (M_v, M_a); None: the carrier's k
     mixture: tuple | None = None
+    #: c_p(T): the phases' enthalpy tables (gas, liquid; physics/enthalpy.py), the energy state
+    #: V h instead of V T; None: the constant c_p above
+    enthalpy: tuple | None = None
+
+    def h_l(self, T):
+        return self._h(T, self.enthalpy[1])
+
+    def h_g(self, T):
+        return self._h(T, self.enthalpy[0])
+
+    @staticmethod
+    def _h(T, table):
+        from evapsph.physics.enthalpy import enthalpy
+
+        return np.array([enthalpy(t, table) for t in np.atleast_1d(T)]) if np.ndim(T) else enthalpy(T, table)
+
+    @staticmethod
+    def _T(h, table):
+        from evapsph.physics.enthalpy import temperature
+
+        return np.array([temperature(v, table) for v in np.atleast_1d(h)])
 
     def conductivity_l(self, T):
         return np.interp(T, self.tables[0], self.tables[1]) if self.tables else self.k_l
@@ -152,11 +173,16 @@ def problem_from_config(cfg) -> DropProblem:
     tables = (t["T"], t["k_liquid"], t["k_gas"], t["D"]) if t else None
     mixture = ((t["k_vapour"], t["mu_gas"], t["mu_vapour"], liq.molar_mass, gas.molar_mass)
                if t and "k_vapour" in t else None)
+    enthalpy = None
+    if t and (np.ptp(t["cp_liquid"]) > 0 or np.ptp(t["cp_gas"]) > 0):
+        from evapsph.physics.enthalpy import enthalpy_table
+
+        enthalpy = (enthalpy_table(t["T"], t["cp_gas"]), enthalpy_table(t["T"], t["cp_liquid"]))
     return DropProblem(n=2 if axis else 1, R0=drop.radius, R_inf=R_inf, rho_l=liq.rho, cp_l=liq.cp, k_l=liq.k,
                        rho_g=gas.rho, cp_g=gas.cp, k_g=gas.k, D=gas.D, T_l0=liq.T0, T_inf=gas.T0, Y_inf=gas.Y0,
                        h_v=liq.latent_heat, saturation=Saturation.from_config(cfg).law,
                        heat_transfer=ev.heat_transfer, mass_transfer=ev.mass_transfer, frozen=ev.frozen,
-                       surface_ramp=surface_ramp(cfg).time, tables=tables, mixture=mixture)
+                       surface_ramp=surface_ramp(cfg).time, tables=tables, mixture=mixture, enthalpy=enthalpy)
 
 
 def _d1_coeffs(d1, d2):
@@ -209,8 +235,8 @@ class TransientDrop:
         rl, rg = self._faces(p.R0)
         Vl, Vg = self._volumes(rl), self._volumes(rg)
         if p.heat_transfer:
-            y[self.i_el] = Vl * p.T_l0
-            y[self.i_eg] = Vg * p.T_inf
+            y[self.i_el] = Vl * (p.h_l(p.T_l0) if p.enthalpy else p.T_l0)
+            y[self.i_eg] = Vg * (p.h_g(p.T_inf) if p.enthalpy else p.T_inf)
         y[self.i_qg] = Vg * p.Y_inf
         return y
 
@@ -274,7 +300,9 @@ class TransientDrop:
         Vl, Vg = self._volumes(rl), self._volumes(rg)
         rlc, rgc = 0.5 * (rl[1:] + rl[:-1]), 0.5 * (rg[1:] + rg[:-1])
         Yg = y[self.i_qg] / Vg
-        if p.heat_transfer:
+        if p.heat_transfer and p.enthalpy:  # the state holds V h: T = h^-1
+            Tl, Tg = p._T(y[self.i_el] / Vl, p.enthalpy[1]), p._T(y[self.i_eg] / Vg, p.enthalpy[0])
+        elif p.heat_transfer:
             Tl, Tg = y[self.i_el] / Vl, y[self.i_eg] / Vg
         else:
             Tl, Tg = np.full(self.Nl, p.T_l0), np.full(self.Ng, p.T_inf)
@@ -282,12 +310,14 @@ class TransientDrop:
         return dict(R=R, rl=rl, rg=rg, Vl=Vl, Vg=Vg, rlc=rlc, rgc=rgc, Tl=Tl, Tg=Tg, Yg=Yg, T_s=T_s, Y_s=Y_s,
                     mdot=m, dTl=dTl, dTg=dTg, dYg=dYg)
 
-    def _gas_fluxes(self, f, phi, phi_s, dphi_s, phi_inf, diff, u_A, w_A):
+    def _gas_fluxes(self, f, phi, phi_s, dphi_s, phi_inf, diff, u_A, w_A, carried=None):
         """Face fluxes (per radian or steradian, per unit density) of phi through the gas faces:
-        convection relative to the moving faces, central, minus diffusion."""
+        convection relative to the moving faces, central, minus diffusion; ``carried``: the
+        (cells, interface, far) values the flow carries instead of phi's (the enthalpy, with
+        c_p(T))."""
         rg, rgc, n = f["rg"], f["rgc"], self.p.n
         A = rg ** n
-        face = self._at_gas_faces(f, phi, phi_s, phi_inf)
+        face = self._at_gas_faces(f, *(carried if carried is not None else (phi, phi_s, phi_inf)))
         if callable(diff):  # a coefficient of the face temperature and vapour fraction (variable properties)
             diff = diff(self._face_T, self._face_Y)
         grad = np.empty(self.Ng + 1)
@@ -338,7 +368,9 @@ class TransientDrop:
         acc = np.zeros(4)
         acc[0] = m * An
         acc[1] = p.rho_g * FY[-1]
-        if p.heat_transfer:
+        if p.heat_transfer and p.enthalpy:
+            self._energy_fluxes_h(f, y, dy, acc, G, w_A, dR)
+        elif p.heat_transfer:
             ag = (lambda T, Y: p.conductivity_g(T, Y) / (p.rho_g * p.cp_g)) if p.tables else p.k_g / (p.rho_g * p.cp_g)
             FT = self._gas_fluxes(f, f["Tg"], f["T_s"], f["dTg"], p.T_inf, ag, G, w_A)
             dy[self.i_eg] = FT[:-1] - FT[1:]
@@ -361,13 +393,44 @@ class TransientDrop:
         dy[self.i_acc] = acc
         return dy
 
+    def _energy_fluxes_h(self, f, y, dy, acc, G, w_A, dR):
+        """The energy equations with c_p(T), the state V h (per unit density): the flow carries
+        h, conduction k grad T / rho; the interface's sink m [h_v - (h_g(T_s) - h_l(T_s))]
+        closes rho_l V h_l + rho_g V h_g as the constant model's does."""
+        p, n = self.p, self.p.n
+        T_s = f["T_s"]
+        hg = y[self.i_eg] / f["Vg"]
+        kg = lambda T, Y: p.conductivity_g(T, Y) / p.rho_g  # noqa: E731
+        FT = self._gas_fluxes(f, f["Tg"], T_s, f["dTg"], p.T_inf, kg, G, w_A,
+                              carried=(hg, p.h_g(T_s), p.h_g(p.T_inf)))
+        dy[self.i_eg] = FT[:-1] - FT[1:]
+        rl, rlc, Tl = f["rl"], f["rlc"], f["Tl"]
+        hl = y[self.i_el] / f["Vl"]
+        Al = rl ** n
+        w = (rl[1:-1] - rlc[:-1]) / (rlc[1:] - rlc[:-1])
+        face_T = np.empty(self.Nl + 1)
+        face_T[1:-1] = Tl[:-1] + (Tl[1:] - Tl[:-1]) * w
+        face_T[0], face_T[-1] = Tl[0], T_s
+        face_h = np.empty(self.Nl + 1)
+        face_h[1:-1] = hl[:-1] + (hl[1:] - hl[:-1]) * w
+        face_h[0], face_h[-1] = hl[0], p.h_l(T_s)
+        grad = np.zeros(self.Nl + 1)
+        grad[1:-1] = (Tl[1:] - Tl[:-1]) / (rlc[1:] - rlc[:-1])
+        grad[-1] = f["dTl"]
+        FL = -(self.xi * dR) * Al * face_h - p.conductivity_l(face_T) / p.rho_l * Al * grad
+        dy[self.i_el] = FL[:-1] - FL[1:]
+        acc[2] = p.rho_g * FT[-1]
+        acc[3] = f["mdot"] * f["R"] ** n * (p.h_v - (p.h_g(T_s) - p.h_l(T_s)))
+
     def budgets(self, y):
         """(liquid mass, vapour error, energy) sums whose conservation the tests check, per radian/steradian."""
         p = self.p
         acc = y[self.i_acc]
         vapour = p.rho_g * y[self.i_qg].sum() + acc[1] - acc[0]
         energy = acc[2] + acc[3]
-        if p.heat_transfer:
+        if p.heat_transfer and p.enthalpy:  # the state holds V h
+            energy += p.rho_l * y[self.i_el].sum() + p.rho_g * y[self.i_eg].sum()
+        elif p.heat_transfer:
             energy += p.rho_l * p.cp_l * y[self.i_el].sum() + p.rho_g * p.cp_g * y[self.i_eg].sum()
         R = p.R0 if p.frozen else self.radius(y[0])
         return {"liquid_plus_evaporated": y[0] + acc[0], "vapour": vapour, "energy": energy, "R": R}

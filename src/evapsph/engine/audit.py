@@ -7,6 +7,7 @@ import numpy as np
 
 from evapsph.engine.guard import PROBLEMS, SimulationUnstable, first_bad_particle
 from evapsph.engine.state import BOUNDARY, GAS, LIQUID
+from evapsph.physics.enthalpy import enthalpies
 
 
 class Audits:
@@ -18,12 +19,17 @@ class Audits:
         return (s.m[f, None] * s.v[f]).sum(axis=0)
 
     def energy_total(self) -> float:
-        """sum m c_p T + heat into the walls + the latent heat of the evaporated mass (sum h_v dm)
+        """sum m c_p T (c_p(T): sum m h(T)) + heat into the walls + the latent heat of the evaporated mass (sum h_v dm)
         - sensible heat moved with mass - radiation absorbed - the vapour's sensible heat given to
         the gas: constant to round-off (docs/model.md section 10's energy budget)."""
         s = self.state
         f = s.phase != BOUNDARY
-        sens = float((s.m[f] * self.props.cp[s.phase[f]] * s.T[f]).sum())
+        if self.variable_cp:  # sum m h(T) (physics/enthalpy.py)
+            h = np.empty(int(f.sum()))
+            enthalpies(s.m[f], s.T[f], s.phase[f], self.h_tables, h)
+            sens = float(h.sum())
+        else:
+            sens = float((s.m[f] * self.props.cp[s.phase[f]] * s.T[f]).sum())
         return (sens + self.wall_heat + self.latent_released - self.transfer_enthalpy - self.radiation_heat
                 - self.vapour_heat)
 

@@ -38,6 +38,7 @@ from evapsph.engine.neighbours import entry, image
 from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
 from evapsph.physics.continuity import density_rate_pair
 from evapsph.physics.energy import conduction_pair, latent_rate
+from evapsph.physics.enthalpy import heat_capacity
 from evapsph.physics.radiation import net_flux
 from evapsph.physics.saturation import tabulated
 from evapsph.physics.gradient_correction import corrected_offset
@@ -495,6 +496,8 @@ def _transport_pass(AXIS):
         rho_ref_gas = model.rho_ref_gas
         hv_table = model.hv_table
         variable = model.variable
+        variable_cp = model.variable_cp
+        h_tables = model.h_tables
         k_loc = local.k
         D_loc = local.D
         qdot = out.qdot
@@ -596,11 +599,12 @@ def _transport_pass(AXIS):
             ptr[i, 0] = px
             ptr[i, 1] = py
             interface[i] = flag
-            d = q / (m_i * cp[ph_i])
+            cp_i = heat_capacity(T_i, h_tables[ph_i]) if variable_cp else cp[ph_i]
+            d = q / (m_i * cp_i)
             if ph_i == LIQUID:
                 hv = h_v if hv_table.size == 0 else tabulated(1.0 / T_i, hv_table)
                 hv_used[i] = hv
-                d += latent_rate(hv, md, m_i, cp[ph_i])
+                d += latent_rate(hv, md, m_i, cp_i)
             elif ph_i == GAS:
                 d += hs / m_i
             dT[i] = d if heat else 0.0
@@ -686,8 +690,8 @@ def _radiation_pass(AXIS):
             area[i] = a
             q = net_flux(eps, T_w, T[i]) * a
             qrad[i] = q
-            if heat:
-                dT[i] += q / (m[i] * cp_l)
+            if heat:  # cp_l: [c_p], or the liquid's enthalpy table (c_p(T), physics/enthalpy.py)
+                dT[i] += q / (m[i] * (cp_l[0] if cp_l.size == 1 else heat_capacity(T[i], cp_l)))
     return radiation_pass
 
 

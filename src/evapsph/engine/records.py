@@ -101,6 +101,8 @@ class TransportModel(NamedTuple):
     rho_ref_gas: float         # the open far field's reference density
     hv_table: np.ndarray       # h_v(T) on a grid of 1/T (empty: h_v)
     variable: bool             # k and D per particle (variable_properties) instead of by phase
+    variable_cp: bool          # c_p(T): the slopes of the phases' enthalpy tables (physics/enthalpy.py)
+    h_tables: np.ndarray       # those tables, a row per phase (a placeholder when off)
 
 
 class LocalProperties(NamedTuple):

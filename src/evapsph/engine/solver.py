@@ -47,6 +47,7 @@ from evapsph.engine.topology import Topology
 from evapsph.engine.transport import Transport
 from evapsph.engine.integrate import force_sums, kick, kick_transfer, wall_sum, drift
 from evapsph.engine.records import Fields, ForceModel, Forces, LocalProperties, Surface
+from evapsph.physics.enthalpy import enthalpy_tables
 from evapsph.physics.marangoni import linear_surface_tension, tabulated_surface_tension
 from evapsph.physics.properties import local_property, mixture_property
 from evapsph.physics.saturation import make_table
@@ -125,6 +126,10 @@ class Simulation(Transport, Topology, Restart, Audits):
         # where the tables carry the vapour's
         self.vapour_tables = ({key: make_table(tables["T"], tables[key + "_vapour"]) for key in ("k", "mu")}
                               if tables is not None and "k_vapour" in tables else None)
+        # c_p(T): the energy carried as enthalpy (physics/enthalpy.py), where a table varies
+        self.variable_cp = tables is not None and (np.ptp(tables["cp_liquid"]) > 0 or np.ptp(tables["cp_gas"]) > 0)
+        self.h_tables = (enthalpy_tables(tables["T"], tables["cp_gas"], tables["cp_liquid"]) if self.variable_cp
+                         else np.zeros((3, 3)))
         self.k_local = np.zeros(n if tables else 1)
         self.D_local = np.zeros(n if tables else 1)
         self.mu_local = np.zeros(n if tables else 1)

@@ -38,6 +38,7 @@ import numpy as np
 from numba import njit, prange
 
 from evapsph.engine.integrate import wall_uptake
+from evapsph.physics.enthalpy import enthalpy, heat_capacity, temperature
 from evapsph.physics.phases import BOUNDARY, GAS
 
 
@@ -124,10 +125,11 @@ def rkl2_weights(s: int) -> np.ndarray:
 
 
 @njit(cache=True, parallel=True)
-def stage_state(dt, w, k, st, fl, cp, msum):
+def stage_state(dt, w, k, st, fl, cp, msum, vcp, ht):
     """Write stage ``k``'s state into ``fl``: m, M, E = m c_p T from the start of the step
     (``st``, a :class:`SuperstepScratch`) plus dt times the first k stored rates weighted by
-    ``w``; T = E/(m c_p), Y = M/m (gas). ``msum`` receives sum_k w_k Lm_k, the stage's mean
+    ``w``; T = E/(m c_p), Y = M/m (gas); with ``vcp`` E = m h(T) and T = h^-1(E/m) from the
+    phases' enthalpy tables ``ht`` (physics/enthalpy.py). ``msum`` receives sum_k w_k Lm_k, the stage's mean
     mass rate. Walls are Dirichlet: untouched."""
     Lm = st.Lm
     LE = st.LE
@@ -154,7 +156,10 @@ def stage_state(dt, w, k, st, fl, cp, msum):
         msum[i] = sm
         mi = m0[i] + dt * sm
         m[i] = mi
-        T[i] = (E0[i] + dt * se) / (mi * cp[ph])
+        if vcp:  # E = m h(T) (physics/enthalpy.py)
+            T[i] = temperature((E0[i] + dt * se) / mi, ht[ph])
+        else:
+            T[i] = (E0[i] + dt * se) / (mi * cp[ph])
         if ph == GAS:
             Mi = M0[i] + dt * sM
             M[i] = Mi
@@ -162,7 +167,7 @@ def stage_state(dt, w, k, st, fl, cp, msum):
 
 
 @njit(cache=True)
-def stage_rates(k, f, wk, fl, cp, rates, st, src):
+def stage_rates(k, f, wk, fl, cp, rates, st, src, vcp, ht):
     """Store the k-th pass's ``rates`` times the clock's factor f (mass, vapour mass and
     E = m c_p T: m c_p dT/dt + c_p mdot T) in ``st`` (a :class:`SuperstepScratch`), add its share wk of the density source, and
     return its tallies per unit time weighted by wk: mass and vapour absorbed by the walls, heat
@@ -178,20 +183,26 @@ def stage_rates(k, f, wk, fl, cp, rates, st, src):
     LM = st.LM
     absorbed, vapour, wall_heat = wall_uptake(wk, f, rates, phase)
     evaporated = 0.0
-    enthalpy = 0.0
+    sensible = 0.0
     latent = 0.0
     for i in range(phase.size):
         ph = phase[i]
         if ph == BOUNDARY:
             continue
         md = f * mdot[i]
-        c = cp[ph]
         Lm[k, i] = md
-        LE[k, i] = f * (m[i] * c * dT[i]) + md * c * T[i]
+        if vcp:
+            c = heat_capacity(T[i], ht[ph])
+            h = enthalpy(T[i], ht[ph])
+            LE[k, i] = f * (m[i] * c * dT[i]) + md * h
+            sensible += wk * md * h
+        else:
+            c = cp[ph]
+            LE[k, i] = f * (m[i] * c * dT[i]) + md * c * T[i]
+            sensible += wk * md * c * T[i]
         LM[k, i] = f * vdot[i] if ph == GAS else 0.0
         if ph != GAS:
             evaporated -= wk * md
             latent -= wk * md * hv_used[i]
-        enthalpy += wk * md * c * T[i]
         src[i] += wk * rho[i] * md / m[i]
-    return absorbed, vapour, wall_heat, evaporated, enthalpy, latent
+    return absorbed, vapour, wall_heat, evaporated, sensible, latent

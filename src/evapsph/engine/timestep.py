@@ -57,8 +57,11 @@ def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[
     nu = max(mu_l / liq.rho, mu_g / gas.rho)
     if nu > 0:
         lim["viscous"] = 0.125 * h * h / nu
+    cp_l, cp_g = liq.cp, gas.cp
+    if tables:  # the smallest c_p of each phase's table (physics/enthalpy.py)
+        cp_l, cp_g = float(min(tables["cp_liquid"])), float(min(tables["cp_gas"]))
     if heat:
-        alpha = max(k_l / (liq.rho * liq.cp), k_g / (gas.rho * gas.cp))
+        alpha = max(k_l / (liq.rho * cp_l), k_g / (gas.rho * cp_g))
         lim["conduction"] = 0.125 * h * h / alpha
     if mass:
         if D > 0:

@@ -8,6 +8,7 @@ import numpy as np
 
 from evapsph.engine.guard import SimulationUnstable
 from evapsph.engine.state import GAS, LIQUID
+from evapsph.physics.enthalpy import enthalpies
 from evapsph.physics import ring_refinement
 from evapsph.physics.merge_split import merge_and_split, split_candidates
 from evapsph.physics.open_far_field import leaving
@@ -41,7 +42,7 @@ class Topology:
         nl = self.neighbours
         dx = self.cfg.domain.dx
         n = merge_and_split(self.fields(), nl.rows, below, order, 0.5 * ev.split_distance * dx,
-                            (ev.split_min_distance * dx) ** 2, self.axis)
+                            (ev.split_min_distance * dx) ** 2, self.axis, self.variable_cp, self.h_tables)
         if n:
             self.merges += n
             self.paint_colour()
@@ -60,7 +61,12 @@ class Topology:
         m = s.m[out]
         self.absorbed_mass += float(m.sum())
         self.absorbed_vapour += float(s.M[out].sum())
-        self.transfer_enthalpy -= float((m * self.props.cp[GAS] * s.T[out]).sum())
+        if self.variable_cp:
+            h = np.empty(n_out)
+            enthalpies(m, s.T[out], s.phase[out], self.h_tables, h)
+            self.transfer_enthalpy -= float(h.sum())
+        else:
+            self.transfer_enthalpy -= float((m * self.props.cp[GAS] * s.T[out]).sum())
         self.wall_impulse += (m[:, None] * s.v[out]).sum(axis=0)
         keep = ~out
         self._reindex({k: a[keep] for k, a in s.as_dict().items()}, np.flatnonzero(keep))
@@ -86,7 +92,8 @@ class Topology:
                 f"{s.n + splits.size - merges.shape[0]}, past {self.max_particles} "
                 f"(numerics.max_particle_growth = {num.max_particle_growth:g} times the initial count): "
                 "a runaway refinement; reduce numerics.cfl")
-        fields, src = ring_refinement.apply(s, splits, sites, merges, self.axis)
+        fields, src = ring_refinement.apply(s, splits, sites, merges, self.axis,
+                                            self.h_tables if self.variable_cp else None)
         self._reindex(fields, src)
         self.refinements += splits.size + merges.shape[0]
         return splits.size + merges.shape[0]

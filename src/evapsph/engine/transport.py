@@ -46,6 +46,8 @@ from evapsph.engine.supersteps import (SuperstepScratch, rkl1_stages, rkl1_weigh
                                       stage_rates, stage_state)
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits
 from evapsph.physics.energy import conductivity_table
+from evapsph.physics.enthalpy import enthalpies, heat_capacity, temperature
+from evapsph.physics.enthalpy import enthalpy as h_of
 from evapsph.physics.far_field import MatchedFarField
 from evapsph.physics.mass_transfer import STEFAN_Y
 from evapsph.physics.saturation import NO_TABLE, Saturation, ramp_liquid_Y
@@ -67,11 +69,12 @@ class SubstepScratch(NamedTuple):
 
 
 @njit(cache=True)
-def integrate_transfer(dt, f, fl, rates, cp, frozen, drho):
+def integrate_transfer(dt, f, fl, rates, cp, frozen, drho, vcp, ht):
     """T, m, M, Y of the fluid ``fl`` (walls are Dirichlet) over dt with the transport
     ``rates`` (:class:`evapsph.engine.records.TransportRates`) times f (the evaporation
     clock; ``vdot`` the vapour part of ``mdot``); the mass source of eq. (3) goes into
-    ``drho`` (or, frozen, straight into rho). Returns the budget increments (mass and
+    ``drho`` (or, frozen, straight into rho); ``vcp``: c_p(T) from the enthalpy tables ``ht``
+    (the energy integrated as h). Returns the budget increments (mass and
     vapour absorbed by the walls, heat conducted into them, evaporated mass, sum of
     mdot c_p T_new, latent heat of the evaporated mass at each particle's ``hv_used``)."""
     m = fl.m
@@ -90,7 +93,10 @@ def integrate_transfer(dt, f, fl, rates, cp, frozen, drho):
         if ph == BOUNDARY:
             continue
         md = f * mdot[i]
-        T[i] += dt * (f * dT[i])
+        if vcp:  # c_p(T): h += dt c_p dT/dt, T = h^-1 (physics/enthalpy.py)
+            T[i] = temperature(h_of(T[i], ht[ph]) + dt * (f * dT[i]) * heat_capacity(T[i], ht[ph]), ht[ph])
+        else:
+            T[i] += dt * (f * dT[i])
         if ph == GAS:
             M[i] += dt * (f * vdot[i])
             if frozen:
@@ -106,7 +112,10 @@ def integrate_transfer(dt, f, fl, rates, cp, frozen, drho):
         else:
             drho[i] += src
         m[i] += dt * md
-        enthalpy += dt * md * cp[ph] * T[i]
+        if vcp:
+            enthalpy += dt * md * h_of(T[i], ht[ph])
+        else:
+            enthalpy += dt * md * cp[ph] * T[i]
         if ph == GAS:
             Y[i] = M[i] / m[i]
     return absorbed, vapour, wall_heat, evaporated, enthalpy, latent
@@ -186,7 +195,7 @@ class Transport:
         self.transport_model = TransportModel(
             self.k_pair, self.props.cp, self.props.D, self.eta2, self.reservoir, ev.heat_transfer, ev.mass_transfer,
             STEFAN_Y[ev.stefan_Y], cfg.liquid.latent_heat, ev.vapour_enthalpy, self.props.rho_ref[GAS], self.hv_table,
-            self.variable_properties)
+            self.variable_properties, self.variable_cp, self.h_tables)
         self.limits = fixed_limits(cfg, self.h, heat=ev.heat_transfer, mass=ev.mass_transfer)
         if self.frozen:
             self.limits = {k: v for k, v in self.limits.items() if k in TRANSPORT_LIMITS}
@@ -254,14 +263,17 @@ class Transport:
                                    self.exchange / self.clock_factor() if self.exchange else 0.0, self.rates())
         if self.emissivity > 0.0:
             self.passes.surface_band_pass(rows, fl, self.band, self.band_share)
-            self.passes.radiation_pass(rows, fl, self.band, self.band_share, float(self.props.cp[LIQUID]),
+            self.passes.radiation_pass(rows, fl, self.band, self.band_share,
+                                       self.h_tables[LIQUID] if self.variable_cp else self.props.cp[LIQUID:LIQUID + 1],
                                        self.emissivity, self.cfg.gas.T0, ev.heat_transfer, self.surface_area,
                                        self.qrad, self.dT)
             self.rad_power = float(self.qrad.sum()) if ev.heat_transfer else 0.0
         if ev.vapour_enthalpy and ev.heat_transfer:
             # the gas's dT beyond conduction: (mdot / m_g)(T_l - T_g), heat the tallies do not hold
             gas = s.phase == GAS
-            self.vapour_heat_power = float((s.m[gas] * self.props.cp[GAS] * self.dT[gas] - self.qdot[gas]).sum())
+            cp_gas = (np.array([heat_capacity(T, self.h_tables[GAS]) for T in s.T[gas]]) if self.variable_cp
+                      else self.props.cp[GAS])
+            self.vapour_heat_power = float((s.m[gas] * cp_gas * self.dT[gas] - self.qdot[gas]).sum())
         if self.matched is not None:
             self.matched.absorb(s, self.vdot, self.qdot)
 
@@ -300,7 +312,8 @@ class Transport:
     def _integrate_pass(self, dt: float, f: float, frozen: bool, drho: np.ndarray) -> None:
         """Integrate one transport pass's rates times f over dt (:func:`integrate_transfer`),
         its mass source into ``drho``, and tally its budget."""
-        self._tally(integrate_transfer(dt, f, self.fields(), self.rates(), self.props.cp, frozen, drho)
+        self._tally(integrate_transfer(dt, f, self.fields(), self.rates(), self.props.cp, frozen, drho,
+                                       self.variable_cp, self.h_tables)
                     + self._heat_in(dt * f))
 
     def _step_multipass(self, how: str, dt: float, passes: int, K: float) -> None:
@@ -363,21 +376,24 @@ class Transport:
         st, sub = self._stages, self._sub
         m0, E0, M0 = st.m0, st.E0, st.M0
         msum, ptr_sum, src, tmp2 = sub.mdot_sum, sub.ptr_sum, sub.src, sub.tmp2
-        cp = self.props.cp
+        cp, vcp, ht = self.props.cp, self.variable_cp, self.h_tables
         m0[:] = s.m
         M0[:] = s.M
-        np.multiply(s.m, cp[s.phase], out=E0)  # (m c_p) T, as energy_total sums it
-        E0 *= s.T
+        if vcp:
+            enthalpies(s.m, s.T, s.phase, ht, E0)  # m h(T), as energy_total sums it
+        else:
+            np.multiply(s.m, cp[s.phase], out=E0)  # (m c_p) T, as energy_total sums it
+            E0 *= s.T
         ptr_sum[:] = 0.0
         src[:] = 0.0
         budget = np.zeros(8)
         for k in range(stages):
             if k:
-                stage_state(dt, W[k], k, st, self.fields(), cp, msum)
+                stage_state(dt, W[k], k, st, self.fields(), cp, msum, vcp, ht)
                 self.compute_transfer()
             wk = W[stages, k]
-            budget += stage_rates(k, K, wk, self.fields(), cp, self.rates(), st, src) + self._heat_in(wk * K)
+            budget += stage_rates(k, K, wk, self.fields(), cp, self.rates(), st, src, vcp, ht) + self._heat_in(wk * K)
             ptr_sum += np.multiply(self.ptr, wk * K, out=tmp2)
-        stage_state(dt, W[stages], stages, st, self.fields(), cp, msum)
+        stage_state(dt, W[stages], stages, st, self.fields(), cp, msum, vcp, ht)
         self._tally(tuple(dt * budget))
         self._kick_and_drift_transferred(dt, m0, msum, ptr_sum, src)

@@ -106,10 +106,10 @@ GRID_MARGIN = 20.0
 
 
 def property_tables(names, liq, gas, T_l, T_g, p, sources, mixture: bool = True) -> dict:
-    """k and mu of the liquid and of the gas, the gas's D and the liquid's sigma on a uniform temperature grid
+    """k, mu and c_p of the liquid and of the gas, the gas's D and the liquid's sigma on a uniform temperature grid
     from GRID_MARGIN below the colder of the two T0 to GRID_MARGIN above the hotter: the
     liquid's from the library up to 0.5 K below its boiling point at p (held beyond), the
-    carrier's from the library, D from Fuller's correlation at (T, p). A typed k, mu, D or
+    carrier's from the library, D from Fuller's correlation at (T, p). A typed k, mu, c_p, D or
     sigma is constant on the grid (a typed sigma_T: sigma is its linear law, the solver's).
     The vapour's k and mu as a gas (``k_vapour``, ``mu_vapour``), for the gas's mixture
     rules, where ``mixture``, the library has them and the gas's k and mu are not typed. Their
@@ -132,7 +132,10 @@ def property_tables(names, liq, gas, T_l, T_g, p, sources, mixture: bool = True)
                                                           gas["molar_mass"]) for t in T])
     mu_l = column("liquid", liq, "mu", [library.transport("mu", names["liquid"], t, p, "liquid", True) for t in T_liq])
     mu_g = column("gas", gas, "mu", [library.transport("mu", names["gas"], t, p, "gas", False) for t in T])
-    tables = {"T": T, "k_liquid": k_l, "k_gas": k_g, "D": D, "mu_liquid": mu_l, "mu_gas": mu_g}
+    cp_l = column("liquid", liq, "cp", [library.props("C", names["liquid"], "T", t, "P", p) for t in T_liq])
+    cp_g = column("gas", gas, "cp", [library.props("C", names["gas"], "T", t, "P", p) for t in T])
+    tables = {"T": T, "k_liquid": k_l, "k_gas": k_g, "D": D, "mu_liquid": mu_l, "mu_gas": mu_g, "cp_liquid": cp_l,
+              "cp_gas": cp_g}
     # the vapour's k and mu as a gas, for the mixture rules (physics/properties.py), where the
     # library has both over the grid and the gas's are not typed
     typed = [key for key in ("k", "mu") if sources.get(("gas", key)) == TYPED]

@@ -23,6 +23,7 @@ import numpy as np
 from numba import njit
 
 from evapsph.physics.axisymmetric import image
+from evapsph.physics.enthalpy import enthalpy, temperature
 from evapsph.physics.phases import GAS, LIQUID
 
 
@@ -78,7 +79,7 @@ def _split_site(s, start, end, nbr, x, phase, half, dmin2, axis):
 
 
 @njit(cache=True)
-def merge_and_split(fl, rows, merge_below, split_order, half, dmin2, axis):
+def merge_and_split(fl, rows, merge_below, split_order, half, dmin2, axis, vcp, ht):
     """Merge every light liquid particle that finds a split partner; returns the count.
     ``fl``: the particle fields (:class:`evapsph.engine.records.Fields`; x, v, rho, m, T, Y, M
     and phase are read and written), ``rows`` the neighbour rows.
@@ -90,7 +91,8 @@ def merge_and_split(fl, rows, merge_below, split_order, half, dmin2, axis):
     in proportion to their radii (the same density and areal mass m / r for both).
 
     ``split_order``: gas particle indices, heaviest first. Rows (start, end, nbr) are
-    the current neighbour list; positions are the current ones."""
+    the current neighbour list; positions are the current ones. ``vcp``: c_p(T), the merged
+    particle's T from the mean of the two enthalpies in the tables ``ht`` (physics/enthalpy.py)."""
     x = fl.x
     v = fl.v
     rho = fl.rho
@@ -131,7 +133,10 @@ def merge_and_split(fl, rows, merge_below, split_order, half, dmin2, axis):
         for d in range(2):
             x[b, d] = (ma * x[a, d] + mb * x[b, d]) / mt
             v[b, d] = (ma * v[a, d] + mb * v[b, d]) / mt
-        T[b] = (ma * T[a] + mb * T[b]) / mt
+        if vcp:  # c_p(T): the merged particle holds the two enthalpies (physics/enthalpy.py)
+            T[b] = temperature((ma * enthalpy(T[a], ht[LIQUID]) + mb * enthalpy(T[b], ht[LIQUID])) / mt, ht[LIQUID])
+        else:
+            T[b] = (ma * T[a] + mb * T[b]) / mt
         m[b] = mt
         rho[b] = mt / Vt
         # split s into s and a

@@ -38,6 +38,7 @@ import numpy as np
 from numba import njit
 
 from evapsph.physics.axisymmetric import image
+from evapsph.physics.enthalpy import enthalpy, temperature
 from evapsph.physics.merge_split import nearest
 from evapsph.physics.phases import BOUNDARY
 
@@ -159,10 +160,11 @@ def plan(fl, rows, rho_ref, area, split_above, merge_below, half, dmin2, axis):
     return splits[:ns], sites[:ns], merges[:nm]
 
 
-def apply(state, splits, sites, merges, axis=True):
+def apply(state, splits, sites, merges, axis=True, h_tables=None):
     """The refined particle arrays and, for each new particle, the old index it came from
     (a daughter: its parent; the rest: themselves). Conserves mass, momentum, vapour mass,
-    volume and, within a phase, sum m c_p T to round-off."""
+    volume and, within a phase, sum m c_p T to round-off (with ``h_tables``, c_p(T): sum m h(T),
+    physics/enthalpy.py)."""
     x, v, rho, m, T, Y, M = (a.copy() for a in (state.x, state.v, state.rho, state.m, state.T, state.Y, state.M))
     keep = np.ones(m.size, bool)
     for a, b in merges:
@@ -171,7 +173,11 @@ def apply(state, splits, sites, merges, axis=True):
         vol = ma / rho[a] + mb / rho[b]
         x[b] = (ma * x[a] + mb * x[b]) / mt
         v[b] = (ma * v[a] + mb * v[b]) / mt
-        T[b] = (ma * T[a] + mb * T[b]) / mt
+        if h_tables is not None:
+            ht = h_tables[state.phase[b]]
+            T[b] = temperature((ma * enthalpy(T[a], ht) + mb * enthalpy(T[b], ht)) / mt, ht)
+        else:
+            T[b] = (ma * T[a] + mb * T[b]) / mt
         m[b] = mt
         M[b] = M[a] + M[b]
         Y[b] = M[b] / mt if M[b] else Y[b]
