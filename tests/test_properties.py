@@ -138,10 +138,11 @@ def test_the_sph_sphere_and_the_1d_reference_see_the_same_effect_of_the_variable
     D(T), in SPH and in the 1D reference, to 10 ms. Both lag the reference by the same ~1 K
     in the liquid's mean T (the frozen SPH gas has no Stefan flow; the reference's does), so
     the check is the change the variable properties make. Measured, with the carrier's k and
-    mu alone (``gas_mixture = false``): the liquid's mean T falls by 0.905 K (SPH) and 0.897 K
-    (reference); the evaporated mass is 0.501 (SPH) and 0.460 (reference) of the constant
-    model's. With the vapour mixed in (the default) the drop heats slower still in both,
-    by 0.105 K (SPH) and 0.190 K (reference) more: the SPH gas particle next to the surface
+    mu alone (``gas_mixture = false``; k, mu, c_p and D following T): the liquid's mean T
+    falls by 0.942 K (SPH) and 0.932 K (reference); the evaporated mass is 0.499 (SPH) and
+    0.459 (reference) of the constant model's. With the vapour mixed in (the default) the
+    drop heats slower still in both, by 0.103 K (SPH) and 0.186 K (reference) more: the SPH
+    gas particle next to the surface
     takes its k at its own Y, below the surface's Y_s where the reference reads it, so at
     this resolution SPH sees about half the mixture's effect (a first-order difference at the
     interface). About 12 min on 2 cores."""
