@@ -261,9 +261,9 @@ class Evaporation(_Section):
         "resistance only, as harmonic k gives for k_l >> k_g (default); 'centre': at the particle centres (eq. 10 as printed)")
     vapour_enthalpy: bool = _f(False, "-", "gas particles also receive the vapour's sensible heat (T_l - T_g) mdot/m_g")
     variable_properties: bool = _f(
-        False, "-", "the conductivity and viscosity of each phase and the gas's diffusivity follow each particle's "
-        "temperature, from the named fluids (needs [liquid] fluid and [gas] fluid; a typed k, mu or D stays constant; "
-        "physics/properties.py, docs/fluids.md)")
+        False, "-", "the conductivity, viscosity and heat capacity of each phase, the gas's diffusivity and the surface "
+        "tension follow each particle's temperature, from the named fluids (needs [liquid] fluid and [gas] fluid; a "
+        "typed k, mu, cp, D or sigma stays constant; physics/properties.py, physics/enthalpy.py, docs/fluids.md)")
     gas_mixture: bool = _f(
         True, "-", "with variable_properties: the gas's k and mu mixed with the vapour's at each particle's vapour "
         "fraction (Wilke; Wassiljewa, Mason & Saxena); false: the carrier's alone")
