@@ -27,12 +27,12 @@ def test_the_enthalpy_table_is_c_p_t_for_a_constant_c_p_and_its_inverse_is_exact
     assert enthalpy(420.0, rising) - enthalpy(280.0, rising) == pytest.approx(1000.0 * 140 + 140.0 ** 2, rel=1e-12)
 
 
-@pytest.mark.parametrize("stepping", ["rkl2", "euler"])
-def test_an_evaporating_drop_with_c_p_of_t_keeps_its_energy(stepping):
+@pytest.mark.parametrize("stepping, extra", [("rkl2", []), ("euler", ["evaporation.vapour_enthalpy=true"])])
+def test_an_evaporating_drop_with_c_p_of_t_keeps_its_energy(stepping, extra):
     cfg = evapsph.load_config("examples/ethanol-drop.toml", ["evaporation.variable_properties=true",
                                                              "domain.dx=8e-5", "evaporation.acceleration=50",
                                                              "evaporation.acceleration_ramp=0",
-                                                             f'evaporation.transport_stepping="{stepping}"'])
+                                                             f'evaporation.transport_stepping="{stepping}"', *extra])
     t = cfg.property_tables
     assert t["cp_liquid"][-1] > 1.1 * t["cp_liquid"][0]  # ethanol's c_p rises with T (2532 to 2926 J/(kg K))
     sim = evapsph.Simulation(cfg)

@@ -46,7 +46,7 @@ from evapsph.engine.supersteps import (SuperstepScratch, rkl1_stages, rkl1_weigh
                                       stage_rates, stage_state)
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits
 from evapsph.physics.energy import conductivity_table
-from evapsph.physics.enthalpy import enthalpies, heat_capacity, temperature
+from evapsph.physics.enthalpy import enthalpies, heat_capacities, heat_capacity, temperature
 from evapsph.physics.enthalpy import enthalpy as h_of
 from evapsph.physics.far_field import MatchedFarField
 from evapsph.physics.mass_transfer import STEFAN_Y
@@ -271,8 +271,11 @@ class Transport:
         if ev.vapour_enthalpy and ev.heat_transfer:
             # the gas's dT beyond conduction: (mdot / m_g)(T_l - T_g), heat the tallies do not hold
             gas = s.phase == GAS
-            cp_gas = (np.array([heat_capacity(T, self.h_tables[GAS]) for T in s.T[gas]]) if self.variable_cp
-                      else self.props.cp[GAS])
+            if self.variable_cp:
+                cp_gas = np.empty(int(gas.sum()))
+                heat_capacities(s.T[gas], s.phase[gas], self.h_tables, cp_gas)
+            else:
+                cp_gas = self.props.cp[GAS]
             self.vapour_heat_power = float((s.m[gas] * cp_gas * self.dT[gas] - self.qdot[gas]).sum())
         if self.matched is not None:
             self.matched.absorb(s, self.vdot, self.qdot)

@@ -76,3 +76,10 @@ def enthalpies(m, T, phase, tables, out):
     """``out_i`` = m_i h(T_i) of each particle with its phase's table."""
     for i in prange(m.size):
         out[i] = m[i] * enthalpy(T[i], tables[phase[i]])
+
+
+@njit(cache=True, parallel=True)
+def heat_capacities(T, phase, tables, out):
+    """``out_i`` = c_p(T_i) of each particle with its phase's table."""
+    for i in prange(T.size):
+        out[i] = heat_capacity(T[i], tables[phase[i]])
