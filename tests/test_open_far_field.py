@@ -13,8 +13,10 @@ from evapsph.physics.open_far_field import exchange_pair, leaving
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.verification import evaporation as ve
 
-#: the strong drop at R/dx = 5 (dx = 0.04 mm): 1450 fluid particles
-COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5"]
+#: the strong drop at R/dx = 5 (dx = 0.04 mm): 1450 fluid particles. The mechanism tests
+#: below keep the background pressure of 150 Pa at which their numbers were measured, where
+#: gas crosses the far field and the outlet acts; "auto" gives this drop 2000 Pa (the fast twin)
+COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5", "numerics.p_ref=150"]
 OPEN = "domain.far_field_open=true"
 
 
@@ -134,16 +136,33 @@ def test_the_start_up_is_what_carries_the_strong_drop_past_its_first_microsecond
 
 def test_fast_twin_the_strong_drop_against_its_reference():
     """Fast twin of the validate group "Strong evaporation against the 1D reference": at R/dx =
-    5 the strong drop runs, with the open far field, to where its reference reaches
-    d^2/d0^2 = 0.1 (131 us) without a stop, budgets at round-off. It evaporates slower than
-    the reference: 0.122 of d0^2 behind at the end (measured), against the issue's bound of
-    0.02 at R/dx = 10, which it does not meet (R/dx = 10: 0.048 behind at 60 us; docs/model.md).
-    The bound here is that measurement's, so a regression shows."""
+    5 the strong drop runs, with the open far field and the auto background pressure (2000 Pa),
+    to where its reference reaches d^2/d0^2 = 0.1 (131 us) without a stop, budgets at round-off.
+    Measured: 0.028 of d0^2 behind the reference at the most (0.122 at the old 150 Pa); at
+    R/dx = 10, 0.011, inside the issue's bound of 0.02 (docs/model.md). At R/dx = 5 the bound
+    is not met, and the check says so; the bound here is the measurement's, so a regression shows."""
     c = ve.strong_drop(5.0)
-    assert c.details["outlet"] > 0 and abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
-    assert c.details["d2_end"] < 0.25
-    assert 0.0 < c.details["signed"] and c.measured < 0.13
-    assert not c.passed  # the issue's 0.02 is not met: the check says so
+    assert c.details["outlet"] >= 0 and abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
+    assert c.details["d2_end"] < 0.14
+    assert 0.0 < c.details["signed"] and c.measured < 0.035
+    assert not c.passed  # 0.02 is the bound at R/dx = 10
+
+
+def test_the_background_pressure_keeps_the_gas_on_the_receding_surface():
+    """The mechanism behind the auto p_r: an evaporating liquid particle keeps its place and
+    gives up volume, and only the volume-weighted pressure imbalance, proportional to p_r,
+    pushes the gas into that room. Without it (p_r = 0) a gap opens and the strong drop
+    nearly stops evaporating. At R/dx = 5 and 40 us, d^2/d0^2 (measured): p_r = 0: 0.729,
+    0.138 behind the reference's 0.591; the auto 2000 Pa: 0.596, 0.005 behind."""
+    cfg = evapsph.load_config("single-evaporation", COARSE)
+    ref = transient_drop(cfg, t_end=4e-5, times=np.array([0.0, 4e-5]))
+    ref_d2 = ref["d2"][-1] / ref["d2"][0]
+    behind = {}
+    for p_ref in ("0", '"auto"'):
+        sim = _run([OPEN, f"numerics.p_ref={p_ref}"], 4e-5)
+        behind[p_ref] = float(sim.state.m[sim.state.phase == LIQUID].sum()) / sim.liquid_mass0 - ref_d2
+    assert 0.0 < behind['"auto"'] < 0.015
+    assert behind["0"] > 0.12
 
 
 def test_the_open_far_field_of_a_sphere_keeps_its_budgets():

@@ -25,6 +25,37 @@ def test_the_built_in_cases_run_with_the_speeds_they_always_had():
     for name, (c_l, c_g) in GIVEN.items():
         s = sound_speeds(evapsph.load_config(name))
         assert (s.liquid, s.gas, s.why_liquid, s.why_gas) == (c_l, c_g, "given", "given"), name
+        assert (s.p_ref, s.why_p_ref) == (150.0, "given"), name
+
+
+@pytest.mark.parametrize("geometry, margin", [("planar", 1.6), ("axisymmetric", 3.6)])
+def test_auto_background_pressure_is_the_largest_the_gas_stiffness_allows(geometry, margin):
+    """p_r = rho_g c_g^2 / (2 x margin): at the paper's 20 m/s (planar) and 30 m/s (spheres) in
+    air of 1.2 kg/m^3 exactly its 150 Pa; at the strong drop's 80 m/s in a gas of 1 kg/m^3 2000 Pa."""
+    c = 20.0 if geometry == "planar" else 30.0
+    case = "single-evaporation" + ("-axisymmetric" if geometry == "axisymmetric" else "")
+    cfg = evapsph.load_config(case, [f"numerics.sound_speed_gas={c}", 'numerics.p_ref="auto"'])
+    s = sound_speeds(cfg)
+    assert s.p_ref == pytest.approx(cfg.gas.rho * c * c / (2 * margin), rel=1e-15)
+    assert s.p_ref == pytest.approx(150.0, rel=1e-12) and s.why_p_ref == f"rho_g c_g^2 / (2 x {margin:g})"
+    strong = sound_speeds(evapsph.load_config("single-evaporation", list(STRONG_DROP)))
+    assert (strong.gas, strong.p_ref) == (80.0, 2000.0)
+
+
+def test_a_typed_background_pressure_raises_an_auto_sound_speed_in_both_phases():
+    """p_r = 20 kPa with rho_l = 10: the liquid needs rho_l c_l^2 >= 1.6 x 2 p_r, c_l >= 80 m/s,
+    above its capillary speed's 4.9 m/s x 10; the gas (1.2 kg/m^3) c_g >= 231 m/s."""
+    cfg = evapsph.load_config("single-evaporation", ["liquid.rho=10", "numerics.p_ref=2e4"] + AUTO)
+    s = sound_speeds(cfg)
+    assert (s.liquid, s.gas, s.p_ref, s.why_p_ref) == (80.0, 240.0, 2e4, "given")
+    assert "rho_l c_l^2 >= 1.6 x 2 p_r = 6.4e+04 Pa" in s.why_liquid
+
+
+def test_the_background_pressure_is_a_number_or_auto():
+    with pytest.raises(evapsph.ConfigError, match='p_ref: input should be a number or "auto"'):
+        evapsph.load_config("static-droplet", ["numerics.p_ref='high'"])
+    with pytest.raises(evapsph.ConfigError, match="p_ref: input should be greater than or equal to 0"):
+        evapsph.load_config("static-droplet", ["numerics.p_ref=-1"])
 
 
 def test_auto_gives_the_paper_drop_the_papers_speeds():
@@ -50,10 +81,13 @@ def test_auto_keeps_every_mach_number_at_most_0_1_and_the_gas_stiff(case, sets):
     assert max(u_c, u_0) / s.liquid <= 0.1 and max(u_c, u_0) / s.gas <= 0.1
     a = clock.assess(cfg)
     assert a is None or a.stefan_mach <= 0.1
-    assert cfg.gas.rho * s.gas**2 >= STIFFNESS_MARGIN[cfg.domain.geometry] * 2 * cfg.numerics.p_ref * (1 - 1e-12)
-    # not more than the rounding to two digits above what the largest bound asks
-    need = max(10 * max(u_c, u_0), 10 * (a.K * a.stefan_mach * s.gas if a else 0.0),
-               math.sqrt(STIFFNESS_MARGIN[cfg.domain.geometry] * 2 * cfg.numerics.p_ref / cfg.gas.rho))
+    margin = STIFFNESS_MARGIN[cfg.domain.geometry]
+    assert cfg.gas.rho * s.gas**2 >= margin * 2 * s.p_ref * (1 - 1e-12)
+    assert cfg.liquid.rho * s.liquid**2 >= margin * 2 * s.p_ref * (1 - 1e-12)
+    # not more than the rounding to two digits above what the largest bound asks (with p_r
+    # "auto" the stiffness bound follows c_g, so it asks nothing of it)
+    stiff = 0.0 if cfg.numerics.p_ref == "auto" else math.sqrt(margin * 2 * s.p_ref / cfg.gas.rho)
+    need = max(10 * max(u_c, u_0), 10 * (a.K * a.stefan_mach * s.gas if a else 0.0), stiff)
     assert s.gas <= need * 1.1 + 1e-9
 
 
@@ -71,7 +105,8 @@ def test_a_run_says_its_sound_speeds_in_run_log(tmp_path):
     evapsph.run("static-droplet", tmp_path / "r", overrides=["domain.dx=8e-5", "output.figures=false",
                                                            'numerics.sound_speed_gas="auto"'], max_steps=2)
     line = (tmp_path / "r" / "run.log").read_text()
-    assert "sound speeds: liquid 5 m/s (given), gas 20 m/s (rho_g c_g^2 >= 1.6 x 2 p_r = 480 Pa)" in line
+    assert ("sound speeds: liquid 5 m/s (given), gas 20 m/s (rho_g c_g^2 >= 1.6 x 2 p_r = 480 Pa); "
+            "background pressure 150 Pa (given)") in line
 
 
 @pytest.mark.parametrize("value, message", [

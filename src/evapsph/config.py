@@ -33,6 +33,7 @@ Pair = Annotated[tuple[float, float], Strict(False)]
 #: a sound speed [m/s] or "auto"
 SoundSpeed = Annotated[float, Field(ge=0.01, le=1e4)] | Literal["auto"]
 StartUp = Annotated[float, Field(ge=0.0, le=1e3)] | Literal["auto"]
+BackgroundPressure = Annotated[float, Field(ge=0.0, le=1e9)] | Literal["auto"]
 
 
 class _Section(BaseModel):
@@ -181,7 +182,11 @@ class Numerics(_Section):
     sound_speed_liquid: SoundSpeed = _f("auto", "m/s", "numerical sound speed of the liquid, or \"auto\"")
     sound_speed_gas: SoundSpeed = _f(
         "auto", "m/s", "numerical sound speed of the gas, or \"auto\"; stable only if rho_g c_g^2 > 2 p_r")
-    p_ref: float = _f(150.0, "Pa", "background pressure p_r of eq. 8", ge=0)
+    # "auto": the largest p_r the gas's stiffness bound allows at its sound speed,
+    # rho_g c_g^2 / (2 x margin) (theory/sound_speeds.py): 150 Pa for the paper's air at 20 m/s
+    p_ref: BackgroundPressure = _f(
+        "auto", "Pa", "background pressure p_r of eq. 8, or \"auto\": rho_g c_g^2 / (2 x 1.6) planar, / (2 x 3.6) "
+        "axisymmetric, the largest the gas's stability allows; it is what keeps the gas on a receding interface")
     shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
     pressure_average: Literal["volume", "density"] = _f(

@@ -149,14 +149,14 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     if d.liquid_depth:  # a pool at rest: its flat surface has no Laplace jump
         sel = in_box & (pts[:, 1] < d.liquid_depth)
         phase[sel] = LIQUID
-        rho[sel] = density_for_pressure(num.p_ref, cfg.liquid.rho, speeds.liquid, num.p_ref)
+        rho[sel] = density_for_pressure(speeds.p_ref, cfg.liquid.rho, speeds.liquid, speeds.p_ref)
     for drop in cfg.droplets:
         sel = in_box & inside(drop, pts) & (phase != LIQUID)
         phase[sel] = LIQUID
-        p0 = num.p_ref
+        p0 = speeds.p_ref
         if num.initial_pressure == "laplace" and num.surface_tension:
             p0 += (2.0 if axis else 1.0) * cfg.liquid.sigma / drop.equivalent_radius  # 2 sigma / R for a sphere
-        rho[sel] = density_for_pressure(p0, cfg.liquid.rho, speeds.liquid, num.p_ref)
+        rho[sel] = density_for_pressure(p0, cfg.liquid.rho, speeds.liquid, speeds.p_ref)
         v[sel] = drop.velocity
         if drop.mode > 0 and drop.amplitude > 0:
             v[sel] += mode2_velocity_axisymmetric(drop, pts[sel]) if axis else mode_velocity(drop, pts[sel])
@@ -177,8 +177,8 @@ def build_particles(cfg: Config) -> tuple[Particles, Layout]:
     p = np.empty(n)
     for ph, rref, c in ((GAS, cfg.gas.rho, speeds.gas), (LIQUID, cfg.liquid.rho, speeds.liquid)):
         sel = phase == ph
-        p[sel] = c * c * (rho[sel] - rref) + num.p_ref
-    p[phase == BOUNDARY] = num.p_ref
+        p[sel] = c * c * (rho[sel] - rref) + speeds.p_ref
+    p[phase == BOUNDARY] = speeds.p_ref
     parts = Particles(x=pts.copy(), v=v, rho=rho, m=m, p=p, phase=phase, T=T, Y=Y, M=m * Y)
     lo = pts.min(axis=0) - 1.5 * dx  # on the square lattice -(nb + 1) dx, as before
     hi = pts.max(axis=0) + 1.5 * dx

@@ -137,7 +137,7 @@ class Simulation(Transport, Topology, Restart, Audits):
             pair_table(self.props.mu), self.eta2, num.pressure_average == "density",
             num.viscosity == "full", self.kgc, self.csf_on and num.cross_phase_pressure != "plain",
             num.cross_phase_pressure == "balanced", num.artificial_stress_eps, num.artificial_stress_eps2,
-            num.artificial_stress_n, num.p_ref if num.artificial_stress_pressure == "gauge" else 0.0,
+            num.artificial_stress_n, self.props.p_ref if num.artificial_stress_pressure == "gauge" else 0.0,
             1.0 / self.w_dx, self.csf_on, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, self.variable_properties,
             self.marangoni)
         self.limits = fixed_limits(cfg, self.h)
@@ -172,7 +172,7 @@ class Simulation(Transport, Topology, Restart, Audits):
         if self.fluid_walls:
             # the walls take the fluid's pressure (and the density and volume that go with it)
             fluid_wall_pressure(nl.rows, self.fields(), self.props.rho_ref[BOUNDARY], self.props.c[BOUNDARY],
-                                num.p_ref, *self.gravity)
+                                self.props.p_ref, *self.gravity)
             np.divide(self.areal_mass, s.rho, out=self.V)
         csf = self.csf_on
         if csf:
@@ -333,10 +333,10 @@ class Simulation(Transport, Topology, Restart, Audits):
         # the equation of state (eq. 8) on the new densities
         liq = self.cfg.liquid
         if liq.expansion_coefficient:
-            update_pressure_expanding(s.rho, s.phase, s.T, self.props.rho_ref, self.props.c, num.p_ref,
+            update_pressure_expanding(s.rho, s.phase, s.T, self.props.rho_ref, self.props.c, self.props.p_ref,
                                       liq.expansion_coefficient, liq.T0, s.p)
         else:
-            update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, num.p_ref, s.p)
+            update_pressure(s.rho, s.phase, self.props.rho_ref, self.props.c, self.props.p_ref, s.p)
         return dt
 
     def _step_single(self, dt: float, K: float) -> None:

@@ -55,6 +55,7 @@ class PhaseTable:
     k: np.ndarray
     cp: np.ndarray
     D: np.ndarray
+    p_ref: float = 150.0  # the background pressure p_r of eq. 8 [Pa], resolved (theory/sound_speeds.py)
 
     @classmethod
     def from_config(cls, cfg) -> "PhaseTable":
@@ -71,4 +72,5 @@ class PhaseTable:
             k=table(gas.k, liq.k),
             cp=table(gas.cp, liq.cp),
             D=table(gas.D, 0.0),
+            p_ref=speeds.p_ref,
         )

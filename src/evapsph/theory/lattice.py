@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from evapsph.physics.kernels import KERNEL_IDS, kernel_values, normalisation, support_radius
+from evapsph.theory.sound_speeds import background_pressure
 
 
 def hexagonal_spacing(dx: float) -> float:
@@ -114,7 +115,7 @@ def predicted_mode2_error(cfg, radius: float, angle: float = 0.0, lattice: str |
     the lattice's z axis) G = (G/p)(p_r + 2 sigma/R) into :func:`mode2_period_ratio_sphere`."""
     sigma = cfg.liquid.sigma
     sphere = cfg.domain.geometry == "axisymmetric"
-    p = (cfg.numerics.p_ref if p_ref is None else p_ref) + (2.0 if sphere else 1.0) * sigma / radius
+    p = (background_pressure(cfg) if p_ref is None else p_ref) + (2.0 if sphere else 1.0) * sigma / radius
     G = shear_modulus(lattice or cfg.domain.lattice, cfg.numerics.kernel, cfg.domain.h_factor, angle) * p
     ratio = mode2_period_ratio_sphere if sphere else mode2_period_ratio
     return ratio(G, radius, sigma) - 1

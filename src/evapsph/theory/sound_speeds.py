@@ -22,6 +22,18 @@ at 15 m/s) and 3.6 x 2 p_r in axisymmetric ones (30 m/s: at 20 m/s the gas rings
 sphere's poles went unstable). A case with no speed at all keeps a floor of 1 m/s. What was
 chosen and why goes to ``run.log``.
 
+The background pressure ``numerics.p_ref = "auto"`` (the default) is the largest that
+bound allows at the gas's sound speed, p_r = rho_g c_g^2 / (2 x margin), and the liquid's
+auto speed keeps the same margin over its own bound, rho_l c_l^2 >= margin x 2 p_r. p_r is
+what keeps the gas on a receding interface. A liquid particle that evaporates keeps its
+place and gives up its volume, and only the pressure imbalance of the volume-weighted pair
+force, proportional to p_r, pushes the gas into that room (the gas-liquid pair never
+attracts: :mod:`evapsph.physics.momentum`). Measured on the strong drop at R/dx = 5 and
+60 us (verification.evaporation.STRONG_DROP, reference d^2/d0^2 = 0.458): 0.708 at
+p_r = 0 (a gap opened and the evaporation nearly stopped), 0.542 at 150 Pa, 0.512 at
+500 Pa, 0.491 at 1000 Pa and 0.467 at 1900 Pa. A typed p_r keeps the gas's auto speed at
+rho_g c_g^2 >= margin x 2 p_r instead.
+
 The paper's water drop, for scale: u_c = 0.49 m/s gives c_l = 5.0 m/s (the paper's 5), and
 K u_s = 2.0 m/s at K = 100 gives c_g = 20 m/s (the paper's 20). The built-in cases give
 their numbers.
@@ -47,6 +59,8 @@ class SoundSpeeds:
     gas: float
     why_liquid: str  # "given", or the speed that set it
     why_gas: str
+    p_ref: float = 150.0  # the background pressure p_r [Pa]
+    why_p_ref: str = "given"
 
     @property
     def note(self) -> str:
@@ -54,7 +68,8 @@ class SoundSpeeds:
         def one(name, c, why):
             return f"{name} {c:.3g} m/s ({why})"
 
-        return "sound speeds: " + one("liquid", self.liquid, self.why_liquid) + ", " + one("gas", self.gas, self.why_gas)
+        return ("sound speeds: " + one("liquid", self.liquid, self.why_liquid) + ", " + one("gas", self.gas, self.why_gas)
+                + f"; background pressure {self.p_ref:.4g} Pa ({self.why_p_ref})")
 
 
 def _round_up(c: float) -> float:
@@ -90,8 +105,22 @@ def sound_speeds(cfg) -> SoundSpeeds:
             c, why = _round_up(least), least_why
         return c, why
 
-    c_l, why_l = choose(num.sound_speed_liquid, speeds)
     margin = STIFFNESS_MARGIN[cfg.domain.geometry]
-    c_g, why_g = choose(num.sound_speed_gas, gas_speeds, math.sqrt(margin * 2.0 * num.p_ref / gas.rho),
-                        f"rho_g c_g^2 >= {margin:g} x 2 p_r = {margin * 2 * num.p_ref:g} Pa")
-    return SoundSpeeds(c_l, c_g, why_l, why_g)
+    if num.p_ref == "auto":
+        # p_r follows the gas's sound speed: the largest its stiffness bound allows
+        c_g, why_g = choose(num.sound_speed_gas, gas_speeds)
+        p_ref, why_p = gas.rho * c_g * c_g / (2.0 * margin), f"rho_g c_g^2 / (2 x {margin:g})"
+    else:
+        p_ref, why_p = float(num.p_ref), "given"
+        c_g, why_g = choose(num.sound_speed_gas, gas_speeds, math.sqrt(margin * 2.0 * p_ref / gas.rho),
+                            f"rho_g c_g^2 >= {margin:g} x 2 p_r = {margin * 2 * p_ref:g} Pa")
+    # the liquid keeps the same margin over its own bound rho_l c_l^2 > 2 p_r
+    c_l, why_l = choose(num.sound_speed_liquid, speeds, math.sqrt(margin * 2.0 * p_ref / liq.rho),
+                        f"rho_l c_l^2 >= {margin:g} x 2 p_r = {margin * 2 * p_ref:.4g} Pa")
+    return SoundSpeeds(c_l, c_g, why_l, why_g, p_ref, why_p)
+
+
+def background_pressure(cfg) -> float:
+    """The background pressure p_r of eq. 8 [Pa]: as given, or "auto" resolved (:func:`sound_speeds`)."""
+    p = cfg.numerics.p_ref
+    return float(p) if p != "auto" else sound_speeds(cfg).p_ref

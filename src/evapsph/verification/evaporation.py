@@ -19,6 +19,7 @@ from evapsph.config import load_config
 from evapsph.engine.geometry import build_particles, mirror_map
 from evapsph.engine.solver import Simulation
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
+from evapsph.theory.sound_speeds import background_pressure
 from evapsph.verification.checks import Check
 
 #: the paper's physics exactly: the model is verified at K = 1 (the clock is verified in
@@ -48,7 +49,7 @@ def strip(nx: int, n_liquid: int, n_gas: int, dx: float, *, heat: bool, mass: bo
         parts.rho[sel] = cfg.liquid.rho
         parts.m[sel] = cfg.liquid.rho * dx * dx
         parts.M[sel] = 0.0
-        parts.p[sel] = cfg.numerics.p_ref
+        parts.p[sel] = background_pressure(cfg)
     parts.T[low] = T_l
     parts.Y[low] = Y_low if not liquid else 0.0
     parts.M[low & (parts.phase != LIQUID)] = parts.m[low & (parts.phase != LIQUID)] * Y_low
@@ -245,7 +246,7 @@ STRONG_DROP = ("domain.width=2.4e-3", "domain.height=2.4e-3", "domain.dx=2e-5", 
                "liquid.rho=10", "gas.rho=1", "gas.D=2e-3", "liquid.T0=344.24", "gas.T0=344.24",
                "liquid.molar_mass=0.029", f"liquid.latent_heat={1000 * 8.314 / 0.029!r}", "liquid.boiling_point=400",
                "evaporation.heat_transfer=false", EXACT,
-               'numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"')
+               'numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"', 'numerics.p_ref="auto"')
 
 
 def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20, tolerance: float = 0.02,

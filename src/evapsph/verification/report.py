@@ -221,10 +221,11 @@ def _lattice_table() -> list[str]:
     """G/p of the initial lattices under the pair pressure (evapsph.theory.lattice), and the
     mode-2 period the liquid's share of it predicts for R = 0.3 mm at p_r + sigma/R."""
     from evapsph.theory.lattice import mode2_period_ratio, shear_modulus
+    from evapsph.theory.sound_speeds import background_pressure
 
     cfg = load_config("oscillating-droplet")
     R, sigma = 3e-4, cfg.liquid.sigma
-    p = cfg.numerics.p_ref + sigma / R
+    p = background_pressure(cfg) + sigma / R
     lines = ["## Lattice elasticity under the pair pressure", "",
              "Shear modulus G/p of the initial particle lattice under a uniform pressure "
              "(`evapsph.theory.lattice.shear_modulus`), and the mode-2 period error that the liquid's "
