@@ -249,21 +249,41 @@ STRONG_DROP = ("domain.width=2.4e-3", "domain.height=2.4e-3", "domain.dx=2e-5", 
                'numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"', 'numerics.p_ref="auto"')
 
 
+def strong_cell(geometry: str = "planar", Y_s: float = 0.667, ratio: float = 10.0) -> list[str]:
+    """The overrides of one cell of the strong-evaporation matrix: the strong drop
+    (:data:`STRONG_DROP`, rho_g = 1 kg/m^3) with rho_l = ``ratio`` rho_g and both phases at
+    the temperature where its Clausius-Clapeyron law (M_v = M_a, h_v M / R_u = 1000 K,
+    T_b = 400 K) gives ``Y_s``: 1/T = 1/T_b - ln(Y_s) / 1000 K; as a sphere in the
+    axisymmetric geometry (on the axis, the far field's 4 R all round)."""
+    T = 1.0 / (1.0 / 400.0 - math.log(Y_s) / 1000.0)
+    sets = [f"liquid.rho={ratio!r}", f"liquid.T0={T!r}", f"gas.T0={T!r}"]
+    if geometry == "axisymmetric":
+        R_inf = 8e-4
+        sets += ['domain.geometry="axisymmetric"', f"domain.width={R_inf!r}", f"domain.height={2 * R_inf!r}",
+                 "droplets.0.x=0.0", f"droplets.0.y={R_inf!r}"]
+    return sets
+
+
 def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20, tolerance: float = 0.02,
                 overrides=()) -> Check:
     """The strong drop (:data:`STRONG_DROP`, with the open far field) against its 1D reference
     (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
     largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the reference reaches
-    ``d2_end``. Measured at 60 us: +0.085, +0.048, +0.039 at R/dx = 5, 10, 15,
-    the SPH drop evaporating the slower (docs/model.md, "The open far field")."""
+    ``d2_end``. Measured with the auto background pressure (2000 Pa): 0.028, 0.015, 0.011
+    and 0.012 at R/dx = 5, 7.5, 10 and 15 (docs/model.md, "Strong evaporation")."""
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
 
     dx = 2e-4 / R_over_dx
     cfg = load_config("single-evaporation", [*STRONG_DROP, f"domain.dx={dx!r}", "domain.far_field_open=true",
                                              *overrides])
-    probe = transient_drop(cfg, t_end=1e-3, times=np.linspace(0.0, 1e-3, 2001))
-    rel = probe["d2"] / probe["d2"][0]
+    t_probe = 1e-3  # the reference's life, found on a widening window
+    while True:
+        probe = transient_drop(cfg, t_end=t_probe, times=np.linspace(0.0, t_probe, 2001))
+        rel = probe["d2"] / probe["d2"][0]
+        if rel[-1] <= d2_end:
+            break
+        t_probe *= 4.0
     t_end = float(np.interp(-d2_end, -rel, probe["t"]))  # rel falls monotonically
     times = np.linspace(0.0, t_end, samples + 1)
     ref = transient_drop(cfg, t_end=t_end, times=times)
