@@ -145,7 +145,7 @@ def test_fast_twin_the_strong_drop_against_its_reference():
     assert c.details["outlet"] >= 0 and abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
     assert c.details["d2_end"] < 0.14
     assert 0.0 < c.details["signed"] and c.measured < 0.035
-    assert not c.passed  # 0.02 is the bound at R/dx = 10
+    assert not c.passed and c.expected  # the bound of 0.02 holds from R/dx = 7.5: a known deficit here
 
 
 def test_the_background_pressure_keeps_the_gas_on_the_receding_surface():

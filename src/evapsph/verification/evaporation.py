@@ -305,6 +305,9 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
                        "particles": sim.state.n, "outlet": sim.outlet, "refinements": sim.refinements,
                        "mass_budget": sim.mass_error(), "vapour_budget": sim.vapour_error(),
                        "d2_end": float(d2[-1])})
+    if R_over_dx < 7.5:
+        c.expected = (f"the bound holds from R/dx = 7.5 (0.015 there, 0.011 at 10); at R/dx = {R_over_dx:g} the "
+                      "drop's last stage has a few spacings across it")
     # a profile panel per resolution: the SPH points beside the reference's line
     c.series = {"t [us]": times * 1e6, "SPH d^2/d0^2": d2, "1D reference d^2/d0^2, exact": ref_d2}
     return c
