@@ -116,3 +116,26 @@ def test_a_run_says_its_sound_speeds_in_run_log(tmp_path):
 def test_a_sound_speed_is_a_number_or_auto(value, message):
     with pytest.raises(evapsph.ConfigError, match=message):
         evapsph.load_config("static-droplet", [f"numerics.sound_speed_gas={value}"])
+
+
+def test_a_drop_colder_than_its_wet_bulb_gets_the_sound_speed_of_its_wet_bulb_outflow():
+    """The paper's drop started at 300 K in air at 500 K heats toward its wet bulb: the gas's
+    auto speed carries the outflow there, K u_s(Y_s(T_wb)) = 0.62 m/s, 5.5 x the cold start's;
+    the paper's 353 K drop in air at 373 K cools, and its outflow is the start's."""
+    from evapsph.theory import solutions as th
+    from evapsph.theory.outflow import stefan_outflow
+    from evapsph.physics.saturation import Saturation
+
+    warm = stefan_outflow(evapsph.load_config("single-evaporation"))
+    assert warm.u_top == warm.u_s
+    cfg = evapsph.load_config("single-evaporation", ["liquid.T0=300.0", "gas.T0=500.0", 'numerics.p_ref="auto"'] + AUTO)
+    out = stefan_outflow(cfg)
+    gas, liq = cfg.gas, cfg.liquid
+    T_wb, Y_wb = th.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D),
+                             Saturation.from_config(cfg), gas.Y0)
+    assert 300.0 < T_wb < 353.0 and Y_wb > out.Y_s
+    assert out.u_top == pytest.approx(out.u_s * math.log1p(Y_wb / (1 - Y_wb)) / math.log1p(out.Y_s / (1 - out.Y_s)),
+                                      rel=1e-12)
+    s = sound_speeds(cfg)
+    assert "Stefan outflow at the wet bulb x K = 100" in s.why_gas
+    assert s.gas == math.ceil(100 * out.u_top / 0.1 * 10 - 1e-9) / 10 == 6.2  # two digits, rounded up

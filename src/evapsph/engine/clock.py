@@ -14,7 +14,8 @@ the transport. Every time the user sees is transport (physical) time.
 Where K breaks the physics, two numbers say it (:func:`assess`):
 
 * the Stefan flow's Mach number K u_s / c_g, with u_s the quasi-steady outflow at the
-  surface at the initial liquid temperature: D ln(1+B) / (R ln(R_inf/R)) for the planar
+  surface at the initial liquid temperature, or at the wet bulb for a drop that heats to it
+  (``Outflow.u_top``): D ln(1+B) / (R ln(R_inf/R)) for the planar
   (2D) drop, D ln(1+B) / (R (1 - R/R_inf)) for the sphere of an axisymmetric run (2.6 x
   the 2D value at R_inf = 10 R): the flow the clock speeds up must stay nearly
   incompressible (density error ~ Ma^2); bound 0.17 under a clock (measured, below), 0.1 at K = 1;
@@ -86,10 +87,10 @@ def assess(cfg) -> ClockAssessment | None:
         return None
     K = float(cfg.evaporation.acceleration)
     c_g = sound_speeds(cfg).gas
-    if out.u_s == 0.0:
+    if out.u_top == 0.0:
         return ClockAssessment(K, 0.0, math.inf, math.inf, c_g)
     liq = cfg.liquid
-    mach = K * out.u_s / c_g
+    mach = K * out.u_top / c_g
     t_cap = math.sqrt(liq.rho * out.R**3 / liq.sigma) if liq.sigma > 0 else 0.0
     ratio = (out.lifetime / K) / t_cap if t_cap > 0 else math.inf
     return ClockAssessment(K, mach, ratio, out.lifetime, c_g)

@@ -15,6 +15,7 @@ import math
 from numba import njit
 
 from evapsph.theory.solutions import wet_bulb
+from evapsph.theory.outflow import surface_bound
 from evapsph.theory.sound_speeds import sound_speeds
 from evapsph.physics.saturation import Saturation
 
@@ -23,22 +24,6 @@ from evapsph.physics.phases import BOUNDARY
 
 #: the limits of the transport (they bound K dt under the evaporation clock)
 TRANSPORT_LIMITS = ("conduction", "diffusion")
-
-
-def surface_bound(cfg, heat: bool) -> float:
-    """The largest vapour mass fraction the gas can hold in a run: the saturation at the
-    liquid's initial temperature, at its wet bulb (with heat transfer, where a cold drop
-    heats to) and the gas's own Y0. It sets the Stefan factor of the diffusion limit."""
-    sat = Saturation.from_config(cfg)
-    top = max(float(sat(cfg.liquid.T0)), cfg.gas.Y0)
-    if heat:
-        liq, gas = cfg.liquid, cfg.gas
-        try:
-            top = max(top, wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D), sat,
-                                    gas.Y0)[1])
-        except ValueError:  # no wet bulb (a saturated gas)
-            pass
-    return top
 
 
 def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[str, float]:

@@ -2,7 +2,9 @@
 
 u_s = D ln(1 + B) / (R ln(R_inf / R)) at the surface of a cylinder (R (1 - R / R_inf) for
 a sphere), at the liquid's initial temperature: the speed that the drop's vapour pushes
-the gas away with. The sound speeds (:mod:`evapsph.theory.sound_speeds`), the clock's
+the gas away with; ``u_top`` the same at the largest surface mass fraction the run can reach
+(:func:`surface_bound`: a drop colder than its wet bulb heats towards it, and its outflow
+grows with it). The sound speeds (:mod:`evapsph.theory.sound_speeds`), the clock's
 check (:mod:`evapsph.engine.clock`) and the surface's start-up
 (:mod:`evapsph.theory.start_up`) read it.
 """
@@ -23,6 +25,9 @@ class Outflow:
     R_inf: float     # the outer radius the laws use [m]
     Y_s: float       # the surface mass fraction at the liquid's initial temperature
     lifetime: float  # the quasi-steady lifetime (2D law or sphere) [s]
+    #: the outflow at the largest surface Y the run reaches (:func:`surface_bound`: a cold drop
+    #: heats to its wet bulb), which the sound speeds must carry [m/s]
+    u_top: float = 0.0
 
 
 def stefan_outflow(cfg) -> Outflow | None:
@@ -49,12 +54,32 @@ def stefan_outflow(cfg) -> Outflow | None:
     Y_inf = gas.Y0
     if Y_s <= Y_inf or gas.D <= 0:
         return Outflow(0.0, R, R_inf, Y_s, math.inf)
-    lnB = math.log1p(theory.spalding(Y_s, Y_inf))
+    length = R * (1.0 - R / R_inf) if sphere else R * math.log(R_inf / R)
+
+    def outflow(Y):
+        return gas.D * math.log1p(theory.spalding(Y, Y_inf)) / length
+
     if sphere:
-        u_s = gas.D * lnB / (R * (1.0 - R / R_inf))
         life = theory.lifetime_sphere(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
     else:
-        u_s = gas.D * lnB / (R * math.log(R_inf / R))
         life = theory.lifetime_2d(R, R_inf, liq.rho, gas.rho, gas.D, Y_s, Y_inf)
-    return Outflow(u_s, R, R_inf, Y_s, life)
+    u_s = outflow(Y_s)
+    top = surface_bound(cfg, ev.heat_transfer and ev.mass_transfer)
+    return Outflow(u_s, R, R_inf, Y_s, life, outflow(top) if top > Y_s else u_s)
+
+
+def surface_bound(cfg, heat: bool) -> float:
+    """The largest vapour mass fraction the gas can hold in a run: the saturation at the
+    liquid's initial temperature, at its wet bulb (with heat transfer, where a cold drop
+    heats to) and the gas's own Y0. It sets the Stefan factor of the diffusion limit."""
+    sat = Saturation.from_config(cfg)
+    top = max(float(sat(cfg.liquid.T0)), cfg.gas.Y0)
+    if heat:
+        liq, gas = cfg.liquid, cfg.gas
+        try:
+            top = max(top, theory.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D), sat,
+                                    gas.Y0)[1])
+        except ValueError:  # no wet bulb (a saturated gas)
+            pass
+    return top
 

@@ -9,7 +9,8 @@ defaults) take the speeds a case's physical properties set, at the start:
 * the drops' initial speed, |velocity| + the mode's amplitude, in both phases;
 * the Stefan outflow at the surface, K u_s, in the gas (:func:`evapsph.theory.outflow.stefan_outflow`; K the
   evaporation clock), which a drop near boiling or in a fast-diffusing gas makes the
-  largest speed of the run;
+  largest speed of the run; for a drop colder than its wet bulb, at the wet bulb, where
+  it heats to;
 
 and give each phase c = 10 u_max (Mach 0.1), rounded up to two significant digits.
 
@@ -91,9 +92,10 @@ def sound_speeds(cfg) -> SoundSpeeds:
             speeds["initial speed"] = moving
     gas_speeds = dict(speeds)
     out = stefan_outflow(cfg)
-    if out is not None and out.u_s > 0:
+    if out is not None and out.u_top > 0:
         K = float(cfg.evaporation.acceleration)
-        gas_speeds["Stefan outflow" + (f" x K = {K:g}" if K != 1 else "")] = K * out.u_s
+        at = " at the wet bulb" if out.u_top > out.u_s else ""
+        gas_speeds["Stefan outflow" + at + (f" x K = {K:g}" if K != 1 else "")] = K * out.u_top
 
     def choose(given, table, least=0.0, least_why=""):
         if given != "auto":
