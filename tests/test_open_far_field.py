@@ -15,8 +15,9 @@ from evapsph.verification import evaporation as ve
 
 #: the strong drop at R/dx = 5 (dx = 0.04 mm): 1450 fluid particles. The mechanism tests
 #: below keep the background pressure of 150 Pa at which their numbers were measured, where
-#: gas crosses the far field and the outlet acts; "auto" gives this drop 2000 Pa (the fast twin)
-COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5", "numerics.p_ref=150"]
+#: gas crosses the far field and the outlet acts; "auto" gives this drop 2000 Pa (the fast twin).
+#: The far field is closed unless a test opens it (OPEN; open is the default)
+COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5", "numerics.p_ref=150", "domain.far_field_open=false"]
 OPEN = "domain.far_field_open=true"
 
 
@@ -138,14 +139,16 @@ def test_fast_twin_the_strong_drop_against_its_reference():
     """Fast twin of the validate group "Strong evaporation against the 1D reference": at R/dx =
     5 the strong drop runs, with the open far field and the auto background pressure (2000 Pa),
     to where its reference reaches d^2/d0^2 = 0.1 (131 us) without a stop, budgets at round-off.
-    Measured: 0.028 of d0^2 behind the reference at the most (0.122 at the old 150 Pa); at
-    R/dx = 10, 0.011, inside the issue's bound of 0.02 (docs/model.md). At R/dx = 5 the bound
-    is not met, and the check says so; the bound here is the measurement's, so a regression shows."""
-    c = ve.strong_drop(5.0)
-    assert c.details["outlet"] >= 0 and abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
+    Measured: 0.028 of d0^2 behind the reference at the most (0.122 at 150 Pa), with the gas
+    compressed (the density row, expected: docs/model.md); the bounds here are the
+    measurements', so a regression shows."""
+    c, density = ve.strong_drop_checks(5.0)
+    assert abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
     assert c.details["d2_end"] < 0.14
     assert 0.0 < c.details["signed"] and c.measured < 0.035
     assert not c.passed and c.expected  # the bound of 0.02 holds from R/dx = 7.5: a known deficit here
+    # the compression that buys most of it: a gas particle 25 % over its density (measured), and said so
+    assert 0.2 < density.measured < 0.3 and not density.passed and density.expected
 
 
 def test_the_background_pressure_keeps_the_gas_on_the_receding_surface():
@@ -179,3 +182,22 @@ def test_the_open_far_field_of_a_sphere_keeps_its_budgets():
     assert sim.outlet > 0
     assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
     assert abs(sim.momentum_error()[1]) < 1e-12 * float(np.abs(s.m[f] * s.v[f, 1]).sum())
+
+
+def test_the_strong_drop_runs_on_its_physical_properties_alone():
+    """The issue's new user: physical properties, a far field and K = 1, every numerical key
+    at its default (sound speeds and p_r "auto", the far field open): the run goes on where
+    the closed far field stops (a gas particle through its walls at 40 us, R/dx = 5). At 60 us
+    its gas is at most 19 % over its density (measured: the compression of docs/model.md)."""
+    cfg = evapsph.load_config("single-evaporation", [*ve.STRONG_DROP, "domain.dx=4e-5"])
+    assert cfg.domain.far_field_open and cfg.numerics.p_ref == "auto" == cfg.numerics.sound_speed_gas
+    sim = evapsph.Simulation(cfg)
+    sim.advance(6e-5)
+    sim.check()
+    s = sim.state
+    assert float(np.abs(s.rho[s.phase == GAS] / cfg.gas.rho - 1.0).max()) < 0.25
+    assert s.m[s.phase == LIQUID].sum() / sim.liquid_mass0 < 0.6
+    closed = evapsph.Simulation(evapsph.load_config("single-evaporation", [*ve.STRONG_DROP, "domain.dx=4e-5",
+                                                                         "domain.far_field_open=false"]))
+    with pytest.raises(evapsph.SimulationUnstable, match="left the domain"):
+        closed.advance(6e-5)

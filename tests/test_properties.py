@@ -101,7 +101,8 @@ def _heptane_sphere(variable: bool, **evaporation):
     return evapsph.load_config({
         "liquid": {"fluid": "n-heptane", "T0": 300.0}, "gas": {"fluid": "nitrogen", "T0": 741.0},
         "droplets": [{"x": 0.0, "y": 4 * R, "radius": R}],
-        "domain": {"width": 4 * R, "height": 8 * R, "dx": 3e-5, "geometry": "axisymmetric", "far_field_radius": 4 * R},
+        "domain": {"width": 4 * R, "height": 8 * R, "dx": 3e-5, "geometry": "axisymmetric", "far_field_radius": 4 * R,
+                   "far_field_open": False},  # closed, as its numbers were measured
         "evaporation": {"enabled": True, "variable_properties": variable, **evaporation}})
 
 

@@ -53,10 +53,10 @@ class Domain(_Section):
         "gas's T0 and Y0 (a sphere about the axis in axisymmetric runs, a circle in planar ones), the exact outer "
         "boundary of the quasi-steady references; 0 = the box's walls", ge=0)
     far_field_open: bool = _f(
-        False, "-", "with far_field_radius: an open far field, an ambient reservoir: the gas next to it exchanges mass "
+        True, "-", "with far_field_radius: an open far field, an ambient reservoir: the gas next to it exchanges mass "
         "with it by its density excess, gas that crosses into it leaves, and gas particles refine "
-        "(physics/open_far_field.py; it slows the rate, docs/model.md); false: a closed wall, which the gas that a "
-        "strong drop's vapour displaces compresses")
+        "(physics/open_far_field.py, docs/model.md); false: a closed wall, which the gas that a strong drop's vapour "
+        "displaces compresses until the run stops")
     matched_radius: float = _f(
         0.0, "m", "with far_field_radius: the particles end at this radius from the (single) drop's centre, and the "
         "gas out to far_field_radius is the quasi-steady outer solution with Stefan flow, held on the walls there and "

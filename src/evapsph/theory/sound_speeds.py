@@ -32,8 +32,10 @@ force, proportional to p_r, pushes the gas into that room (the gas-liquid pair n
 attracts: :mod:`evapsph.physics.momentum`). Measured on the strong drop at R/dx = 5 and
 60 us (verification.evaporation.STRONG_DROP, reference d^2/d0^2 = 0.458): 0.708 at
 p_r = 0 (a gap opened and the evaporation nearly stopped), 0.542 at 150 Pa, 0.512 at
-500 Pa, 0.491 at 1000 Pa and 0.467 at 1900 Pa. A typed p_r keeps the gas's auto speed at
-rho_g c_g^2 >= margin x 2 p_r instead.
+500 Pa, 0.491 at 1000 Pa and 0.467 at 1900 Pa. Part of that is a compensation: the same
+p_r compresses the vapour-laden gas next to the drop (8-12 % at R/dx = 10), and its rho D
+rises with it (docs/model.md, "Strong evaporation"). A typed p_r keeps the gas's auto speed
+at rho_g c_g^2 >= margin x 2 p_r instead.
 
 The paper's water drop, for scale: u_c = 0.49 m/s gives c_l = 5.0 m/s (the paper's 5), and
 K u_s = 2.0 m/s at K = 100 gives c_g = 20 m/s (the paper's 20). The built-in cases give

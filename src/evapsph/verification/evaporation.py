@@ -270,7 +270,7 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
     (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
     largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the reference reaches
     ``d2_end``. Measured with the auto background pressure (2000 Pa): 0.028, 0.015, 0.011
-    and 0.012 at R/dx = 5, 7.5, 10 and 15 (docs/model.md, "Strong evaporation")."""
+    and 0.012 at R/dx = 5, 7.5, 10 and 15, most of it by the gas's compression (:func:`strong_drop_checks`; docs/model.md, "Strong evaporation")."""
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
 
@@ -289,10 +289,14 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
     ref = transient_drop(cfg, t_end=t_end, times=times)
     sim = Simulation(cfg)
     rows = [history_row(sim)]
+    excess = 0.0  # the gas's largest density excess from a quarter of the life on (after the start-up)
     for t in times[1:]:
         sim.advance(float(t))
         sim.check()
         rows.append(history_row(sim))
+        if t >= 0.25 * t_end:
+            gas = sim.state.phase == GAS
+            excess = max(excess, float(np.abs(sim.state.rho[gas] / cfg.gas.rho - 1.0).max()))
     d2 = np.array([r["d2"] for r in rows])
     d2 /= d2[0]
     ref_d2 = ref["d2"] / ref["d2"][0]
@@ -304,10 +308,26 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
               details={"at_t": float(times[k]), "signed": float(diff[k]), "t_end": t_end, "steps": sim.step_count,
                        "particles": sim.state.n, "outlet": sim.outlet, "refinements": sim.refinements,
                        "mass_budget": sim.mass_error(), "vapour_budget": sim.vapour_error(),
-                       "d2_end": float(d2[-1])})
+                       "d2_end": float(d2[-1]), "gas_density_excess": excess})
     if R_over_dx < 7.5:
         c.expected = (f"the bound holds from R/dx = 7.5 (0.015 there, 0.011 at 10); at R/dx = {R_over_dx:g} the "
                       "drop's last stage has a few spacings across it")
     # a profile panel per resolution: the SPH points beside the reference's line
     c.series = {"t [us]": times * 1e6, "SPH d^2/d0^2": d2, "1D reference d^2/d0^2, exact": ref_d2}
     return c
+
+
+def strong_drop_checks(R_over_dx: float = 10.0) -> list[Check]:
+    """The strong drop's deviation from its reference (:func:`strong_drop`) and, beside it,
+    the weak compressibility it was bought with: the gas's largest density excess from a
+    quarter of the life on, against the 3 % a weakly compressible gas should keep. The auto
+    background pressure that pushes the gas after the receding surface also compresses the
+    vapour-laden gas next to the drop, and its larger rho D is most of the agreement: with
+    rho D at the reference density the deviation at R/dx = 10 is 0.051, not 0.011 (measured;
+    docs/model.md, "Strong evaporation")."""
+    c = strong_drop(R_over_dx)
+    d = Check(f"strong drop R/dx = {R_over_dx:g}: the gas's largest density excess from a quarter of its life on",
+              c.details["gas_density_excess"], 0.0, 0.03, kind="max",
+              expected="the auto background pressure compresses the vapour-laden gas next to the drop; its larger "
+                       "rho D is most of the d^2 agreement in the row above (0.051 at R/dx = 10 with rho D at rho_g)")
+    return [c, d]

@@ -324,7 +324,7 @@ def _evaporation_groups(quick: bool) -> list:
              lambda: guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0])),
             ("Strong evaporation against the 1D reference (planar, Y_s = 0.67, rho_l/rho_g = 10, the open far field)",
              lambda: [c for n in ((5.0,) if quick else (7.5, 10.0, 15.0))
-                      for c in guard(f"strong drop R/dx = {n:g}", lambda n=n: [ve.strong_drop(n)])])]
+                      for c in guard(f"strong drop R/dx = {n:g}", lambda n=n: ve.strong_drop_checks(n))])]
 
 
 def _plot_group(out: Path, title: str, checks: list[Check]):
