@@ -13,11 +13,9 @@ from evapsph.physics.open_far_field import exchange_pair, leaving
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.verification import evaporation as ve
 
-#: the strong drop at R/dx = 5 (dx = 0.04 mm): 1450 fluid particles. The mechanism tests
-#: below keep the background pressure of 150 Pa at which their numbers were measured, where
-#: gas crosses the far field and the outlet acts; "auto" gives this drop 2000 Pa (the fast twin).
-#: The far field is closed unless a test opens it (OPEN; open is the default)
-COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5", "numerics.p_ref=150", "domain.far_field_open=false"]
+#: the strong drop at R/dx = 5 (dx = 0.04 mm): 1450 fluid particles, its far field closed
+#: unless a test opens it (OPEN; open is the default)
+COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5", "domain.far_field_open=false"]
 OPEN = "domain.far_field_open=true"
 
 
@@ -137,18 +135,20 @@ def test_the_start_up_is_what_carries_the_strong_drop_past_its_first_microsecond
 
 def test_fast_twin_the_strong_drop_against_its_reference():
     """Fast twin of the validate group "Strong evaporation against the 1D reference": at R/dx =
-    5 the strong drop runs, with the open far field and the auto background pressure (2000 Pa),
-    to where its reference reaches d^2/d0^2 = 0.1 (131 us) without a stop, budgets at round-off.
-    Measured: 0.028 of d0^2 behind the reference at the most (0.122 at 150 Pa), with the gas
-    compressed (the density row, expected: docs/model.md); the bounds here are the
+    5 the strong drop runs, with the default open far field and p_r, to where its reference
+    reaches d^2/d0^2 = 0.1 (131 us) without a stop, budgets at round-off. Measured: 0.122 of
+    d0^2 behind the reference at the end, a gas particle 9.3 % over its density; with
+    ``p_ref = "auto"`` 0.028 and 25 %, the compression of docs/model.md. Both rows are
+    marked expected (the issue's bound is 0.02 at R/dx = 10); the bounds here are the
     measurements', so a regression shows."""
     c, density = ve.strong_drop_checks(5.0)
     assert abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
-    assert c.details["d2_end"] < 0.14
-    assert 0.0 < c.details["signed"] and c.measured < 0.035
-    assert not c.passed and c.expected  # the bound of 0.02 holds from R/dx = 7.5: a known deficit here
-    # the compression that buys most of it: a gas particle 25 % over its density (measured), and said so
-    assert 0.2 < density.measured < 0.3 and not density.passed and density.expected
+    assert c.details["d2_end"] < 0.25
+    assert 0.0 < c.details["signed"] and c.measured < 0.13
+    assert not c.passed and c.expected
+    assert 0.05 < density.measured < 0.12 and not density.passed and density.expected
+    auto, compressed = ve.strong_drop_checks(5.0, ['numerics.p_ref="auto"'])
+    assert auto.measured < 0.035 and 0.2 < compressed.measured < 0.3
 
 
 def test_the_background_pressure_keeps_the_gas_on_the_receding_surface():
@@ -186,16 +186,15 @@ def test_the_open_far_field_of_a_sphere_keeps_its_budgets():
 
 def test_the_strong_drop_runs_on_its_physical_properties_alone():
     """The issue's new user: physical properties, a far field and K = 1, every numerical key
-    at its default (sound speeds and p_r "auto", the far field open): the run goes on where
-    the closed far field stops (a gas particle through its walls at 40 us, R/dx = 5). At 60 us
-    its gas is at most 19 % over its density (measured: the compression of docs/model.md)."""
+    at its default (sound speeds "auto", the far field open): the run goes on where the
+    closed far field stops (a gas particle through its walls at 53 us, R/dx = 5)."""
     cfg = evapsph.load_config("single-evaporation", [*ve.STRONG_DROP, "domain.dx=4e-5"])
-    assert cfg.domain.far_field_open and cfg.numerics.p_ref == "auto" == cfg.numerics.sound_speed_gas
+    assert cfg.domain.far_field_open and cfg.numerics.sound_speed_gas == "auto" and cfg.numerics.p_ref == 150.0
     sim = evapsph.Simulation(cfg)
     sim.advance(6e-5)
     sim.check()
     s = sim.state
-    assert float(np.abs(s.rho[s.phase == GAS] / cfg.gas.rho - 1.0).max()) < 0.25
+    assert float(np.abs(s.rho[s.phase == GAS] / cfg.gas.rho - 1.0).max()) < 0.1
     assert s.m[s.phase == LIQUID].sum() / sim.liquid_mass0 < 0.6
     closed = evapsph.Simulation(evapsph.load_config("single-evaporation", [*ve.STRONG_DROP, "domain.dx=4e-5",
                                                                          "domain.far_field_open=false"]))

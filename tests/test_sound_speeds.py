@@ -38,7 +38,7 @@ def test_auto_background_pressure_is_the_largest_the_gas_stiffness_allows(geomet
     s = sound_speeds(cfg)
     assert s.p_ref == pytest.approx(cfg.gas.rho * c * c / (2 * margin), rel=1e-15)
     assert s.p_ref == pytest.approx(150.0, rel=1e-12) and s.why_p_ref == f"rho_g c_g^2 / (2 x {margin:g})"
-    strong = sound_speeds(evapsph.load_config("single-evaporation", list(STRONG_DROP)))
+    strong = sound_speeds(evapsph.load_config("single-evaporation", [*STRONG_DROP, 'numerics.p_ref="auto"']))
     assert (strong.gas, strong.p_ref) == (80.0, 2000.0)
 
 

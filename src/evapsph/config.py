@@ -185,8 +185,9 @@ class Numerics(_Section):
     # "auto": the largest p_r the gas's stiffness bound allows at its sound speed,
     # rho_g c_g^2 / (2 x margin) (theory/sound_speeds.py): 150 Pa for the paper's air at 20 m/s
     p_ref: BackgroundPressure = _f(
-        "auto", "Pa", "background pressure p_r of eq. 8, or \"auto\": rho_g c_g^2 / (2 x 1.6) planar, / (2 x 3.6) "
-        "axisymmetric, the largest the gas's stability allows; it is what keeps the gas on a receding interface")
+        150.0, "Pa", "background pressure p_r of eq. 8, or \"auto\": rho_g c_g^2 / (2 x 1.6) planar, / (2 x 3.6) "
+        "axisymmetric, the largest the gas's stability allows (it keeps the gas closer to a receding interface, "
+        "but compresses vapour-laden gas, and at a low c_g its step can be unstable; docs/model.md)")
     shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
     pressure_average: Literal["volume", "density"] = _f(

@@ -23,10 +23,11 @@ at 15 m/s) and 3.6 x 2 p_r in axisymmetric ones (30 m/s: at 20 m/s the gas rings
 sphere's poles went unstable). A case with no speed at all keeps a floor of 1 m/s. What was
 chosen and why goes to ``run.log``.
 
-The background pressure ``numerics.p_ref = "auto"`` (the default) is the largest that
-bound allows at the gas's sound speed, p_r = rho_g c_g^2 / (2 x margin), and the liquid's
-auto speed keeps the same margin over its own bound, rho_l c_l^2 >= margin x 2 p_r. p_r is
-what keeps the gas on a receding interface. A liquid particle that evaporates keeps its
+The background pressure is 150 Pa by default, the paper's. ``numerics.p_ref = "auto"``
+(an option) takes the largest that bound allows at the gas's sound speed,
+p_r = rho_g c_g^2 / (2 x margin): 150 Pa for air at the paper's 20 and 30 m/s. Either way
+the liquid's auto speed keeps the same margin over its own bound, rho_l c_l^2 >= margin x
+2 p_r. p_r is what keeps the gas on a receding interface. A liquid particle that evaporates keeps its
 place and gives up its volume, and only the pressure imbalance of the volume-weighted pair
 force, proportional to p_r, pushes the gas into that room (the gas-liquid pair never
 attracts: :mod:`evapsph.physics.momentum`). Measured on the strong drop at R/dx = 5 and
@@ -34,8 +35,11 @@ attracts: :mod:`evapsph.physics.momentum`). Measured on the strong drop at R/dx 
 p_r = 0 (a gap opened and the evaporation nearly stopped), 0.542 at 150 Pa, 0.512 at
 500 Pa, 0.491 at 1000 Pa and 0.467 at 1900 Pa. Part of that is a compensation: the same
 p_r compresses the vapour-laden gas next to the drop (8-12 % at R/dx = 10), and its rho D
-rises with it (docs/model.md, "Strong evaporation"). A typed p_r keeps the gas's auto speed
-at rho_g c_g^2 >= margin x 2 p_r instead.
+rises with it (docs/model.md, "Strong evaporation"). And where the Mach rule gives a low c_g,
+"auto" gives a low p_r and a long step that is not stable: the 0.3 mm water drop of the user
+guide at K = 1 (c_g = 5 m/s, p_r = 9.4 Pa) had a liquid particle 83 % over its density at
+0.7 ms, where the default's 150 Pa asks c_g = 20 m/s and runs. So it is not the default. A
+number for p_r keeps the gas's auto speed at rho_g c_g^2 >= margin x 2 p_r.
 
 The paper's water drop, for scale: u_c = 0.49 m/s gives c_l = 5.0 m/s (the paper's 5), and
 K u_s = 2.0 m/s at K = 100 gives c_g = 20 m/s (the paper's 20). The built-in cases give

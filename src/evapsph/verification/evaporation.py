@@ -246,7 +246,7 @@ STRONG_DROP = ("domain.width=2.4e-3", "domain.height=2.4e-3", "domain.dx=2e-5", 
                "liquid.rho=10", "gas.rho=1", "gas.D=2e-3", "liquid.T0=344.24", "gas.T0=344.24",
                "liquid.molar_mass=0.029", f"liquid.latent_heat={1000 * 8.314 / 0.029!r}", "liquid.boiling_point=400",
                "evaporation.heat_transfer=false", EXACT,
-               'numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"', 'numerics.p_ref="auto"')
+               'numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"')
 
 
 def strong_cell(geometry: str = "planar", Y_s: float = 0.667, ratio: float = 10.0) -> list[str]:
@@ -269,8 +269,10 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
     """The strong drop (:data:`STRONG_DROP`, with the open far field) against its 1D reference
     (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
     largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the reference reaches
-    ``d2_end``. Measured with the auto background pressure (2000 Pa): 0.028, 0.015, 0.011
-    and 0.012 at R/dx = 5, 7.5, 10 and 15, most of it by the gas's compression (:func:`strong_drop_checks`; docs/model.md, "Strong evaporation")."""
+    ``d2_end``. Measured at the default p_r = 150 Pa: 0.122 and 0.071 at R/dx = 5 and 10, the
+    SPH drop behind; with ``numerics.p_ref = "auto"`` (2000 Pa) 0.028, 0.015, 0.011 and 0.012 at
+    R/dx = 5, 7.5, 10 and 15, most of it by the gas's compression (:func:`strong_drop_checks`;
+    docs/model.md, "Strong evaporation")."""
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
 
@@ -309,25 +311,24 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
                        "particles": sim.state.n, "outlet": sim.outlet, "refinements": sim.refinements,
                        "mass_budget": sim.mass_error(), "vapour_budget": sim.vapour_error(),
                        "d2_end": float(d2[-1]), "gas_density_excess": excess})
-    if R_over_dx < 7.5:
-        c.expected = (f"the bound holds from R/dx = 7.5 (0.015 there, 0.011 at 10); at R/dx = {R_over_dx:g} the "
-                      "drop's last stage has a few spacings across it")
+    c.expected = ("the particles' gas lags the receding surface and the 1D reference's inflowing air "
+                  "(docs/model.md, 'Strong evaporation'); a known deficit")
     # a profile panel per resolution: the SPH points beside the reference's line
     c.series = {"t [us]": times * 1e6, "SPH d^2/d0^2": d2, "1D reference d^2/d0^2, exact": ref_d2}
     return c
 
 
-def strong_drop_checks(R_over_dx: float = 10.0) -> list[Check]:
+def strong_drop_checks(R_over_dx: float = 10.0, overrides=()) -> list[Check]:
     """The strong drop's deviation from its reference (:func:`strong_drop`) and, beside it,
-    the weak compressibility it was bought with: the gas's largest density excess from a
-    quarter of the life on, against the 3 % a weakly compressible gas should keep. The auto
-    background pressure that pushes the gas after the receding surface also compresses the
-    vapour-laden gas next to the drop, and its larger rho D is most of the agreement: with
-    rho D at the reference density the deviation at R/dx = 10 is 0.051, not 0.011 (measured;
-    docs/model.md, "Strong evaporation")."""
-    c = strong_drop(R_over_dx)
+    its weak compressibility: the gas's largest density excess from a quarter of the life on,
+    against the 3 % a weakly compressible gas should keep. The vapour-laden gas next to the
+    drop compresses, more so at a higher background pressure, and the transfer's rho D rises
+    with it: at ``p_ref = "auto"`` that is most of the d^2 agreement (with rho D at the
+    reference density the deviation at R/dx = 10 is 0.051, not 0.011; measured, docs/model.md,
+    "Strong evaporation")."""
+    c = strong_drop(R_over_dx, overrides=overrides)
     d = Check(f"strong drop R/dx = {R_over_dx:g}: the gas's largest density excess from a quarter of its life on",
               c.details["gas_density_excess"], 0.0, 0.03, kind="max",
-              expected="the auto background pressure compresses the vapour-laden gas next to the drop; its larger "
-                       "rho D is most of the d^2 agreement in the row above (0.051 at R/dx = 10 with rho D at rho_g)")
+              expected="the vapour-laden gas next to the drop compresses, the more the higher p_r "
+                       "(docs/model.md, 'Strong evaporation'); a known deficit")
     return [c, d]
