@@ -268,11 +268,11 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
                 overrides=()) -> Check:
     """The strong drop (:data:`STRONG_DROP`, with the open far field) against its 1D reference
     (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
-    largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the reference reaches
-    ``d2_end``. Measured at the default p_r = 150 Pa: 0.122, 0.071, 0.071 and 0.061 at R/dx = 5, 7.5, 10 and 15, the
-    SPH drop behind; with ``numerics.p_ref = "auto"`` (2000 Pa) 0.028, 0.015, 0.011 and 0.012 at
-    R/dx = 5, 7.5, 10 and 15, most of it by the gas's compression (:func:`strong_drop_checks`;
-    docs/model.md, "Strong evaporation")."""
+    largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the
+    reference reaches ``d2_end``. Measured at the default p_r = 150 Pa: 0.122, 0.071, 0.071 and
+    0.061 at R/dx = 5, 7.5, 10 and 15, the SPH drop behind; with ``numerics.p_ref = "auto"``
+    (2000 Pa) 0.028, 0.015, 0.011 and 0.012, most of it by the gas's compression
+    (:func:`strong_drop_checks`; docs/model.md, "Strong evaporation")."""
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
 
