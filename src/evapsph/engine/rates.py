@@ -330,14 +330,14 @@ def _force_pass(AXIS):
             if AXIS:
                 hoop[i, 0] = hx
                 hoop[i, 1] = hy
-            if do_csf and marangoni:
-                ax, ay = csf_acceleration(sigma_loc[i], kappa[i], csf_grad[i, 0], csf_grad[i, 1], rho_liquid, rho_gas)
-                acc_st[i, 0] = ax + acc_m[i, 0]
-                acc_st[i, 1] = ay + acc_m[i, 1]
-            elif do_csf:
-                kap = kappa[i]
-                acc_st[i, 0], acc_st[i, 1] = csf_acceleration(sigma, kap, csf_grad[i, 0], csf_grad[i, 1],
-                                                              rho_liquid, rho_gas)
+            if do_csf:
+                ax, ay = csf_acceleration(sigma_loc[i] if marangoni else sigma, kappa[i], csf_grad[i, 0],
+                                          csf_grad[i, 1], rho_liquid, rho_gas)
+                if marangoni:
+                    ax += acc_m[i, 0]
+                    ay += acc_m[i, 1]
+                acc_st[i, 0] = ax
+                acc_st[i, 1] = ay
             else:
                 acc_st[i, 0] = 0.0
                 acc_st[i, 1] = 0.0

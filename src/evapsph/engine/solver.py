@@ -296,7 +296,7 @@ class Simulation(Transport, Topology, Restart, Audits):
 
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one step (at most ``dt_max``); returns the step taken."""
-        s, num = self.state, self.cfg.numerics
+        s = self.state
         # 1-3: neighbours and kernel values, surface tension, forces (frozen: no flow)
         if self.frozen:
             self.refresh_neighbours()

@@ -14,10 +14,8 @@ import math
 
 from numba import njit
 
-from evapsph.theory.solutions import wet_bulb
-from evapsph.theory.outflow import surface_bound
+from evapsph.theory.outflow import case_wet_bulb, surface_bound
 from evapsph.theory.sound_speeds import sound_speeds
-from evapsph.physics.saturation import Saturation
 
 from evapsph.physics.phases import BOUNDARY
 
@@ -66,12 +64,9 @@ def largest_sigma(cfg, heat: bool = False) -> float:
     liq, gas, tables = cfg.liquid, cfg.gas, cfg.property_tables
     if liq.sigma_T != 0.0:
         temps = [liq.T0, gas.T0]
-        if heat:
-            try:
-                temps.append(wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D),
-                                      Saturation.from_config(cfg), gas.Y0)[0])
-            except ValueError:  # no wet bulb (a saturated gas)
-                pass
+        wb = case_wet_bulb(cfg) if heat else None
+        if wb is not None:
+            temps.append(wb[0])
         return max(liq.sigma + liq.sigma_T * (T - liq.T0) for T in temps)
     if tables is not None:
         return max(liq.sigma, float(max(tables["sigma"])))

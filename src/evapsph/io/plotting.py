@@ -300,8 +300,7 @@ def run_reference(run: RunData) -> dict[str, np.ndarray] | None:
 def d2_figure(run: RunData, path: Path) -> Path:
     """d^2/d0^2 with the theory lines (Fig. 13), and the liquid and surface temperatures
     with the wet-bulb limit."""
-    from evapsph.theory import solutions as th
-    from evapsph.physics.saturation import Saturation
+    from evapsph.theory.outflow import case_wet_bulb
 
     plt = pyplot()
     h = run.history
@@ -319,14 +318,9 @@ def d2_figure(run: RunData, path: Path) -> Path:
     ax.set_title(f"{run.config.run.name}: d^2 against time (the paper's Fig. 13)", fontsize=9)
     ax.legend(fontsize=7)
     cfg = run.config
-    liq, gas = cfg.liquid, cfg.gas
-    T_wb = None
-    if cfg.evaporation.heat_transfer:  # without heat transfer the liquid keeps its temperature
-        try:
-            T_wb, _ = th.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D),
-                                  Saturation.from_config(cfg), gas.Y0)
-        except ValueError:  # no wet bulb (a saturated gas): no line
-            T_wb = None
+    # without heat transfer the liquid keeps its temperature; a saturated gas has no wet bulb
+    wb = case_wet_bulb(cfg) if cfg.evaporation.heat_transfer else None
+    T_wb = wb[0] if wb is not None else None
     axT.plot(t, h["liquid_T_mean"], "k-", label="liquid, mean")
     axT.plot(t, h["liquid_T_min"], "k:", label="liquid, min")
     if "interface_T_mean" in h:

@@ -68,18 +68,23 @@ def stefan_outflow(cfg) -> Outflow | None:
     return Outflow(u_s, R, R_inf, Y_s, life, outflow(top) if top > Y_s else u_s)
 
 
+def case_wet_bulb(cfg) -> tuple[float, float] | None:
+    """(T_wb, Y_s(T_wb)) of the case (:func:`evapsph.theory.solutions.wet_bulb` with the gas's
+    T0, c_p, Y0 and Lewis number k / (rho c_p D), the liquid's latent heat and saturation law);
+    None where the gas is saturated (no wet bulb)."""
+    liq, gas = cfg.liquid, cfg.gas
+    try:
+        return theory.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D),
+                               Saturation.from_config(cfg), gas.Y0)
+    except ValueError:
+        return None
+
+
 def surface_bound(cfg, heat: bool) -> float:
     """The largest vapour mass fraction the gas can hold in a run: the saturation at the
     liquid's initial temperature, at its wet bulb (with heat transfer, where a cold drop
     heats to) and the gas's own Y0. It sets the Stefan factor of the diffusion limit."""
-    sat = Saturation.from_config(cfg)
-    top = max(float(sat(cfg.liquid.T0)), cfg.gas.Y0)
-    if heat:
-        liq, gas = cfg.liquid, cfg.gas
-        try:
-            top = max(top, theory.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D), sat,
-                                    gas.Y0)[1])
-        except ValueError:  # no wet bulb (a saturated gas)
-            pass
-    return top
+    top = max(float(Saturation.from_config(cfg)(cfg.liquid.T0)), cfg.gas.Y0)
+    wb = case_wet_bulb(cfg) if heat else None
+    return max(top, wb[1]) if wb is not None else top
 

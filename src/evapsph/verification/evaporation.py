@@ -19,6 +19,7 @@ from evapsph.config import load_config
 from evapsph.engine.geometry import build_particles, mirror_map
 from evapsph.engine.solver import Simulation
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
+from evapsph.theory.outflow import case_wet_bulb
 from evapsph.theory.sound_speeds import background_pressure
 from evapsph.verification.checks import Check
 
@@ -217,7 +218,7 @@ def moving_drop(dx: float = 4e-5, t_end: float = 5e-3, samples: int = 25,
     T_hi, T_lo = np.nanmax(hist["interface_T_max"][1:]), np.nanmin(hist["interface_T_min"][1:])
     sat = sim.saturation
     bounds = [th.lifetime_2d(R[0], R_inf, liq.rho, gas.rho, gas.D, float(sat(T)), gas.Y0) for T in (T_hi, T_lo)]
-    T_wb, _ = th.wet_bulb(gas.T0, gas.cp, liq.latent_heat, gas.k / (gas.rho * gas.cp * gas.D), sat, gas.Y0)
+    T_wb, _ = case_wet_bulb(cfg)
     dT = np.diff(hist["liquid_T_mean"])
     checks = [
         Check("moving drop: d^2 decreases (d2_end/d2_0)", float(hist["d2"][-1] / hist["d2"][0]), 1.0, 1.0 - 1e-9,
