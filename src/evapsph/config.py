@@ -265,6 +265,10 @@ class Evaporation(_Section):
     reservoir_exchange: Literal["interface", "centre"] = _f(
         "interface", "-", "Y_s (liquid) and the wall T, Y held at the interface: pair coefficient doubled, gas-side "
         "resistance only, as harmonic k gives for k_l >> k_g (default); 'centre': at the particle centres (eq. 10 as printed)")
+    phase_change_volume: Literal["fixed", "exchanged"] = _f(
+        "fixed", "-", "fixed: a particle keeps its volume through a transfer, its density follows its mass (eq. 3); "
+        "exchanged: the liquid's volume goes with its evaporated mass to the gas particle that takes it, so the gas "
+        "follows the receding surface (docs/model.md section 2; frozen runs keep fixed)")
     vapour_enthalpy: bool = _f(False, "-", "gas particles also receive the vapour's sensible heat (T_l - T_g) mdot/m_g")
     variable_properties: bool = _f(
         False, "-", "the conductivity, viscosity and heat capacity of each phase, the gas's diffusivity and the surface "

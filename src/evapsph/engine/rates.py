@@ -36,7 +36,7 @@ from numba import njit, prange
 
 from evapsph.engine.neighbours import entry, image
 from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
-from evapsph.physics.continuity import density_rate_pair
+from evapsph.physics.continuity import density_mass, density_rate_pair
 from evapsph.physics.energy import conduction_pair, latent_rate
 from evapsph.physics.enthalpy import heat_capacity
 from evapsph.physics.radiation import net_flux
@@ -493,6 +493,7 @@ def _transport_pass(AXIS):
         stefan_mode = model.stefan_mode
         h_v = model.h_v
         vapour_enthalpy = model.vapour_enthalpy
+        room_exchange = model.room_exchange
         rho_ref_gas = model.rho_ref_gas
         hv_table = model.hv_table
         variable = model.variable
@@ -507,6 +508,7 @@ def _transport_pass(AXIS):
         interface = out.interface
         ptr = out.ptr
         hv_used = out.hv_used
+        mrho = out.mrho
         for i in prange(m.size):
             ph_i = phase[i]
             m_i = m[i]
@@ -523,6 +525,7 @@ def _transport_pass(AXIS):
             px = 0.0
             py = 0.0
             vd = 0.0
+            mr = 0.0
             flag = 0
             for k in range(start[i], end[i]):
                 gk = g[k]
@@ -570,12 +573,18 @@ def _transport_pass(AXIS):
                 dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
                 md += dm
                 vd += dm
+                if room_exchange and (ph_i == LIQUID or ph_j == LIQUID):
+                    # the liquid's volume goes with its mass (physics/continuity.py)
+                    mr += density_mass(dm, ph_i == GAS, rho_i, rho[j])
+                else:
+                    mr += dm
                 if exchange > 0.0 and (ph_i == BOUNDARY or ph_j == BOUNDARY):
                     if ph_i == GAS:
                         de = exchange_pair(exchange, m_i / rho_i, m[j] / rho[j], F, rho_i, rho_ref_gas)
                     else:
                         de = -exchange_pair(exchange, m[j] / rho[j], m_i / rho_i, F, rho[j], rho_ref_gas)
                     md += de
+                    mr += de
                     if de > 0.0:
                         vd += de * Y[j]
                         px += de * sj * v[j, 0]
@@ -595,6 +604,7 @@ def _transport_pass(AXIS):
                     py += dm * viy
             qdot[i] = q
             mdot[i] = md
+            mrho[i] = mr
             vdot[i] = vd
             ptr[i, 0] = px
             ptr[i, 1] = py

@@ -98,6 +98,7 @@ class TransportModel(NamedTuple):
     stefan_mode: int           # the Stefan factor's Y* (mass_transfer.STEFAN_Y)
     h_v: float                 # latent heat, where there is no table
     vapour_enthalpy: bool
+    room_exchange: bool        # phase_change_volume = "exchanged": the liquid's room goes with its mass
     rho_ref_gas: float         # the open far field's reference density
     hv_table: np.ndarray       # h_v(T) on a grid of 1/T (empty: h_v)
     variable: bool             # k and D per particle (variable_properties) instead of by phase
@@ -116,7 +117,9 @@ class LocalProperties(NamedTuple):
 class TransportRates(NamedTuple):
     """The transport pass's outputs, per particle: heat rate of conduction, mass rate,
     its vapour part, dT/dt, the interface flag, the momentum the transferred mass
-    carries, and the latent heat a liquid particle's transfer took."""
+    carries, the latent heat a liquid particle's transfer took, and the part of the mass
+    rate that changes the density (all of it unless ``phase_change_volume = "exchanged"``,
+    :mod:`evapsph.physics.continuity`)."""
     qdot: np.ndarray
     mdot: np.ndarray
     vdot: np.ndarray
@@ -124,3 +127,4 @@ class TransportRates(NamedTuple):
     interface: np.ndarray
     ptr: np.ndarray
     hv_used: np.ndarray
+    mrho: np.ndarray

@@ -204,5 +204,5 @@ def stage_rates(k, f, wk, fl, cp, rates, st, src, vcp, ht):
         if ph != GAS:
             evaporated -= wk * md
             latent -= wk * md * hv_used[i]
-        src[i] += wk * rho[i] * md / m[i]
+        src[i] += wk * rho[i] * (f * rates.mrho[i]) / m[i]
     return absorbed, vapour, wall_heat, evaporated, sensible, latent

@@ -106,7 +106,7 @@ def integrate_transfer(dt, f, fl, rates, cp, frozen, drho, vcp, ht):
         else:
             evaporated -= dt * md
             latent -= dt * md * hv_used[i]
-        src = rho[i] * md / m[i]
+        src = rho[i] * (f * rates.mrho[i]) / m[i]
         if frozen:
             rho[i] += dt * src
         else:
@@ -150,6 +150,7 @@ class Transport:
         self.qdot = np.zeros(n)
         self.mdot = np.zeros(n)
         self.vdot = np.zeros(n)       # the vapour part of mdot
+        self.mrho = np.zeros(n)       # the part of mdot that changes the density (phase_change_volume)
         self.hv_used = np.zeros(n)    # the latent heat each liquid particle's transfer took
         self.surface_area = np.zeros(n)  # the interface area each liquid particle carries (radiation)
         self.qrad = np.zeros(n)       # the radiation each liquid particle absorbs [W/m]
@@ -194,7 +195,8 @@ class Transport:
             self.k_pair[LIQUID, BOUNDARY] = self.k_pair[BOUNDARY, LIQUID] = 4.0 * self.props.k[LIQUID]
         self.transport_model = TransportModel(
             self.k_pair, self.props.cp, self.props.D, self.eta2, self.reservoir, ev.heat_transfer, ev.mass_transfer,
-            STEFAN_Y[ev.stefan_Y], cfg.liquid.latent_heat, ev.vapour_enthalpy, self.props.rho_ref[GAS], self.hv_table,
+            STEFAN_Y[ev.stefan_Y], cfg.liquid.latent_heat, ev.vapour_enthalpy,
+            ev.phase_change_volume == "exchanged" and not self.frozen, self.props.rho_ref[GAS], self.hv_table,
             self.variable_properties, self.variable_cp, self.h_tables)
         self.limits = fixed_limits(cfg, self.h, heat=ev.heat_transfer, mass=ev.mass_transfer)
         if self.frozen:
@@ -236,7 +238,7 @@ class Transport:
 
     def rates(self) -> TransportRates:
         """The transport pass's outputs (:class:`evapsph.engine.records.TransportRates`)."""
-        return TransportRates(self.qdot, self.mdot, self.vdot, self.dT, self.interface, self.ptr, self.hv_used)
+        return TransportRates(self.qdot, self.mdot, self.vdot, self.dT, self.interface, self.ptr, self.hv_used, self.mrho)
 
     def compute_transfer(self):
         """Y_s(T_l), then the transport pass (eqs. 5, 6, 10, 12)."""

@@ -4,6 +4,17 @@
 
 The first term is valid across the density jump (each particle's volume follows the
 flow); the second is the mass source of interfacial transfer (zero without evaporation).
+
+Which part of a transfer changes the density (``evaporation.phase_change_volume``, not in
+the paper). ``"fixed"`` (default, eq. 3 as written): all of it; each particle keeps its
+volume through a transfer. An evaporating liquid particle then thins in place and its
+room is a void until the pressure closes it: the strong drop's gas stood 1.35-1.5 dx off
+the liquid (docs/model.md, "Strong evaporation"). ``"exchanged"``: across a gas-liquid pair
+the liquid's volume goes with its mass, dm / rho_l, to the gas particle that takes it
+(:func:`density_mass`); the liquid keeps its density and the gas particle's density rises by
+dm (1 - rho_g / rho_l) / V_g only, so a gas particle that passes its vapour on outward (eq.
+12) thins by the room it took over and is drawn after the receding surface. The pair's
+volumes change by -dm / rho_l and +dm / rho_l: the transfer moves volume and creates none.
 """
 from __future__ import annotations
 
@@ -20,3 +31,11 @@ def density_rate_pair(rho_i, V_j, g, rx, ry, uijx, uijy):
 def density_source(rho_i, m_i, mdot_i):
     """Mass-source term rho_i mdot_i / m_i of eq. (3)."""
     return rho_i * mdot_i / m_i
+
+
+@njit(cache=True, inline="always")
+def density_mass(dm, gas_side, rho_i, rho_liquid):
+    """The part of a gas-liquid pair's mass dm (gained by i; negative: lost) that changes
+    i's density when the liquid's volume goes with its mass (``phase_change_volume =
+    "exchanged"``): none on the liquid side, dm (1 - rho_i / rho_l) on the gas side."""
+    return dm * (1.0 - rho_i / rho_liquid) if gas_side else 0.0

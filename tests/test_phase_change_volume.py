@@ -1,0 +1,67 @@
+"""Which part of a transfer changes the density (``[evaporation] phase_change_volume``,
+physics/continuity.py): "fixed" (eq. 3, the default) or "exchanged" (the liquid's volume
+goes with its evaporated mass to the gas that takes it)."""
+import numpy as np
+import pytest
+
+import evapsph
+from evapsph.physics.continuity import density_mass
+from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
+from evapsph.verification import evaporation as ve
+
+#: the strong drop at R/dx = 5 (dx = 0.04 mm), its far field open (the default)
+COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5"]
+EXCHANGED = 'evaporation.phase_change_volume="exchanged"'
+
+
+def test_the_liquid_side_keeps_its_density_and_the_gas_side_takes_the_liquids_room():
+    dm = 3.0e-9
+    assert density_mass(-dm, False, 10.0, 1.0) == 0.0
+    assert density_mass(dm, True, 1.0, 10.0) == pytest.approx(0.9 * dm, rel=1e-15)
+    # condensation: the gas gives up the room the liquid takes
+    assert density_mass(-dm, True, 1.0, 10.0) == pytest.approx(-0.9 * dm, rel=1e-15)
+
+
+def _transfer(sets):
+    sim = evapsph.Simulation(evapsph.load_config("single-evaporation", COARSE + sets))
+    sim.advance(4e-6)
+    sim.compute_transfer()
+    return sim
+
+
+def test_exchanged_the_transfer_moves_volume_and_creates_none():
+    """Per particle the density changes by rho mrho / m, so the transfer changes the volume
+    m / rho at (mdot - mrho) / rho: summed over the fluid that is zero to round-off with the
+    exchange (what a liquid particle gives up, its gas neighbours take over), and zero
+    particle by particle without it (each keeps its volume)."""
+    sim = _transfer([EXCHANGED])
+    s = sim.state
+    fluid = s.phase != BOUNDARY
+    liq = s.phase == LIQUID
+    vol = (sim.mdot - sim.mrho)[fluid] / s.rho[fluid]
+    given = float(-vol[liq[fluid]].sum())
+    assert given > 0.0
+    assert abs(float(vol.sum())) < 1e-12 * given
+    assert np.all(sim.mrho[liq] == 0.0)  # the liquid keeps its density
+    taken = (s.phase == GAS) & (sim.interface == 2)
+    assert np.all(sim.mrho[taken] < sim.mdot[taken]) and np.any(sim.mrho[taken] > 0.0)
+    fixed = _transfer([])
+    assert np.array_equal(fixed.mrho, fixed.mdot)
+
+
+def test_fast_twin_exchanged_the_gas_follows_the_receding_surface():
+    """The strong drop at R/dx = 5 with the liquid's volume exchanged, to where its
+    reference reaches d^2/d0^2 = 0.1: budgets at round-off, and the deviation that the
+    default's gap (0.122 behind, test_open_far_field) leaves falls to 0.018, the SPH
+    drop now ahead (measured; at R/dx = 7.5 and 10 it is 0.049 and 0.044 ahead: docs/model.md,
+    "Strong evaporation")."""
+    c, density = ve.strong_drop_checks(5.0, [EXCHANGED])
+    assert abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
+    assert c.details["signed"] < 0.0 and c.measured < 0.03
+    assert density.measured < 0.09
+
+
+def test_frozen_runs_keep_the_fixed_volume():
+    cfg = evapsph.load_config("frozen-evaporation-axisymmetric", [EXCHANGED])
+    sim = evapsph.Simulation(cfg)
+    assert not sim.transport_model.room_exchange
