@@ -53,7 +53,7 @@ def test_fast_twin_exchanged_the_gas_follows_the_receding_surface():
     """The strong drop at R/dx = 5 with the liquid's volume exchanged, to where its
     reference reaches d^2/d0^2 = 0.1: budgets at round-off, and the deviation that the
     default's gap (0.122 behind, test_open_far_field) leaves falls to 0.018, the SPH
-    drop now ahead (measured; at R/dx = 7.5 and 10 it is 0.049 and 0.044 ahead: docs/model.md,
+    drop now ahead (measured; at R/dx = 7.5, 10 and 15 it is 0.049, 0.044 and 0.052 ahead: docs/model.md,
     "Strong evaporation")."""
     c, density = ve.strong_drop_checks(5.0, [EXCHANGED])
     assert abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
