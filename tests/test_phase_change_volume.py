@@ -65,3 +65,20 @@ def test_frozen_runs_keep_the_fixed_volume():
     cfg = evapsph.load_config("frozen-evaporation-axisymmetric", [EXCHANGED])
     sim = evapsph.Simulation(cfg)
     assert not sim.transport_model.room_exchange
+
+
+def test_exchanged_thins_the_first_gas_where_the_outflow_is_weak():
+    """Why the exchange is not the default: in the cell Y_s = 0.35 (rho_l/rho_g = 10, R/dx = 5)
+    the gas that takes the liquid's room passes its vapour on, so it thins instead of
+    compressing. At 60 us the gas's lowest density is 0.998 of its reference with "fixed" and
+    0.920 with "exchanged" (measured; thinner still until that run stops at 210-240 us)."""
+    low = {}
+    for mode in ("fixed", "exchanged"):
+        cfg = evapsph.load_config("single-evaporation", [*COARSE, *ve.strong_cell("planar", 0.35, 10.0),
+                                                         f'evaporation.phase_change_volume="{mode}"'])
+        sim = evapsph.Simulation(cfg)
+        sim.advance(6e-5)
+        gas = sim.state.phase == GAS
+        low[mode] = float(sim.state.rho[gas].min()) / cfg.gas.rho
+    assert low["fixed"] > 0.99
+    assert low["exchanged"] < 0.95

@@ -553,6 +553,7 @@ def _transport_pass(AXIS):
                     if not mass:
                         continue
                     # gas-liquid (eq. 10): rho D of the pair and Y* from the gas side
+                    liquid_pair = True
                     if ph_i == GAS:
                         ys = stefan_Y(stefan_mode, Y_i, Y[j])
                         rd = 2.0 * reservoir * (D_loc[i] if variable else D[GAS]) * rho_i
@@ -561,6 +562,7 @@ def _transport_pass(AXIS):
                         rd = 2.0 * reservoir * (D_loc[j] if variable else D[GAS]) * rho[j]
                 elif mass:
                     # gas-gas and gas-wall (eq. 12, pair-mean Stefan factor)
+                    liquid_pair = False
                     ys = 0.5 * (Y_i + Y[j])
                     if variable:
                         rd = D_loc[i] * rho_i + D_loc[j] * rho[j]
@@ -573,11 +575,9 @@ def _transport_pass(AXIS):
                 dm = transfer_pair(m_i, m[j], rho_i, rho[j], rd, Y_i, Y[j], ys, F)
                 md += dm
                 vd += dm
-                if room_exchange and (ph_i == LIQUID or ph_j == LIQUID):
-                    # the liquid's volume goes with its mass (physics/continuity.py)
-                    mr += density_mass(dm, ph_i == GAS, rho_i, rho[j])
-                else:
-                    mr += dm
+                # the part that changes the density: with the exchange, the liquid's volume goes
+                # with its mass (physics/continuity.py)
+                mr += density_mass(dm, ph_i == GAS, rho_i, rho[j]) if room_exchange and liquid_pair else dm
                 if exchange > 0.0 and (ph_i == BOUNDARY or ph_j == BOUNDARY):
                     if ph_i == GAS:
                         de = exchange_pair(exchange, m_i / rho_i, m[j] / rho[j], F, rho_i, rho_ref_gas)

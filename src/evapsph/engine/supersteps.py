@@ -38,6 +38,7 @@ import numpy as np
 from numba import njit, prange
 
 from evapsph.engine.integrate import wall_uptake
+from evapsph.physics.continuity import density_source
 from evapsph.physics.enthalpy import enthalpy, heat_capacity, temperature
 from evapsph.physics.phases import BOUNDARY, GAS
 
@@ -204,5 +205,5 @@ def stage_rates(k, f, wk, fl, cp, rates, st, src, vcp, ht):
         if ph != GAS:
             evaporated -= wk * md
             latent -= wk * md * hv_used[i]
-        src[i] += wk * rho[i] * (f * rates.mrho[i]) / m[i]
+        src[i] += density_source(wk * rho[i], m[i], f * rates.mrho[i])  # its share wk
     return absorbed, vapour, wall_heat, evaporated, sensible, latent

@@ -45,6 +45,7 @@ from evapsph.engine.state import BOUNDARY, GAS, LIQUID
 from evapsph.engine.supersteps import (SuperstepScratch, rkl1_stages, rkl1_weights, rkl2_stages, rkl2_weights,
                                       stage_rates, stage_state)
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits
+from evapsph.physics.continuity import density_source
 from evapsph.physics.energy import conductivity_table
 from evapsph.physics.enthalpy import enthalpies, heat_capacities, heat_capacity, temperature
 from evapsph.physics.enthalpy import enthalpy as h_of
@@ -106,7 +107,7 @@ def integrate_transfer(dt, f, fl, rates, cp, frozen, drho, vcp, ht):
         else:
             evaporated -= dt * md
             latent -= dt * md * hv_used[i]
-        src = rho[i] * (f * rates.mrho[i]) / m[i]
+        src = density_source(rho[i], m[i], f * rates.mrho[i])
         if frozen:
             rho[i] += dt * src
         else:
