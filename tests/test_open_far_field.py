@@ -151,6 +151,24 @@ def test_fast_twin_the_strong_drop_against_its_reference():
     assert auto.measured < 0.035 and 0.2 < compressed.measured < 0.3
 
 
+def test_the_shepard_filter_every_step_holds_the_strong_drops_gas_and_carries_its_sphere():
+    """The Shepard interval (``numerics.shepard_every``, docs/model.md "Strong evaporation"):
+    between filters the continuity density of the gas next to the drop drifts under its mass
+    source. Filtered every step, the strong drop at R/dx = 5 is 0.056 behind its reference
+    (0.122 every 20 steps) and its gas at most 2.7 % over its density (9.3 %), measured; the
+    sphere of the same cell (ratio 10, Y_s = 0.667, R/dx = 5) runs to its reference's
+    d^2/d0^2 = 0.1 (64 us), 0.156 behind, where every 20 steps a ring leaves the box at 46 us."""
+    c, density = ve.strong_drop_checks(5.0, ["numerics.shepard_every=1"])
+    assert abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
+    assert 0.0 < c.details["signed"] and c.measured < 0.065
+    assert density.measured < 0.035
+    sphere = ve.strong_drop(5.0, overrides=ve.strong_cell("axisymmetric") + ["numerics.shepard_every=1"])
+    assert abs(sphere.details["mass_budget"]) < 1e-12 and abs(sphere.details["vapour_budget"]) < 1e-12
+    assert 0.0 < sphere.details["signed"] < 0.2
+    with pytest.raises(evapsph.SimulationUnstable, match="left the domain"):
+        ve.strong_drop(5.0, overrides=ve.strong_cell("axisymmetric"))
+
+
 def test_the_background_pressure_keeps_the_gas_on_the_receding_surface():
     """The mechanism behind the auto p_r: an evaporating liquid particle keeps its place and
     gives up volume, and only the volume-weighted pressure imbalance, proportional to p_r,
