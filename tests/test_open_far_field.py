@@ -151,10 +151,37 @@ def test_fast_twin_the_strong_drop_against_its_reference():
     assert auto.measured < 0.035 and 0.2 < compressed.measured < 0.3
 
 
+def _unfiltered_drift(name, sets, t):
+    """The gas's relative departure from what the Shepard filter would give it, 19 steps
+    after a filter (the default interval's longest stretch), from time t on: (median, max)."""
+    sim = evapsph.Simulation(evapsph.load_config(name, sets))
+    sim.advance(t)
+    while sim.step_count % 20:
+        sim.step()
+    for _ in range(19):
+        sim.step()
+    sim.refresh_neighbours()
+    s = sim.state
+    filtered = sim.shepard_density(np.empty_like(s.rho))
+    gas = s.phase == GAS
+    rel = np.abs(filtered[gas] / s.rho[gas] - 1.0)
+    return float(np.median(rel)), float(rel.max())
+
+
+def test_between_filters_the_strong_drops_gas_drifts_from_its_filtered_density():
+    """What the Shepard interval acts on: 19 steps after a filter the strong drop's gas
+    (R/dx = 5, 40 us) stands a median 0.086 % and at most 0.61 % off its filtered density,
+    the paper's drop's (10 ms) 0.0064 % and 0.22 % (measured)."""
+    strong = _unfiltered_drift("single-evaporation", COARSE[:-1] + [OPEN], 4e-5)
+    paper = _unfiltered_drift("single-evaporation", [], 0.01)
+    assert strong[0] > 5.0 * paper[0]
+    assert strong[1] > 2.0 * paper[1] and strong[1] > 0.004
+
+
 def test_the_shepard_filter_every_step_holds_the_strong_drops_gas_and_carries_its_sphere():
     """The Shepard interval (``numerics.shepard_every``, docs/model.md "Strong evaporation"):
-    between filters the continuity density of the gas next to the drop drifts under its mass
-    source. Filtered every step, the strong drop at R/dx = 5 is 0.056 behind its reference
+    between filters the gas's continuity density departs from its filtered value (the test
+    above). Filtered every step, the strong drop at R/dx = 5 is 0.056 behind its reference
     (0.122 every 20 steps) and its gas at most 2.7 % over its density (9.3 %), measured; the
     sphere of the same cell (ratio 10, Y_s = 0.667, R/dx = 5) runs to its reference's
     d^2/d0^2 = 0.1 (64 us), 0.156 behind, where every 20 steps a ring leaves the box at 46 us."""

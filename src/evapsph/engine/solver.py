@@ -294,6 +294,13 @@ class Simulation(Transport, Topology, Restart, Audits):
             lim["body force"] = force_limit(a_max, self.h)
         return min(lim, key=lim.get)
 
+    def shepard_density(self, out: np.ndarray) -> np.ndarray:
+        """The same-phase Shepard filter's density (eq. 20) on the current neighbour rows,
+        written into ``out`` (the state keeps its own)."""
+        nl, s = self.neighbours, self.state
+        shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.areal_mass, s.rho, s.phase, self.w0, out)
+        return out
+
     def step(self, dt_max: float = math.inf) -> float:
         """Advance one step (at most ``dt_max``); returns the step taken."""
         s = self.state
@@ -321,9 +328,7 @@ class Simulation(Transport, Topology, Restart, Audits):
         self.guard()
         # 6: the Shepard filter, then the changes of topology
         if self.shepard_every and self.step_count % self.shepard_every == 0:
-            nl = self.neighbours
-            shepard_filter(nl.start, nl.end, nl.nbr, nl.w, self.areal_mass, s.rho, s.phase, self.w0, self._rho_tmp)
-            s.rho[:] = self._rho_tmp
+            s.rho[:] = self.shepard_density(self._rho_tmp)
         if self.merging:
             self.merge_split()
         if self.refine:
