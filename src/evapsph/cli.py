@@ -164,7 +164,7 @@ def _dispatch(args) -> int:
         print(to_toml(load_config(args.case, args.set)))
         return 0
     if args.command == "run":
-        from evapsph.driver.runner import RunFailed, run
+        from evapsph.driver.runner import RunFailed, constant_lines, run
         from evapsph.engine.solver import SimulationUnstable
 
         if args.resume:
@@ -188,6 +188,8 @@ def _dispatch(args) -> int:
         h = data.history
         print(f"{data.config.run.name}: {data.status}, t = {h['t'][-1]:.6g} s in {int(h['step'][-1])} steps, "
               f"{data.n_frames} frames -> {data.path}")
+        for line in constant_lines(data):
+            print(line)
         if data.message:
             print(data.message)
         figs = data.path / "figures"
@@ -239,7 +241,8 @@ def _dispatch(args) -> int:
         print(f"table: {study(args.out, ks, args.end_time, args.case, args.set, workers=args.workers)}")
         return 0
     if args.command == "reference":
-        from evapsph.studies.reference import run_reference
+        from evapsph.analysis.evaporation_constant import report
+        from evapsph.studies.reference import resolve_config, run_reference
 
         if args.cells < 4:
             raise ConfigError(f"--cells {args.cells}: at least 4 cells in the liquid")
@@ -250,6 +253,8 @@ def _dispatch(args) -> int:
         print(f"1D reference: t = {h['t'][-1]:.6g} s, d^2/d0^2 = {h['d2'][-1] / h['d2'][0]:.6f}, surface "
               f"{h['interface_T_mean'][-1]:.2f} K, budgets {max(h['mass_error'].max(), h['vapour_error'].max(), h['energy_error'].max()):.1e} "
               f"({wall:.1f} s) -> {path}")
+        for line in report(resolve_config(args.source, args.set)[0], h["t"], h["d2"]):
+            print(line)
         return 0
     if args.command == "paper":
         from evapsph.studies.paper import paper
