@@ -70,3 +70,24 @@ def test_a_bad_law_is_a_one_line_error(sets, message):
     with pytest.raises(evapsph.ConfigError, match=message) as err:
         evapsph.load_config("single-evaporation", sets)
     assert "\n" not in str(err.value)
+
+
+def test_the_librarys_latent_heat_is_read_inside_its_table_and_held_beyond_it():
+    """h_v(T) of the library's law (physics.saturation.latent_heat, the SPH model's and the 1D
+    reference's reading): n-heptane's CoolProp curve at 300 and 400 K, and held at the
+    table's ends past the critical point (540.2 K) and below the triple point, where a
+    linear extrapolation of the last interval would turn negative at 548 K."""
+    from evapsph.config import load_config
+    from evapsph.fluids import library
+    from evapsph.physics.saturation import latent_heat, tabulated
+
+    cfg = load_config("examples/heptane-sphere.toml")
+    table = Saturation.from_config(cfg).latent_table
+    assert table.size > 100
+    for T in (300.0, 400.0):
+        assert latent_heat(T, table) == tabulated(1.0 / T, table)
+        assert latent_heat(T, table) == pytest.approx(library.latent_heat(library.canonical_name("n-heptane"), T), rel=1e-3)
+    T_c, T_t = cfg.saturation_curve[0][-1], cfg.saturation_curve[0][0]
+    assert latent_heat(800.0, table) == latent_heat(T_c, table) > 0.0
+    assert tabulated(1.0 / 800.0, table) < 0.0  # what the unheld reading gave
+    assert latent_heat(100.0, table) == latent_heat(T_t, table)

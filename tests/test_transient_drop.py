@@ -116,15 +116,58 @@ def test_the_reference_converges_at_second_order(n):
         assert order > 1.8, (k, order, vals[:, k])
 
 
-@pytest.mark.parametrize("case", ["single-evaporation", "single-evaporation-axisymmetric"])
+@pytest.mark.parametrize("case", ["single-evaporation", "single-evaporation-axisymmetric",
+                                  "examples/heptane-sphere.toml"])
 def test_mass_vapour_and_energy_are_conserved_to_round_off(case):
     """The unknowns are what the model conserves and the fluxes telescope: the liquid mass
     plus what evaporated, the vapour in the gas plus what left through R_inf, and the
-    enthalpy with the latent sink and what left, each to 1e-10 over 0.5 s."""
+    enthalpy with the latent sink, the radiation absorbed and what left, each to 1e-10 over
+    0.5 s (the heptane sphere: variable properties, the library's h_v(T), emissivity 0.93)."""
     h = evapsph.reference(case, end_time=0.5)
     for col in ("mass_error", "vapour_error", "energy_error"):
         assert h[col].max() < 1e-10, (col, h[col].max())
     assert h["d2"][-1] < h["d2"][0]
+
+
+def test_radiation_heats_a_drop_that_neither_evaporates_nor_conducts_to_its_gas_as_a_lumped_body():
+    """[liquid] emissivity in the reference: a sphere in a gas that does not conduct (k_g =
+    1e-9), no mass transfer, a well-conducting liquid (k_l = 1000: its internal spread
+    q R / k_l ~ 1e-2 K), absorbing eps sigma (T_inf^4 - T_s^4) from surroundings at 1000 K:
+    its mean temperature follows the lumped body rho c R/3 dT/dt = eps sigma (T_inf^4 - T^4)
+    within 0.02 K over a 60 K rise."""
+    from scipy.integrate import solve_ivp
+
+    from evapsph.physics.radiation import SIGMA_SB
+    p = _problem(2, T_inf=1000.0, T_l0=300.0, k_l=1000.0, k_g=1e-9, mass_transfer=False, emissivity=0.9)
+    h = TransientDrop(p, 16, 32).run(0.5, np.linspace(0.0, 0.5, 11))
+    lumped = solve_ivp(lambda t, T: 3.0 * 0.9 * SIGMA_SB * (1000.0 ** 4 - T ** 4) / (p.rho_l * p.cp_l * p.R0),
+                       (0.0, 0.5), [300.0], t_eval=h["t"], rtol=1e-10, atol=1e-10).y[0]
+    assert h["liquid_T_mean"][-1] - 300.0 > 50.0
+    assert np.abs(h["liquid_T_mean"] - lumped).max() < 0.02, np.abs(h["liquid_T_mean"] - lumped).max()
+
+
+def test_a_frozen_sphere_settles_at_the_wet_bulb_of_its_temperature_dependent_latent_heat():
+    """The library's h_v(T) in the reference (the SPH model's table, physics.saturation):
+    a frozen sphere whose latent heat falls linearly, 2.5e6 - 4000 (T - 300) J/kg, settles
+    where ln(1 + c_p (T_inf - T_s)/h_v(T_s)) = ln(1 + B(T_s)) / Le (the quasi-steady
+    shell, the same geometric factor in heat and mass), within 0.005 K after 80 of its
+    slowest times (measured: 2e-4 K); with the problem's constant h_v = 2.3e6 it sits 0.9 K
+    higher."""
+    from evapsph.physics.saturation import make_table
+
+    T = 1.0 / np.linspace(1.0 / 250.0, 1.0 / 450.0, 201)  # the library's grid: uniform in 1/T
+    table = make_table(1.0 / T, 2.5e6 - 4000.0 * (T - 300.0))
+    p = _problem(2, R_inf=1.2e-3, frozen=True, latent_table=table, k_l=6.0)
+    t_end = 80 * max(p.R_inf ** 2 / p.D, p.R0 ** 2 * p.rho_l * p.cp_l / p.k_l)
+    h = TransientDrop(p).run(t_end, [t_end])
+    Le = p.k_g / (p.rho_g * p.cp_g * p.D)
+    T_s, _ = th.wet_bulb(p.T_inf, p.cp_g, p.latent_heat(h["interface_T_mean"][-1]), Le, p.Y_s)
+    # the table's value inside, held at its ends outside (as the SPH model reads it)
+    assert p.latent_heat(300.0) == pytest.approx(2.5e6, rel=1e-5)
+    assert p.latent_heat(500.0) == pytest.approx(2.5e6 - 4000 * 150) and p.latent_heat(200.0) == pytest.approx(2.7e6)
+    assert abs(h["interface_T_mean"][-1] - T_s) < 0.005, (h["interface_T_mean"][-1], T_s)
+    T_const, _ = th.wet_bulb(p.T_inf, p.cp_g, p.h_v, Le, p.Y_s)
+    assert T_const - T_s > 0.5
 
 
 def test_the_paper_drop_as_a_sphere_heats_toward_its_wet_bulb():

@@ -11,7 +11,11 @@ symmetric transient drop"):
 * interface: dR/dt = -mdot''/rho_l, T continuous, Y = Y_s(T) (the case's saturation law;
   during the case's surface start-up, :mod:`evapsph.theory.start_up`, it rises there
   from Y_inf as the SPH surface does),
-  mdot'' (1 - Y_s) = -rho_g D dY/dr|_g and k_g dT/dr|_g - k_l dT/dr|_l = mdot'' h_v;
+  mdot'' (1 - Y_s) = -rho_g D dY/dr|_g and
+  k_g dT/dr|_g - k_l dT/dr|_l + eps sigma_SB (T_inf^4 - T_s^4) = mdot'' h_v(T_s), with the
+  case's emissivity (radiation from surroundings at T_inf, :mod:`evapsph.physics.radiation`;
+  0 by default) and its latent heat, h_v(T) where the saturation law is the library's
+  (the SPH model's table, :mod:`evapsph.physics.saturation`);
 * r = R_inf: Y = Y_inf, T = T_inf; symmetry at r = 0.
 
 The method. Each phase is mapped onto a fixed unit interval (Landau's transformation:
@@ -46,7 +50,8 @@ from scipy.integrate import solve_ivp
 from scipy.sparse import csc_matrix, lil_matrix
 
 from evapsph.theory.start_up import surface_ramp
-from evapsph.physics.saturation import Saturation, SaturationLaw, mass_fraction
+from evapsph.physics.radiation import net_flux
+from evapsph.physics.saturation import Saturation, SaturationLaw, latent_heat, mass_fraction
 
 
 class NotRepresentable(ValueError):
@@ -85,6 +90,22 @@ class DropProblem:
     #: c_p(T): the phases' enthalpy tables (gas, liquid; physics/enthalpy.py), the energy state
     #: V h instead of V T; None: the constant c_p above
     enthalpy: tuple | None = None
+    #: h_v(T): the library's latent heat on a grid of 1/T (physics.saturation.tabulated's table);
+    #: None: the constant h_v above
+    latent_table: np.ndarray | None = None
+    #: grey-body emissivity of the surface under surroundings at T_inf (physics/radiation.py)
+    emissivity: float = 0.0
+
+    def latent_heat(self, T):
+        """h_v at the surface temperature T: the library's table, as the SPH model reads it (held
+        at its ends: it stops at the critical point), or h_v."""
+        if self.latent_table is None:
+            return self.h_v
+        return latent_heat(T, self.latent_table)
+
+    def radiation(self, T_s):
+        """The absorbed grey-body flux eps sigma_SB (T_inf^4 - T_s^4) [W/m^2] (0 without emissivity)."""
+        return net_flux(self.emissivity, self.T_inf, T_s) if self.emissivity else 0.0
 
     def h_l(self, T):
         return self._h(T, self.enthalpy[1])
@@ -174,15 +195,18 @@ def problem_from_config(cfg) -> DropProblem:
     mixture = ((t["k_vapour"], t["mu_gas"], t["mu_vapour"], liq.molar_mass, gas.molar_mass)
                if t and "k_vapour" in t else None)
     enthalpy = None
+    sat = Saturation.from_config(cfg)
     if t and (np.ptp(t["cp_liquid"]) > 0 or np.ptp(t["cp_gas"]) > 0):
         from evapsph.physics.enthalpy import enthalpy_table
 
         enthalpy = (enthalpy_table(t["T"], t["cp_gas"]), enthalpy_table(t["T"], t["cp_liquid"]))
     return DropProblem(n=2 if axis else 1, R0=drop.radius, R_inf=R_inf, rho_l=liq.rho, cp_l=liq.cp, k_l=liq.k,
                        rho_g=gas.rho, cp_g=gas.cp, k_g=gas.k, D=gas.D, T_l0=liq.T0, T_inf=gas.T0, Y_inf=gas.Y0,
-                       h_v=liq.latent_heat, saturation=Saturation.from_config(cfg).law,
+                       h_v=liq.latent_heat, saturation=sat.law,
                        heat_transfer=ev.heat_transfer, mass_transfer=ev.mass_transfer, frozen=ev.frozen,
-                       surface_ramp=surface_ramp(cfg).time, tables=tables, mixture=mixture, enthalpy=enthalpy)
+                       surface_ramp=surface_ramp(cfg).time, tables=tables, mixture=mixture, enthalpy=enthalpy,
+                       latent_table=sat.latent_table if sat.latent_table.size else None,
+                       emissivity=liq.emissivity)
 
 
 def _d1_coeffs(d1, d2):
@@ -260,7 +284,7 @@ class TransientDrop:
             Y_s = p.surface_Y(T_s, self._t) if p.mass_transfer else 0.0
             m = -p.rho_g * p.diffusivity(T_s) * (ag[0] * Y_s + cY) / (1.0 - Y_s) if p.mass_transfer else 0.0
             return (p.conductivity_g(T_s, Y_s) * (ag[0] * T_s + gg) - p.conductivity_l(T_s) * (al[0] * T_s + gl)
-                    - m * p.h_v), Y_s, m
+                    + p.radiation(T_s) - m * p.latent_heat(T_s)), Y_s, m
 
         # F(T_s) falls monotonically (conduction away from T_s, evaporation grows with it): Newton from the
         # last root, safeguarded by bisection on a bracket grown until it changes sign
@@ -387,9 +411,10 @@ class TransientDrop:
             FL = -(self.xi * dR) * Al * face - al * Al * grad
             dy[self.i_el] = FL[:-1] - FL[1:]
             # energy: what leaves through R_inf, and the interface's sink m [h_v - (c_g - c_l) T_s] that
-            # closes rho_l c_l V T + rho_g c_g V T (the latent heat, and the enthalpy reference of each phase)
+            # closes rho_l c_l V T + rho_g c_g V T (the latent heat, and the enthalpy reference of each phase),
+            # less the radiation it absorbs from outside
             acc[2] = p.rho_g * p.cp_g * FT[-1]
-            acc[3] = m * An * (p.h_v - (p.cp_g - p.cp_l) * f["T_s"])
+            acc[3] = An * (m * (p.latent_heat(f["T_s"]) - (p.cp_g - p.cp_l) * f["T_s"]) - p.radiation(f["T_s"]))
         dy[self.i_acc] = acc
         return dy
 
@@ -420,7 +445,7 @@ class TransientDrop:
         FL = -(self.xi * dR) * Al * face_h - p.conductivity_l(face_T) / p.rho_l * Al * grad
         dy[self.i_el] = FL[:-1] - FL[1:]
         acc[2] = p.rho_g * FT[-1]
-        acc[3] = f["mdot"] * f["R"] ** n * (p.h_v - (p.h_g(T_s) - p.h_l(T_s)))
+        acc[3] = f["R"] ** n * (f["mdot"] * (p.latent_heat(T_s) - (p.h_g(T_s) - p.h_l(T_s))) - p.radiation(T_s))
 
     def budgets(self, y):
         """(liquid mass, vapour error, energy) sums whose conservation the tests check, per radian/steradian."""

@@ -40,7 +40,6 @@ from evapsph.physics.continuity import density_mass, density_rate_pair
 from evapsph.physics.energy import conduction_pair, latent_rate
 from evapsph.physics.enthalpy import heat_capacity
 from evapsph.physics.radiation import net_flux
-from evapsph.physics.saturation import tabulated
 from evapsph.physics.gradient_correction import corrected_offset
 from evapsph.physics.marangoni import marangoni_acceleration
 from evapsph.physics.mass_transfer import stefan_Y, transfer_pair
@@ -48,6 +47,7 @@ from evapsph.physics.momentum import cross_phase_liquid_pressure, pressure_visco
 from evapsph.physics.open_far_field import exchange_pair
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.physics.properties import pair_conductivity, pair_viscosity
+from evapsph.physics.saturation import latent_heat
 from evapsph.physics.surface_tension import csf_acceleration, curvature_pair, normal_pair
 from evapsph.physics.xsph import xsph_pair
 
@@ -459,7 +459,8 @@ def _transport_pass(AXIS):
         and 12 moves vapour only).
 
         ``model.hv_table``: empty, the latent heat is ``model.h_v``; else h_v(T) tabulated on a grid of
-        1/T (the library's, :func:`evapsph.physics.saturation.tabulated`). ``hv_used`` gets
+        1/T (the library's, :func:`evapsph.physics.saturation.latent_heat`, held at the table's
+        ends). ``hv_used`` gets
         the liquid particles' latent heat, for the energy budget.
 
         ``fl.ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the
@@ -612,7 +613,8 @@ def _transport_pass(AXIS):
             cp_i = heat_capacity(T_i, h_tables[ph_i]) if variable_cp else cp[ph_i]
             d = q / (m_i * cp_i)
             if ph_i == LIQUID:
-                hv = h_v if hv_table.size == 0 else tabulated(1.0 / T_i, hv_table)
+                # the library's h_v(T), held at the table's ends (it stops at the critical point)
+                hv = h_v if hv_table.size == 0 else latent_heat(T_i, hv_table)
                 hv_used[i] = hv
                 d += latent_rate(hv, md, m_i, cp_i)
             elif ph_i == GAS:

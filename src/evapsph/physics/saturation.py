@@ -80,6 +80,16 @@ def tabulated(u, table):
     return (1.0 - w) * table[2 + k] + w * table[3 + k]
 
 
+@njit(cache=True, inline="always")
+def latent_heat(T, table):
+    """h_v(T) from the library's ``table`` on its grid of 1/T (descending in 1/T as T rises),
+    held at the grid's ends: the library's curve stops at the critical point, beyond which a
+    linear extrapolation turns negative."""
+    a = table[0]
+    b = table[0] + (table.size - 3) / table[1]
+    return tabulated(min(max(1.0 / T, min(a, b)), max(a, b)), table)
+
+
 def make_table(u, f) -> np.ndarray:
     """The ``table`` of :func:`tabulated` for f on the uniform grid u."""
     u = np.asarray(u, dtype=np.float64)
