@@ -216,3 +216,27 @@ def test_the_quasi_steady_estimate_sits_at_its_wet_bulb():
     assert 0.1 < est.K_mm2_s < 0.5
     # a pressurised gas: the wet bulb rises toward the higher boiling point
     assert evaporation_constant("n-heptane", "nitrogen", 741.0, 1e6).T_s > est.T_s + 50
+
+
+@pytest.mark.parametrize("case", ["examples/heptane-sphere.toml", "examples/ethanol-drop.toml"])
+def test_a_resolved_config_read_back_is_the_case_it_came_from(case, tmp_path):
+    """A run's config.toml (what --resume and `evapsph reference DIR` read) writes every
+    library value as a number; read back, a number that is exactly the library's counts as
+    the library's, so the temperature-dependent tables, the library's h_v(T) and each source
+    are the case's own (typed, they stayed constant: the heptane sphere's reference from its
+    run directory fell to d^2/d0^2 = 0.768 at 0.453 s against the case's 0.859)."""
+    cfg = evapsph.load_config(case)
+    (tmp_path / "config.toml").write_text(to_toml(cfg))
+    back = evapsph.load_config(tmp_path / "config.toml")
+    library = {k: v for k, v in cfg.sources.items() if v not in ("typed", "default")}
+    assert library and {k: back.sources.get(k) for k in library} == library
+    assert back.model_dump() == cfg.model_dump()
+    a, b = cfg.property_tables, back.property_tables
+    assert (a is None) == (b is None)
+    if a is not None:
+        assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+    for x, y in zip(cfg.saturation_curve or (), back.saturation_curve or ()):
+        assert (x is None and y is None) or np.array_equal(x, y)
+    # a typed value that differs from the library's stays typed
+    typed = evapsph.load_config(tmp_path / "config.toml", ["liquid.cp=2000.0"])
+    assert typed.sources[("liquid", "cp")] == "typed"

@@ -46,6 +46,12 @@ class LinearStage:
     reached_end: bool    # the history reached d^2/d0^2 <= end (else the stage may go on)
     mean_radius: float   # the stage's mean sphere-equivalent radius [m] (from d^2: sqrt(d^2)/2)
     end: float = 0.1     # the d^2/d0^2 at which the history was cut
+    intercept: float = 1.0  # the fitted line's d^2/d0^2 at t = 0
+    d0_sq: float = 0.0   # d0^2 [m^2]
+
+    def fitted(self, t):
+        """The fitted line's d^2/d0^2 at times t."""
+        return self.intercept - self.K / self.d0_sq * np.asarray(t, dtype=float)
 
     @property
     def K_mm2_s(self) -> float:
@@ -133,7 +139,7 @@ def linear_stage(t, d2, *, level: float = 0.9, end: float = 0.1, window: float =
     residual = float(np.abs(Gs - (slope * ts + intercept)).max())
     mean_radius = float(0.5 * np.sqrt(d2[0] * Gs).mean())
     return LinearStage(float(-slope * d2[0]), float(ts[0]), float(ts[-1]), float(Gs[0]), float(Gs[-1]), residual,
-                       int(b - a), bool(reached), mean_radius, float(end))
+                       int(b - a), bool(reached), mean_radius, float(end), float(intercept), float(d2[0]))
 
 
 def far_field_factor(radius: float, far_field_radius: float, axisymmetric: bool) -> float:

@@ -33,6 +33,14 @@ def _number(value) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
+def _same(typed, value) -> bool:
+    """A typed number that is exactly the library's value at the case's state counts as the
+    library's: a resolved config.toml read back (a run's, for --resume and `evapsph reference
+    DIR`) or show-config's output keeps the library's temperature dependence, where a typed
+    property would stay constant."""
+    return _number(typed) and _number(value) and float(typed) == float(value)
+
+
 def resolve(data: dict, defaults: dict[str, dict]) -> Resolved:
     """``data`` (a case as read from TOML) with the named fluids' properties filled in.
 
@@ -67,18 +75,21 @@ def resolve(data: dict, defaults: dict[str, dict]) -> Resolved:
             return Resolved(out)  # the schema reports the bad state
         props = library.liquid(names[section], T, p) if section == "liquid" else library.gas(names[section], T, p)
         for key, (value, where) in props.items():
-            if key not in raw:
+            if key not in raw or _same(raw[key], value):
                 raw[key] = value
                 sources[(section, key)] = where
-    if "liquid" in names and "gas" in names and "D" not in gas:
+    if "liquid" in names and "gas" in names:
         T = state("gas", gas, "T0")
         try:
-            gas["D"] = library.pair_diffusivity(names["liquid"], names["gas"], T, p, liq["molar_mass"],
-                                                gas["molar_mass"])
+            D = library.pair_diffusivity(names["liquid"], names["gas"], T, p, liq["molar_mass"], gas["molar_mass"])
         except ValueError as err:
-            raise library.FluidError(f"[gas] D: {err}; type [gas] D") from None
-        sources[("gas", "D")] = (f"Fuller, Schettler & Giddings (1966), {names['liquid']} in {names['gas']} "
-                                 f"at {T:g} K, {p:g} Pa")
+            if "D" not in gas:
+                raise library.FluidError(f"[gas] D: {err}; type [gas] D") from None
+            D = None
+        if "D" not in gas or _same(gas["D"], D):
+            gas["D"] = D
+            sources[("gas", "D")] = (f"Fuller, Schettler & Giddings (1966), {names['liquid']} in {names['gas']} "
+                                     f"at {T:g} K, {p:g} Pa")
     curve = None
     if liq.get("saturation") == "library" and "liquid" in names:
         T, p_sat, h_v = library.saturation_curve(names["liquid"])
@@ -110,7 +121,7 @@ def property_tables(names, liq, gas, T_l, T_g, p, sources, mixture: bool = True)
     from GRID_MARGIN below the colder of the two T0 to GRID_MARGIN above the hotter: the
     liquid's from the library up to 0.5 K below its boiling point at p (held beyond), the
     carrier's from the library, D from Fuller's correlation at (T, p). A typed k, mu, c_p, D or
-    sigma is constant on the grid (a typed sigma_T: sigma is its linear law, the solver's).
+    sigma is constant on the grid (a typed nonzero sigma_T: sigma is its linear law, the solver's).
     The vapour's k and mu as a gas (``k_vapour``, ``mu_vapour``), for the gas's mixture
     rules, where ``mixture``, the library has them and the gas's k and mu are not typed. Their
     sources say so."""
@@ -145,8 +156,10 @@ def property_tables(names, liq, gas, T_l, T_g, p, sources, mixture: bool = True)
         tables["k_vapour"], tables["mu_vapour"] = (np.asarray(vap[k], dtype=np.float64) for k in ("k", "mu"))
         sources[("gas", "k")] += f"; mixed with {names['liquid']} vapour at its mole fraction (Wassiljewa, Mason & Saxena)"
         sources[("gas", "mu")] += f"; mixed with {names['liquid']} vapour at its mole fraction (Wilke)"
-    # sigma(T) of the saturated liquid; a typed sigma_T's linear law is the solver's instead
-    linear = sources.get(("liquid", "sigma_T")) == TYPED
+    # sigma(T) of the saturated liquid; a typed nonzero sigma_T's linear law is the solver's
+    # instead (0, the default, written out by a resolved config: the library's sigma(T))
+    sigma_T = liq.get("sigma_T", 0.0)
+    linear = sources.get(("liquid", "sigma_T")) == TYPED and _number(sigma_T) and float(sigma_T) != 0.0
     sigma = (np.full(T.size, float(liq["sigma"])) if linear else
              column("liquid", liq, "sigma", [library.props("I", names["liquid"], "T", t, "Q", 0) for t in T_liq]))
     tables["sigma"] = sigma

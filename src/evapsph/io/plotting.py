@@ -310,6 +310,15 @@ def d2_figure(run: RunData, path: Path) -> Path:
     ref = run_reference(run)
     if ref is not None:
         ax.plot(ref["t"], ref["d2"] / ref["d2"][0], "C3-", lw=1.2, label="1D transient reference")
+    if not run.config.evaporation.frozen:  # the linear stages and their K (analysis/evaporation_constant.py)
+        from evapsph.analysis.evaporation_constant import linear_stage
+
+        for name, hist, colour in (("SPH", h, "C2"), ("reference", ref, "C4")):
+            stage = linear_stage(hist["t"], hist["d2"]) if hist is not None else None
+            if stage is not None:
+                ts = np.array([stage.t_start, stage.t_end])
+                ax.plot(ts, stage.fitted(ts), color=colour, lw=3, alpha=0.45,
+                        label=f"{name} linear stage, K = {stage.K_mm2_s:.4g} mm^2/s")
     tt = np.linspace(0, max(float(t[-1]), 1e-12), 200)
     for (label, y), style in zip(theory_lines(run, tt).items(), ("--", ":", "-.", (0, (1, 3)))):
         ax.plot(tt, y, linestyle=style, label=label)
