@@ -240,3 +240,26 @@ def test_a_resolved_config_read_back_is_the_case_it_came_from(case, tmp_path):
     # a typed value that differs from the library's stays typed
     typed = evapsph.load_config(tmp_path / "config.toml", ["liquid.cp=2000.0"])
     assert typed.sources[("liquid", "cp")] == "typed"
+
+
+def test_a_variable_property_run_resumes_bit_for_bit_from_its_written_config(tmp_path):
+    """--resume builds its Simulation from the run's config.toml: for the heptane sphere
+    (variable properties, the library's h_v(T), sigma(T)) that config, read back, continues a
+    checkpoint exactly as the uninterrupted run does."""
+    from evapsph.engine.solver import Simulation
+
+    cfg = evapsph.load_config("examples/heptane-sphere.toml")
+    sim = Simulation(cfg)
+    for _ in range(10):
+        sim.step()
+    snap = sim.snapshot()
+    for _ in range(10):
+        sim.step()
+    (tmp_path / "config.toml").write_text(to_toml(cfg))
+    fresh = Simulation(evapsph.load_config(tmp_path / "config.toml"))
+    fresh.restore(snap)
+    for _ in range(10):
+        fresh.step()
+    assert sim.state.T.max() > 300.0
+    for k, v in sim.state.as_dict().items():
+        assert np.array_equal(getattr(fresh.state, k), v), k
