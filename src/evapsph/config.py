@@ -324,6 +324,16 @@ class Config(_Section):
         """(section, key) -> where the number came from: typed, default, the library or a correlation."""
         return self._sources
 
+    def quasi_steady_estimate(self):
+        """The quasi-steady evaporation constant of the case's named fluids in stagnant gas at
+        its far state (:func:`evapsph.fluids.quasi_steady.evaporation_constant`, an
+        ``Estimate``); None unless both fluids are named."""
+        if not (self.liquid.fluid and self.gas.fluid):
+            return None
+        from evapsph.fluids.quasi_steady import evaporation_constant
+
+        return evaporation_constant(self.liquid.fluid, self.gas.fluid, self.gas.T0, self.gas.pressure, self.gas.Y0)
+
     @property
     def saturation_curve(self) -> tuple | None:
         """The named liquid's (T, p_sat, h_v) on a grid uniform in 1/T, where [liquid] saturation = "library"."""

@@ -156,7 +156,7 @@ def far_field_factor(radius: float, far_field_radius: float, axisymmetric: bool)
 def report(cfg, t, d2) -> list[str]:
     """The lines a run or a 1D reference of ``cfg`` reports: its K over its linear stage and,
     for a sphere of named fluids, the quasi-steady estimate beside it
-    (:func:`evapsph.fluids.quasi_steady.evaporation_constant`: the 1/3 rule at the wet bulb,
+    (``cfg.quasi_steady_estimate()``, :func:`evapsph.fluids.quasi_steady.evaporation_constant`: the 1/3 rule at the wet bulb,
     without convection or radiation), for an unbounded gas and, in a finite far field, times
     :func:`far_field_factor` at the stage's mean radius."""
     stage = linear_stage(t, d2)
@@ -169,10 +169,8 @@ def report(cfg, t, d2) -> list[str]:
     axis = dom.geometry == "axisymmetric"
     if not axis:
         return lines + ["quasi-steady estimate: none for a planar drop (a cylinder has no unbounded steady state)"]
-    from evapsph.fluids.quasi_steady import evaporation_constant
-
     try:
-        est = evaporation_constant(liq.fluid, gas.fluid, gas.T0, gas.pressure, gas.Y0)
+        est = cfg.quasi_steady_estimate()
     except (ValueError, RuntimeError) as err:
         return lines + [f"quasi-steady estimate: none ({err})"]
     f = far_field_factor(stage.mean_radius, dom.far_field_radius, axis)
