@@ -15,6 +15,7 @@ CAPILLARY_OPTIONS = [
     "numerics.normal_threshold=0.01",
     'numerics.artificial_stress_pressure="absolute"',
     "numerics.artificial_stress_n=2",
+    "numerics.artificial_viscosity=0.5",
     "domain.boundary_layers=5",
 ]
 #: the evaporation's options, on the paper's drop at dx = 0.08 mm, K = 300 (super-steps), merging early
@@ -27,6 +28,7 @@ EVAPORATION_OPTIONS = [
     "evaporation.laplacian_correction=false",
     'evaporation.reservoir_exchange="centre"',
     "evaporation.vapour_enthalpy=true",
+    'evaporation.phase_change_volume="removed"',
     "evaporation.split_distance=0.9",
     "evaporation.split_distance=0.9 evaporation.split_min_distance=0.7",  # binds on the lattice: 1 - 0.45 < 0.7
 ]

@@ -1,6 +1,7 @@
 """Which part of a transfer changes the density (``[evaporation] phase_change_volume``,
-physics/continuity.py): "fixed" (eq. 3, the default) or "exchanged" (the liquid's volume
-goes with its evaporated mass to the gas that takes it)."""
+physics/continuity.py): "fixed" (eq. 3, the default), "exchanged" (the liquid's volume
+goes with its evaporated mass to the gas that takes it) or "removed" (it goes with the mass,
+and the gas keeps its own volume)."""
 import numpy as np
 import pytest
 
@@ -12,6 +13,7 @@ from evapsph.verification import evaporation as ve
 #: the strong drop at R/dx = 5 (dx = 0.04 mm), its far field open (the default)
 COARSE = [*ve.STRONG_DROP, "domain.dx=4e-5"]
 EXCHANGED = 'evaporation.phase_change_volume="exchanged"'
+REMOVED = 'evaporation.phase_change_volume="removed"'
 
 
 def test_the_liquid_side_keeps_its_density_and_the_gas_side_takes_the_liquids_room():
@@ -64,7 +66,7 @@ def test_fast_twin_exchanged_the_gas_follows_the_receding_surface():
 def test_frozen_runs_keep_the_fixed_volume():
     cfg = evapsph.load_config("frozen-evaporation-axisymmetric", [EXCHANGED])
     sim = evapsph.Simulation(cfg)
-    assert not sim.transport_model.room_exchange
+    assert not sim.transport_model.volume_mode
 
 
 def test_exchanged_thins_the_first_gas_where_the_outflow_is_weak():
@@ -82,3 +84,35 @@ def test_exchanged_thins_the_first_gas_where_the_outflow_is_weak():
         low[mode] = float(sim.state.rho[gas].min()) / cfg.gas.rho
     assert low["fixed"] > 0.99
     assert low["exchanged"] < 0.95
+
+
+def test_removed_the_liquid_keeps_its_density_and_the_gas_its_volume():
+    """"removed": no part of a transfer changes a liquid particle's density (its volume goes
+    with its mass), all of it changes a gas particle's (its volume stays): mrho is 0 on the
+    liquid and mdot on the gas."""
+    dm = 3.0e-9
+    assert density_mass(-dm, False, 10.0, 1.0, 2) == 0.0 and density_mass(dm, True, 1.0, 10.0, 2) == dm
+    sim = _transfer([REMOVED])
+    s = sim.state
+    liq, gas = s.phase == LIQUID, s.phase == GAS
+    assert np.all(sim.mrho[liq] == 0.0) and np.any(sim.mdot[liq] < 0.0)
+    assert np.array_equal(sim.mrho[gas], sim.mdot[gas])
+
+
+def test_removed_no_drained_liquid_particle_thins_and_the_budgets_hold():
+    """The strong drop (R/dx = 5) over 30 us: with "fixed" the evaporating surface particles
+    thin in place, the liquid's lowest density falls to 0.80 of its reference; with "removed"
+    it stays at 0.97 and above, the start's acoustic swing (measured); mass and vapour budgets
+    at round-off in both."""
+    low = {}
+    for mode in ("fixed", "removed"):
+        sim = evapsph.Simulation(evapsph.load_config("single-evaporation",
+                                                     [*COARSE, f'evaporation.phase_change_volume="{mode}"']))
+        lowest = 1.0
+        while sim.t < 3e-5:
+            sim.step()
+            liq = sim.state.phase == LIQUID
+            lowest = min(lowest, float(sim.state.rho[liq].min()) / sim.props.rho_ref[LIQUID])
+        low[mode] = lowest
+        assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
+    assert low["fixed"] < 0.85 and low["removed"] > 0.95, low

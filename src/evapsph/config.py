@@ -214,6 +214,10 @@ class Numerics(_Section):
         "gauge", "-", "pressure in S_k of eq. 19: p - p_r (default) or p as in the paper")
     artificial_stress_n: int = _f(4, "-", "exponent n of f_ij in eq. 17", ge=1, le=12)
     eta: float = _f(0.1, "-", "eta / h in the viscous term's regularisation", gt=0)
+    artificial_viscosity: float = _f(
+        0.0, "-", "alpha of Monaghan's artificial viscosity between approaching particles of one phase, "
+        "Pi = -alpha c h (u_ij.r_ij) / (rho_bar (r^2 + eta^2)): it damps the weakly compressible fluid's acoustic "
+        "modes (physics/artificial_viscosity.py; 0 = off, the paper)", ge=0, le=2)
     wall_pressure: Literal["reference", "fluid"] = _f(
         "reference", "-", "the walls' pressure in eq. 4: p_r (reference, docs/model.md section 8) or the fluid's next to them, "
         "extrapolated (fluid, Adami, Hu & Adams 2012)")
@@ -265,10 +269,11 @@ class Evaporation(_Section):
     reservoir_exchange: Literal["interface", "centre"] = _f(
         "interface", "-", "Y_s (liquid) and the wall T, Y held at the interface: pair coefficient doubled, gas-side "
         "resistance only, as harmonic k gives for k_l >> k_g (default); 'centre': at the particle centres (eq. 10 as printed)")
-    phase_change_volume: Literal["fixed", "exchanged"] = _f(
+    phase_change_volume: Literal["fixed", "exchanged", "removed"] = _f(
         "fixed", "-", "fixed: a particle keeps its volume through a transfer, its density follows its mass (eq. 3); "
         "exchanged: the liquid's volume goes with its evaporated mass to the gas particle that takes it, so the gas "
-        "follows the receding surface (docs/model.md section 2; frozen runs keep fixed)")
+        "follows the receding surface; removed: the liquid's volume goes with its mass and the gas particle keeps "
+        "its own (docs/model.md section 2; frozen runs keep fixed)")
     vapour_enthalpy: bool = _f(False, "-", "gas particles also receive the vapour's sensible heat (T_l - T_g) mdot/m_g")
     variable_properties: bool = _f(
         False, "-", "the conductivity, viscosity and heat capacity of each phase, the gas's diffusivity and the surface "

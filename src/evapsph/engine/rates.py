@@ -36,6 +36,7 @@ from numba import njit, prange
 
 from evapsph.engine.neighbours import entry, image
 from evapsph.physics.artificial_stress import artificial_stress_pair, stress_coefficient
+from evapsph.physics.artificial_viscosity import artificial_viscosity_pair
 from evapsph.physics.continuity import density_mass, density_rate_pair
 from evapsph.physics.energy import conduction_pair, latent_rate
 from evapsph.physics.enthalpy import heat_capacity
@@ -239,6 +240,10 @@ def _force_pass(AXIS):
         acc_st = out.acc_st
         hoop = out.hoop
         use_as = as_eps > 0.0 or as_eps2 > 0.0
+        av_alpha = model.av_alpha
+        av_c = model.av_c
+        h = model.h
+        use_av = av_alpha > 0.0
         for i in prange(rho.size):
             rho_i = rho[i]
             p_i = p[i]
@@ -319,6 +324,11 @@ def _force_pass(AXIS):
                     hy += c * qy
                     fx += p_h * c * qx
                     fy += p_h * c * qy
+                if use_av and phase[j] == ph_i and not wall_i:
+                    vx, vy = artificial_viscosity_pair(av_alpha, av_c[ph_i], h, eta2, rho_i, rho_j, V_i, V[j], gk,
+                                                       rxk, ryk, vix - sj * v[j, 0], viy - v[j, 1])
+                    fx += vx * w_ij
+                    fy += vy * w_ij
                 if use_as and phase[j] == ph_i:
                     sx, sy = artificial_stress_pair(Vi2, Vj2, rho_i, rho_j, S_i,
                                                     stress_coefficient(p[j] - as_p0, as_eps, as_eps2),
@@ -494,7 +504,7 @@ def _transport_pass(AXIS):
         stefan_mode = model.stefan_mode
         h_v = model.h_v
         vapour_enthalpy = model.vapour_enthalpy
-        room_exchange = model.room_exchange
+        volume_mode = model.volume_mode
         rho_ref_gas = model.rho_ref_gas
         hv_table = model.hv_table
         variable = model.variable
@@ -578,7 +588,7 @@ def _transport_pass(AXIS):
                 vd += dm
                 # the part that changes the density: with the exchange, the liquid's volume goes
                 # with its mass (physics/continuity.py)
-                mr += density_mass(dm, ph_i == GAS, rho_i, rho[j]) if room_exchange and liquid_pair else dm
+                mr += density_mass(dm, ph_i == GAS, rho_i, rho[j], volume_mode) if volume_mode and liquid_pair else dm
                 if exchange > 0.0 and (ph_i == BOUNDARY or ph_j == BOUNDARY):
                     if ph_i == GAS:
                         de = exchange_pair(exchange, m_i / rho_i, m[j] / rho[j], F, rho_i, rho_ref_gas)

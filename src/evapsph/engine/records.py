@@ -76,6 +76,9 @@ class ForceModel(NamedTuple):
     rho_gas: float
     variable: bool             # mu per particle (variable_properties) instead of by phase
     marangoni: bool            # sigma per particle (Surface.sigma) and the Marangoni stress
+    av_alpha: float            # artificial viscosity's alpha (physics.artificial_viscosity; 0: off)
+    av_c: np.ndarray           # ... the sound speed of each phase
+    h: float                   # smoothing length
 
 
 class Forces(NamedTuple):
@@ -98,7 +101,7 @@ class TransportModel(NamedTuple):
     stefan_mode: int           # the Stefan factor's Y* (mass_transfer.STEFAN_Y)
     h_v: float                 # latent heat, where there is no table
     vapour_enthalpy: bool
-    room_exchange: bool        # phase_change_volume = "exchanged": the liquid's room goes with its mass
+    volume_mode: int           # phase_change_volume: 0 fixed, 1 exchanged, 2 removed (physics.continuity)
     rho_ref_gas: float         # the open far field's reference density
     hv_table: np.ndarray       # h_v(T) on a grid of 1/T (empty: h_v)
     variable: bool             # k and D per particle (variable_properties) instead of by phase

@@ -139,7 +139,7 @@ class Simulation(Transport, Topology, Restart, Audits):
             num.cross_phase_pressure == "balanced", num.artificial_stress_eps, num.artificial_stress_eps2,
             num.artificial_stress_n, self.props.p_ref if num.artificial_stress_pressure == "gauge" else 0.0,
             1.0 / self.w_dx, self.csf_on, cfg.liquid.sigma, cfg.liquid.rho, cfg.gas.rho, self.variable_properties,
-            self.marangoni)
+            self.marangoni, num.artificial_viscosity, np.array(self.props.c, dtype=np.float64), self.h)
         self.limits = fixed_limits(cfg, self.h)
         self.dt_fixed = min(self.limits.values())
         self.gravity = tuple(float(g) for g in cfg.domain.gravity)

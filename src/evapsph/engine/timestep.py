@@ -2,6 +2,7 @@
 
 dt = min( CFL h / c_max,                       acoustic (the paper's only limit)
           0.125 h^2 / nu_max,                  viscous
+          h / (alpha c_max),                   artificial viscosity (alpha > 0)
           0.125 h^2 / alpha_max,               conduction  (when heat transfer is on)
           0.125 h^2 (1 - Y_top) / D,           vapour diffusion (when transfer is on; Y_top the
                                                largest surface Y: the Stefan factor 1/(1 - Y))
@@ -40,6 +41,8 @@ def fixed_limits(cfg, h: float, heat: bool = False, mass: bool = False) -> dict[
     nu = max(mu_l / liq.rho, mu_g / gas.rho)
     if nu > 0:
         lim["viscous"] = 0.125 * h * h / nu
+    if num.artificial_viscosity > 0:  # its viscosity alpha h c / 8 (physics/artificial_viscosity.py)
+        lim["artificial viscosity"] = h / (num.artificial_viscosity * c_max)
     cp_l, cp_g = liq.cp, gas.cp
     if tables:  # the smallest c_p of each phase's table (physics/enthalpy.py)
         cp_l, cp_g = float(min(tables["cp_liquid"])), float(min(tables["cp_gas"]))

@@ -45,7 +45,7 @@ from evapsph.engine.state import BOUNDARY, GAS, LIQUID
 from evapsph.engine.supersteps import (SuperstepScratch, rkl1_stages, rkl1_weights, rkl2_stages, rkl2_weights,
                                       stage_rates, stage_state)
 from evapsph.engine.timestep import TRANSPORT_LIMITS, fixed_limits
-from evapsph.physics.continuity import density_source
+from evapsph.physics.continuity import VOLUME_MODES, density_source
 from evapsph.physics.energy import conductivity_table
 from evapsph.physics.enthalpy import enthalpies, heat_capacities, heat_capacity, temperature
 from evapsph.physics.enthalpy import enthalpy as h_of
@@ -197,7 +197,7 @@ class Transport:
         self.transport_model = TransportModel(
             self.k_pair, self.props.cp, self.props.D, self.eta2, self.reservoir, ev.heat_transfer, ev.mass_transfer,
             STEFAN_Y[ev.stefan_Y], cfg.liquid.latent_heat, ev.vapour_enthalpy,
-            ev.phase_change_volume == "exchanged" and not self.frozen, self.props.rho_ref[GAS], self.hv_table,
+            0 if self.frozen else VOLUME_MODES[ev.phase_change_volume], self.props.rho_ref[GAS], self.hv_table,
             self.variable_properties, self.variable_cp, self.h_tables)
         self.limits = fixed_limits(cfg, self.h, heat=ev.heat_transfer, mass=ev.mass_transfer)
         if self.frozen:

@@ -15,6 +15,10 @@ the liquid's volume goes with its mass, dm / rho_l, to the gas particle that tak
 dm (1 - rho_g / rho_l) / V_g only, so a gas particle that passes its vapour on outward (eq.
 12) thins by the room it took over and is drawn after the receding surface. The pair's
 volumes change by -dm / rho_l and +dm / rho_l: the transfer moves volume and creates none.
+``"removed"``: the liquid's volume goes with its mass as in "exchanged", and the gas particle
+keeps its own, its density rising by dm / V_g as in "fixed": the liquid is never thinned
+in place (no drained particle pulls on the liquid), and the gas makes the vapour's room by
+its flow. Measured in docs/model.md, "Strong evaporation".
 """
 from __future__ import annotations
 
@@ -33,9 +37,16 @@ def density_source(rho_i, m_i, mdot_i):
     return rho_i * mdot_i / m_i
 
 
+#: ``phase_change_volume`` as the transport pass takes it
+VOLUME_MODES = {"fixed": 0, "exchanged": 1, "removed": 2}
+
+
 @njit(cache=True, inline="always")
-def density_mass(dm, gas_side, rho_i, rho_liquid):
+def density_mass(dm, gas_side, rho_i, rho_liquid, mode=1):
     """The part of a gas-liquid pair's mass dm (gained by i; negative: lost) that changes
-    i's density when the liquid's volume goes with its mass (``phase_change_volume =
-    "exchanged"``): none on the liquid side, dm (1 - rho_i / rho_l) on the gas side."""
-    return dm * (1.0 - rho_i / rho_liquid) if gas_side else 0.0
+    i's density when the liquid's volume goes with its mass: none on the liquid side; on the
+    gas side dm (1 - rho_i / rho_l) with ``mode`` 1 (``"exchanged"``: the gas takes the
+    liquid's room), all of dm with ``mode`` 2 (``"removed"``: the gas keeps its volume)."""
+    if not gas_side:
+        return 0.0
+    return dm * (1.0 - rho_i / rho_liquid) if mode == 1 else dm
