@@ -188,7 +188,8 @@ def _force_pass(AXIS):
         from each particle's ``local.mu`` (:mod:`evapsph.physics.properties`); with
         ``model.marangoni`` each particle's ``surface.sigma`` in the CSF and the Laplace jump, and
         the band's Marangoni acceleration ``surface.acc_marangoni`` added to the CSF's
-        (:mod:`evapsph.physics.marangoni`).
+        (:mod:`evapsph.physics.marangoni`); with ``model.av_alpha`` > 0 the artificial viscosity
+        of same-phase fluid pairs (:mod:`evapsph.physics.artificial_viscosity`).
 
         ``fl.ring_r`` (read only by the axisymmetric variant): the radius r in axisymmetric runs, where ``m`` is the ring's mass per radian and the
         pair terms take the ring-conservative form (:mod:`evapsph.physics.axisymmetric`):
