@@ -116,3 +116,14 @@ def test_removed_no_drained_liquid_particle_thins_and_the_budgets_hold():
         low[mode] = lowest
         assert abs(sim.mass_error()) < 1e-12 and abs(sim.vapour_error()) < 1e-12
     assert low["fixed"] < 0.85 and low["removed"] > 0.95, low
+
+
+def test_fast_twin_removed_with_a_filter_every_five_steps_stays_near_its_reference():
+    """The strong drop at R/dx = 5 with "removed", shepard_every = 5 and artificial viscosity
+    0.5 (the settings that carry the heptane sphere furthest): budgets at round-off, 0.023
+    behind its reference and its gas within 4.7 % of its density (measured; 0.013 and 0.008
+    ahead at R/dx = 7.5 and 10, docs/model.md "Strong evaporation")."""
+    c, density = ve.strong_drop_checks(5.0, [REMOVED, "numerics.shepard_every=5", "numerics.artificial_viscosity=0.5"])
+    assert abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
+    assert c.details["signed"] > 0.0 and c.measured < 0.03
+    assert density.measured < 0.06
