@@ -138,6 +138,7 @@ def test_a_run_logs_its_constant_and_the_reference_command_prints_its_own(tmp_pa
                        overrides=["domain.dx=6e-5", "output.vtk=false", "output.figures=false"], max_steps=40)
     log = (data.path / "run.log").read_text()
     assert "evaporation constant: no linear stage yet" in log
+    assert data.evaporation_constant and all(line in log for line in data.evaporation_constant)
     r = subprocess.run([sys.executable, "-m", "evapsph", "reference", "single-evaporation-axisymmetric",
                         "--out", str(tmp_path / "ref.csv"), "--cells", "12"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr

@@ -164,7 +164,7 @@ def _dispatch(args) -> int:
         print(to_toml(load_config(args.case, args.set)))
         return 0
     if args.command == "run":
-        from evapsph.driver.runner import RunFailed, constant_lines, run
+        from evapsph.driver.runner import RunFailed, run
         from evapsph.engine.solver import SimulationUnstable
 
         if args.resume:
@@ -188,7 +188,7 @@ def _dispatch(args) -> int:
         h = data.history
         print(f"{data.config.run.name}: {data.status}, t = {h['t'][-1]:.6g} s in {int(h['step'][-1])} steps, "
               f"{data.n_frames} frames -> {data.path}")
-        for line in constant_lines(data):
+        for line in data.evaporation_constant:
             print(line)
         if data.message:
             print(data.message)

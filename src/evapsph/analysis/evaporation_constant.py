@@ -45,9 +45,9 @@ class LinearStage:
     samples: int         # the history samples it spans
     reached_end: bool    # the history reached d^2/d0^2 <= end (else the stage may go on)
     mean_radius: float   # the stage's mean sphere-equivalent radius [m] (from d^2: sqrt(d^2)/2)
-    end: float = 0.1     # the d^2/d0^2 at which the history was cut
-    intercept: float = 1.0  # the fitted line's d^2/d0^2 at t = 0
-    d0_sq: float = 0.0   # d0^2 [m^2]
+    end: float           # the d^2/d0^2 at which the history was cut
+    intercept: float     # the fitted line's d^2/d0^2 at t = 0
+    d0_sq: float         # d0^2 [m^2]
 
     def fitted(self, t):
         """The fitted line's d^2/d0^2 at times t."""
@@ -66,18 +66,21 @@ class LinearStage:
 
 
 def _local_slopes(t: np.ndarray, G: np.ndarray, half: float) -> np.ndarray:
-    """-dG/dt at each sample: the least-squares slope over the samples within +-half of it."""
-    out = np.empty(t.size)
-    for i in range(t.size):
-        sel = np.abs(t - t[i]) <= half
-        if sel.sum() < 3:
-            lo, hi = max(0, i - 1), min(t.size, i + 2)
-            sel = np.zeros(t.size, dtype=bool)
-            sel[lo:hi] = True
-        out[i] = -np.polyfit(t[sel], G[sel], 1)[0]
-    return out
+    """-dG/dt at each sample: the least-squares slope over the samples within +-half of it (at
+    least its two neighbours), from running sums, about each window's own mean time."""
+    lo = np.minimum(np.searchsorted(t, t - half, side="left"), np.maximum(np.arange(t.size) - 1, 0))
+    hi = np.maximum(np.searchsorted(t, t + half, side="right"), np.minimum(np.arange(t.size) + 2, t.size))
+    x = t - t[0]
 
-
+    def window(f):  # the sum of f over each sample's window
+        c = np.concatenate(([0.0], np.cumsum(f)))
+        return c[hi] - c[lo]
+    n = (hi - lo).astype(float)
+    sx, sg = window(x), window(G)
+    mx = sx / n
+    sxx = window(x * x) - sx * mx
+    sxg = window(x * G) - mx * sg
+    return -sxg / sxx
 def _longest_plateau(slopes: np.ndarray, level: float) -> tuple[int, int]:
     """[a, b): the longest run of positive slopes with min >= level x max on it (the later of
     equal runs), by two pointers with monotone deques of the run's largest and smallest."""
@@ -163,16 +166,16 @@ def report(cfg, t, d2) -> list[str]:
     if stage is None:
         return ["evaporation constant: no linear stage yet (d^2 has not fallen steadily over 8 history samples)"]
     lines = [stage.describe()]
-    liq, gas, dom = cfg.liquid, cfg.gas, cfg.domain
-    if not (liq.fluid and gas.fluid):
-        return lines
+    dom = cfg.domain
     axis = dom.geometry == "axisymmetric"
-    if not axis:
-        return lines + ["quasi-steady estimate: none for a planar drop (a cylinder has no unbounded steady state)"]
     try:
-        est = cfg.quasi_steady_estimate()
+        est = cfg.quasi_steady_estimate() if axis else None
     except (ValueError, RuntimeError) as err:
         return lines + [f"quasi-steady estimate: none ({err})"]
+    if est is None:
+        if cfg.liquid.fluid and cfg.gas.fluid:  # named, but planar
+            lines.append("quasi-steady estimate: none for a planar drop (a cylinder has no unbounded steady state)")
+        return lines
     f = far_field_factor(stage.mean_radius, dom.far_field_radius, axis)
     line = (f"quasi-steady estimate (1/3 rule at the wet bulb {est.T_s:.1f} K, Y_s {est.Y_s:.3f}, no convection or "
             f"radiation): K = {est.K_mm2_s:.4g} mm^2/s in an unbounded gas")

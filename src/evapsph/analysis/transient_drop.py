@@ -105,7 +105,7 @@ class DropProblem:
 
     def radiation(self, T_s):
         """The absorbed grey-body flux eps sigma_SB (T_inf^4 - T_s^4) [W/m^2] (0 without emissivity)."""
-        return net_flux(self.emissivity, self.T_inf, T_s) if self.emissivity else 0.0
+        return net_flux(self.emissivity, self.T_inf, T_s)
 
     def h_l(self, T):
         return self._h(T, self.enthalpy[1])

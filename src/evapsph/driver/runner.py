@@ -206,7 +206,7 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
         _figures(out)
     data = load(out)
     if status in ("complete", "stopped"):
-        _evaporation_constant(data)
+        data.evaporation_constant = _evaporation_constant(data)
     if status in ("unstable", "failed"):
         kept = f"frames up to t = {data.times[-1]:.6g} s kept in {out}" if data.n_frames else "no frame was written"
         t_checkpoint = checkpoint_time(out)
@@ -218,27 +218,23 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
     return data
 
 
-def constant_lines(data: RunData) -> list[str]:
-    """A run's evaporation constant over its linear stage, beside the quasi-steady estimate
-    (:func:`evapsph.analysis.evaporation_constant.report`); none for a run without evaporation
-    or a frozen one (whose particles keep their volumes)."""
+def _evaporation_constant(data: RunData) -> list[str]:
+    """The run's evaporation constant over its linear stage, beside the quasi-steady estimate
+    (:func:`evapsph.analysis.evaporation_constant.report`), into ``run.log`` and returned; none
+    for a run without evaporation or a frozen one (whose particles keep their volumes). A
+    failure here never costs the run: the data are whole, the lines a reading of them."""
     ev = data.config.evaporation
-    if not ev.enabled or ev.frozen or "d2" not in data.history:
+    if not ev.enabled or ev.frozen:
         return []
     from evapsph.analysis.evaporation_constant import report
 
-    return report(data.config, data.history["t"], data.history["d2"])
-
-
-def _evaporation_constant(data: RunData) -> None:
-    """``run.log`` gets :func:`constant_lines`; a failure there never costs the run."""
     try:
-        lines = constant_lines(data)
-    except Exception as err:  # the data are whole; the lines are a reading of them
+        lines = report(data.config, data.history["t"], data.history["d2"])
+    except Exception as err:
         lines = [f"warning: the evaporation constant failed ({type(err).__name__}: {err})"]
-    if lines:
-        with open(data.path / "run.log", "a") as fh:
-            fh.write("".join(line + "\n" for line in lines))
+    with open(data.path / "run.log", "a") as fh:
+        fh.write("".join(line + "\n" for line in lines))
+    return lines
 
 
 def _figures(out: Path) -> None:

@@ -24,7 +24,7 @@ import io
 import os
 import re
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import h5py
@@ -324,6 +324,8 @@ class RunData:
     times: np.ndarray
     status: str = "complete"
     message: str = ""
+    #: the lines a run that just ended reported of its evaporation constant (driver.runner)
+    evaporation_constant: list[str] = field(default_factory=list)
 
     @property
     def n_frames(self) -> int:

@@ -33,15 +33,14 @@ from __future__ import annotations
 from numba import njit, prange
 
 from evapsph.physics.phases import LIQUID
-from evapsph.physics.saturation import tabulated
+from evapsph.physics.saturation import tabulated_held
 
 
 @njit(cache=True, inline="always")
 def table_value(T, table):
     """``table`` = [T_0, 1/dT, f_0, f_1, ...] (:func:`evapsph.physics.saturation.make_table`)
-    at T: :func:`evapsph.physics.saturation.tabulated`, held at the grid's ends."""
-    top = table[0] + (table.size - 3) / table[1]
-    return tabulated(min(max(T, table[0]), top), table)
+    at T, held at the grid's ends (:func:`evapsph.physics.saturation.tabulated_held`)."""
+    return tabulated_held(T, table)
 
 
 @njit(cache=True, parallel=True)

@@ -81,13 +81,20 @@ def tabulated(u, table):
 
 
 @njit(cache=True, inline="always")
-def latent_heat(T, table):
-    """h_v(T) from the library's ``table`` on its grid of 1/T (descending in 1/T as T rises),
-    held at the grid's ends: the library's curve stops at the critical point, beyond which a
-    linear extrapolation turns negative."""
+def tabulated_held(u, table):
+    """:func:`tabulated` held at the grid's ends instead of extrapolated, for a grid in either
+    order (the property tables' T rises; the library's 1/T falls)."""
     a = table[0]
     b = table[0] + (table.size - 3) / table[1]
-    return tabulated(min(max(1.0 / T, min(a, b)), max(a, b)), table)
+    return tabulated(min(max(u, min(a, b)), max(a, b)), table)
+
+
+@njit(cache=True, inline="always")
+def latent_heat(T, table):
+    """h_v(T) from the library's ``table`` on its grid of 1/T, held at the grid's ends: the
+    library's curve stops at the critical point, beyond which a linear extrapolation turns
+    negative."""
+    return tabulated_held(1.0 / T, table)
 
 
 def make_table(u, f) -> np.ndarray:
