@@ -312,6 +312,7 @@ class Simulation(Transport, Topology, Restart, Audits):
         # Y_s(T_l) and the transport rates: heat, mass, the momentum the mass carries
         if self.evaporation:
             self.compute_transfer()
+            self.update_transport_limit()
         # 4: the flow step, and how its K dt of transport is taken
         dt = self.choose_dt(dt_max)
         K = self.clock_factor()

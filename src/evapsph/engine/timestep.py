@@ -5,7 +5,9 @@ dt = min( CFL h / c_max,                       acoustic (the paper's only limit)
           h / (alpha c_max),                   artificial viscosity (alpha > 0)
           0.125 h^2 / alpha_max,               conduction  (when heat transfer is on)
           0.125 h^2 (1 - Y_top) / D,           vapour diffusion (when transfer is on; Y_top the
-                                               largest surface Y: the Stefan factor 1/(1 - Y))
+                                               largest surface Y: the Stefan factor 1/(1 - Y);
+                                               here the start's, lowered each step to the
+                                               liquid's Y_s by Transport.update_transport_limit)
           0.25 sqrt(rho_bar h^3 / (2 pi sigma)),  capillary, rho_bar = (rho_l + rho_g)/2
           0.25 sqrt(h / |a|_max) )             body force
 """

@@ -37,6 +37,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from evapsph.theory.outflow import surface_bound
 from evapsph.theory.start_up import surface_ramp
 from evapsph.config import ConfigError
 from evapsph.engine.integrate import force_sums, kick_transfer, wall_sum, wall_uptake
@@ -122,6 +123,16 @@ def integrate_transfer(dt, f, fl, rates, cp, frozen, drho, vcp, ht):
     return absorbed, vapour, wall_heat, evaporated, enthalpy, latent
 
 
+@njit(cache=True)
+def largest_liquid_Y(Y, phase):
+    """The largest Y (the surface's Y_s) over the liquid particles; 0 without liquid."""
+    top = 0.0
+    for i in range(Y.size):
+        if phase[i] == LIQUID and Y[i] > top:
+            top = Y[i]
+    return top
+
+
 class Transport:
     """The heat and mass transfer of a :class:`Simulation`: its set-up, the transport pass,
     the tallies of its budgets, and the stepping of K dt of transport in one flow step (one
@@ -202,6 +213,10 @@ class Transport:
         self.limits = fixed_limits(cfg, self.h, heat=ev.heat_transfer, mass=ev.mass_transfer)
         if self.frozen:
             self.limits = {k: v for k, v in self.limits.items() if k in TRANSPORT_LIMITS}
+        # the diffusion limit holds the Stefan factor of the surface Y it was set for
+        # (fixed_limits); a surface that heats past it tightens the limit (update_transport_limit)
+        self.diffusion_limit = self.limits.get("diffusion", math.inf)
+        self.surface_Y_bound = surface_bound(cfg, ev.heat_transfer) if "diffusion" in self.limits else 1.0
         K = self.K
         transport = [v for k, v in self.limits.items() if k in TRANSPORT_LIMITS]
         self.dt_transport = min(transport) if transport else math.inf  # bound on K dt of one transport pass
@@ -224,6 +239,28 @@ class Transport:
         self.energy0 = self.energy_total()
         self.liquid_mass0 = float(s.m[s.phase == LIQUID].sum())
         self.vapour0 = float(s.M[s.phase == GAS].sum())
+
+    def update_transport_limit(self) -> None:
+        """The diffusion limit at the surface's Y now: 0.125 h^2 (1 - Y_top) / D holds the
+        Stefan factor 1/(1 - Y) of eqs. 10 and 12 at the largest liquid Y_s (the largest Y
+        any pair's Y* can take). It is set at the start for the initial or wet-bulb Y_s
+        (:func:`evapsph.theory.outflow.surface_bound`); a drop that heats past its wet bulb
+        toward the saturation cap needs up to (1 - Y_bound)/(1 - cap) times more transport
+        passes (7 for the 1 MPa heptane sphere), and with the start's number its transfer
+        went unstable. A surface at or below the bound leaves every limit as it was."""
+        if not math.isfinite(self.diffusion_limit):
+            return
+        s = self.state
+        top = largest_liquid_Y(s.Y, s.phase)
+        scale = (1.0 - top) / (1.0 - self.surface_Y_bound) if top > self.surface_Y_bound else 1.0
+        limit = self.diffusion_limit * scale
+        if limit == self.limits["diffusion"]:
+            return
+        self.limits["diffusion"] = limit
+        self.dt_transport = min(v for k, v in self.limits.items() if k in TRANSPORT_LIMITS)
+        if "diffusion" in self.flow_limits and (self.K == 1.0 or self.frozen):
+            self.flow_limits["diffusion"] = limit / self.K
+            self.dt_fixed = min(self.flow_limits.values())
 
     def _check_substeps(self) -> None:
         """Refuse a clock whose transport would take more than SUBSTEPS_MAX sub-steps per
