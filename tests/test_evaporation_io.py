@@ -74,3 +74,26 @@ def test_theory_lines_of_the_d2_plot(evap_runs):
     two_d = [v for k, v in lines.items() if k.startswith("2D")]
     # the 3D law of a drop at ~353 K is gone by ~4.3 s; the 2D law in the 2.4 mm box lasts ~8.4 s
     assert three_d[0][t > 4.5].max() == 0.0 and two_d[0][(t > 4.5) & (t < 8.0)].min() > 0.0
+
+
+def test_a_run_ends_complete_where_its_drop_reaches_end_d2(tmp_path):
+    """``run.end_d2``: the paper's drop at K = 100 (dx 0.08 mm) asked to end at
+    d^2/d0^2 = 0.999 ends complete at the first history time past it, long before its
+    end_time, with the reason in status.txt, a last frame there, and the evaporation
+    constant lines; the d^2/d0^2 it ended at is the history's."""
+    out = tmp_path / "end"
+    data = evapsph.run("single-evaporation", out, end_time=0.5,
+                       overrides=["domain.dx=8e-5", "run.end_d2=0.999", "output.vtk=false", "output.figures=false",
+                                  "run.output_interval=0.05"])
+    status = (out / "status.txt").read_text().splitlines()
+    assert status[0] == "complete" and "run.end_d2 = 0.999" in status[1]
+    d2 = data.history["d2"] / data.history["d2"][0]
+    assert d2[-1] <= 0.999 < d2[-2] and data.history["t"][-1] < 0.5
+    assert f"d^2/d0^2 = {d2[-1]:.4g}" in status[1]
+    assert data.times[-1] == pytest.approx(data.history["t"][-1], rel=1e-12)
+    assert data.evaporation_constant and data.evaporation_constant[0].startswith("evaporation constant")
+
+
+def test_end_d2_is_a_fraction_below_one():
+    with pytest.raises(evapsph.ConfigError, match="end_d2"):
+        evapsph.load_config("single-evaporation", ["run.end_d2=1.5"])

@@ -292,6 +292,8 @@ class Run(_Section):
     end_time: float = _f(5.0e-3, "s", "simulated end time", gt=0)
     output_interval: float = _f(2.5e-4, "s", "interval between particle frames", gt=0)
     max_steps: int = _f(0, "-", "stop after this many steps (0 = no limit)", ge=0)
+    end_d2: float = _f(0.0, "-", "end the run, complete, when the liquid's d^2/d0^2 falls to this (0 = run to end_time)",
+                       ge=0, lt=1)
     checkpoint_interval: float = _f(300.0, "s (wall)", "wall-clock time between restart points (0 = only at the end and on signals)", ge=0)
     name: str = _f("custom", "-", "case name shown in outputs")
 

@@ -25,6 +25,7 @@ from evapsph.analysis.diagnostics import history_row
 from evapsph.io.output import (RunData, RunLock, RunWriter, atomic_write_text, checkpoint_time, load, prepare_directory,
                                read_checkpoint, write_checkpoint, write_status)
 from evapsph.engine.solver import Simulation, SimulationUnstable
+from evapsph.engine.state import LIQUID
 
 
 class Progress:
@@ -175,7 +176,9 @@ def _run_locked(cfg: Config, sim: Simulation, out: Path, resume: bool, force: bo
         with _Signals() as sig:
             loop.signals = sig
             loop.run()
-        if cfg.run.max_steps and sim.t < cfg.run.end_time * (1 - 1e-12):
+        if loop.ended:
+            message = loop.ended
+        elif cfg.run.max_steps and sim.t < cfg.run.end_time * (1 - 1e-12):
             status, message = "stopped", f"stopped after max_steps = {cfg.run.max_steps} at t = {sim.t:.6g} s"
     except SimulationUnstable as err:
         status, message = "unstable", str(err)
@@ -334,6 +337,7 @@ class _Loop:
         self.last_checkpoint_step = -1
         self.last_good = None
         self.timing = None
+        self.ended = ""  # why the loop ended before end_time (run.end_d2), for status.txt
 
     def checkpoint(self) -> None:
         """Write the restart point; a state that fails its check is never written."""
@@ -352,6 +356,19 @@ class _Loop:
         self.sim.check()
         s = self.sim
         self.last_good = (s.t, s.step_count, s.state.copy())
+
+    def _drop_gone(self) -> bool:
+        """``run.end_d2``: the liquid's d^2/d0^2 (of its mass-equivalent diameter) at or below
+        it ends the run, complete."""
+        end_d2, sim = self.cfg.run.end_d2, self.sim
+        if not end_d2 or not getattr(sim, "liquid_mass0", 0.0):
+            return False
+        ratio = float(sim.state.m[sim.state.phase == LIQUID].sum()) / sim.liquid_mass0
+        d2 = ratio ** (2.0 / 3.0) if self.cfg.domain.geometry == "axisymmetric" else ratio
+        if d2 > end_d2:
+            return False
+        self.ended = f"the drop evaporated to d^2/d0^2 = {d2:.4g} (run.end_d2 = {end_d2:g}) at t = {sim.t:.6g} s"
+        return True
 
     def save_last_good(self) -> None:
         if self.last_good is not None and self.writer.n_frames and self.last_good[0] > self.writer.frame_times[-1]:
@@ -382,6 +399,10 @@ class _Loop:
                 self.k_hist += 1
                 next_hist = min(self.k_hist * hist_dt, end)
                 self.bar.update(sim.t, sim.step_count)
+                if self._drop_gone():
+                    if self.writer.frame_times[-1] < sim.t:
+                        writer.frame(sim)
+                    break
             if sim.t >= next_out * (1 - 1e-12):
                 writer.frame(sim)
                 self.k_out += 1
