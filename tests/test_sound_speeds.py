@@ -1,6 +1,7 @@
 """numerics.sound_speed_* = "auto" (the default): Mach 0.1 at the case's own speeds and the
 gas's measured stiffness margin over 2 p_r; the built-in cases keep the numbers they give."""
 import math
+from pathlib import Path
 
 import pytest
 
@@ -9,6 +10,7 @@ from evapsph.engine import clock
 from evapsph.theory.sound_speeds import STIFFNESS_MARGIN, sound_speeds
 from evapsph.verification.evaporation import STRONG_DROP
 
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 AUTO = ['numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"']
 
 #: the sound speeds every built-in case ran with before "auto" (planar 5 / 20, spheres 5 / 30)
@@ -43,12 +45,30 @@ def test_auto_background_pressure_is_the_largest_the_gas_stiffness_allows(geomet
 
 
 def test_a_typed_background_pressure_raises_an_auto_sound_speed_in_both_phases():
-    """p_r = 20 kPa with rho_l = 10: the liquid needs rho_l c_l^2 >= 1.6 x 2 p_r, c_l >= 80 m/s,
-    above its capillary speed's 4.9 m/s x 10; the gas (1.2 kg/m^3) c_g >= 231 m/s."""
+    """p_r = 20 kPa with rho_l = 10: the gas (1.2 kg/m^3) needs c_g >= 231 m/s (240), and the
+    liquid, five times the gas's stiffness, rho_l c_l^2 >= 5 rho_g c_g^2: c_l >= 186 m/s, above
+    its capillary speed's 4.9 m/s x 10. With the gas's speed typed low (5 m/s) the liquid's
+    own margin over p_r binds: rho_l c_l^2 >= 1.6 x 2 p_r, c_l >= 80 m/s."""
     cfg = evapsph.load_config("single-evaporation", ["liquid.rho=10", "numerics.p_ref=2e4"] + AUTO)
     s = sound_speeds(cfg)
-    assert (s.liquid, s.gas, s.p_ref, s.why_p_ref) == (80.0, 240.0, 2e4, "given")
-    assert "rho_l c_l^2 >= 1.6 x 2 p_r = 6.4e+04 Pa" in s.why_liquid
+    assert (s.liquid, s.gas, s.p_ref, s.why_p_ref) == (190.0, 240.0, 2e4, "given")
+    assert "rho_l c_l^2 >= 5 rho_g c_g^2 = 3.456e+05 Pa" in s.why_liquid
+    low = sound_speeds(evapsph.load_config("single-evaporation", ["liquid.rho=10", "numerics.p_ref=2e4",
+                                                                  'numerics.sound_speed_liquid="auto"',
+                                                                  "numerics.sound_speed_gas=5"]))
+    assert (low.liquid, low.gas) == (80.0, 5.0) and "rho_l c_l^2 >= 1.6 x 2 p_r = 6.4e+04 Pa" in low.why_liquid
+
+
+def test_the_liquid_is_kept_five_times_stiffer_than_the_gas():
+    """The 1 MPa heptane sphere (rho_l/rho_g = 150, c_g = 27 m/s): its capillary speed's
+    2.9 m/s made the liquid 1.7 x as stiff as the gas (it stopped at 1.0 s); "auto" gives
+    5.0 m/s, 5 rho_g c_g^2. The paper's drop keeps its 5 m/s (52 x)."""
+    s = sound_speeds(evapsph.load_config(str(EXAMPLES / "heptane-sphere.toml")))
+    assert (s.liquid, s.gas) == (5.0, 27.0) and "rho_l c_l^2 >= 5 rho_g c_g^2" in s.why_liquid
+    cfg = evapsph.load_config(str(EXAMPLES / "heptane-sphere.toml"))
+    assert cfg.liquid.rho * s.liquid ** 2 >= 5 * cfg.gas.rho * s.gas ** 2
+    paper = sound_speeds(evapsph.load_config("single-evaporation", AUTO))
+    assert paper.liquid == 5.0 and "capillary speed" in paper.why_liquid
 
 
 def test_the_background_pressure_is_a_number_or_auto():

@@ -41,6 +41,17 @@ guide at K = 1 (c_g = 5 m/s, p_r = 9.4 Pa) had a liquid particle 83 % over its d
 0.7 ms, where the default's 150 Pa asks c_g = 20 m/s and runs. So it is not the default. A
 number for p_r keeps the gas's auto speed at rho_g c_g^2 >= margin x 2 p_r.
 
+The liquid is also kept five times stiffer than the gas, rho_l c_l^2 >= 5 rho_g c_g^2: a
+liquid that the gas's pressure compresses as much as the gas itself does not hold its
+surface. Where a drop is dense against its gas the capillary speed gives far more (the
+paper's water drop 52 x, the strong-evaporation cells of ratio 10-833 5.6 x), but the 1 MPa
+heptane sphere (`examples/heptane-sphere.toml`, rho_l/rho_g = 150, c_g = 27 m/s) got
+c_l = 2.9 m/s, 1.7 x, and stopped at 1.0 s, twice, on a liquid particle 55 % over its
+density. Typed by hand (with the options of docs/model.md, "Strong evaporation"), 5 m/s
+(5.2 x) reached d^2/d0^2 = 0.1 twice, 10 m/s (21 x) once of two, and 27 m/s (150 x) stopped at
+0.90 and 0.97 s: a stiffer liquid turns the density noise of merging into larger pressure
+kicks, so the bound is a floor, not a target. Below c_g it costs no step.
+
 The paper's water drop, for scale: u_c = 0.49 m/s gives c_l = 5.0 m/s (the paper's 5), and
 K u_s = 2.0 m/s at K = 100 gives c_g = 20 m/s (the paper's 20). The built-in cases give
 their numbers.
@@ -58,6 +69,8 @@ MACH = 0.1
 FLOOR = 1.0
 #: rho_g c_g^2 over 2 p_r that "auto" keeps in the gas, by geometry (measured, see above)
 STIFFNESS_MARGIN = {"planar": 1.6, "axisymmetric": 3.6}
+#: rho_l c_l^2 over rho_g c_g^2 that "auto" keeps at least (measured, see above)
+STIFFER_LIQUID = 5.0
 
 
 @dataclass(frozen=True)
@@ -122,9 +135,12 @@ def sound_speeds(cfg) -> SoundSpeeds:
         p_ref, why_p = float(num.p_ref), "given"
         c_g, why_g = choose(num.sound_speed_gas, gas_speeds, math.sqrt(margin * 2.0 * p_ref / gas.rho),
                             f"rho_g c_g^2 >= {margin:g} x 2 p_r = {margin * 2 * p_ref:g} Pa")
-    # the liquid keeps the same margin over its own bound rho_l c_l^2 > 2 p_r
-    c_l, why_l = choose(num.sound_speed_liquid, speeds, math.sqrt(margin * 2.0 * p_ref / liq.rho),
-                        f"rho_l c_l^2 >= {margin:g} x 2 p_r = {margin * 2 * p_ref:.4g} Pa")
+    # the liquid keeps the same margin over its own bound rho_l c_l^2 > 2 p_r, and is
+    # STIFFER_LIQUID times stiffer than the gas
+    least = [(math.sqrt(margin * 2.0 * p_ref / liq.rho), f"rho_l c_l^2 >= {margin:g} x 2 p_r = {margin * 2 * p_ref:.4g} Pa"),
+             (math.sqrt(STIFFER_LIQUID * gas.rho / liq.rho) * c_g,
+              f"rho_l c_l^2 >= {STIFFER_LIQUID:g} rho_g c_g^2 = {STIFFER_LIQUID * gas.rho * c_g * c_g:.4g} Pa")]
+    c_l, why_l = choose(num.sound_speed_liquid, speeds, *max(least))
     return SoundSpeeds(c_l, c_g, why_l, why_g, p_ref, why_p)
 
 
