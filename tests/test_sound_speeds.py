@@ -14,7 +14,10 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 AUTO = ['numerics.sound_speed_liquid="auto"', 'numerics.sound_speed_gas="auto"']
 
 #: the sound speeds every built-in case ran with before "auto" (planar 5 / 20, spheres 5 / 30)
-GIVEN = {name: (5.0, 30.0 if "axisymmetric" in name else 20.0) for name in evapsph.builtin_cases()}
+#: the fuel cases (fluids by name, issue 30) leave theirs to "auto"
+AUTO_CASES = {"heptane-drop-pressurised"}
+GIVEN = {name: (5.0, 30.0 if "axisymmetric" in name else 20.0) for name in evapsph.builtin_cases()
+         if name not in AUTO_CASES}
 GIVEN["frozen-evaporation-axisymmetric"] = (5.0, 20.0)  # nothing moves in the frozen mode
 GIVEN["thermocapillary-layers"] = (50.0, 50.0)  # its return flows' pressure (the case's comment)
 
