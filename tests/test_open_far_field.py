@@ -183,8 +183,10 @@ def test_the_shepard_filter_every_step_holds_the_strong_drops_gas_and_carries_it
     between filters the gas's continuity density departs from its filtered value (the test
     above). Filtered every step, the strong drop at R/dx = 5 is 0.056 behind its reference
     (0.122 every 20 steps) and its gas at most 2.7 % over its density (9.3 %), measured; the
-    sphere of the same cell (ratio 10, Y_s = 0.667, R/dx = 5) runs to its reference's
-    d^2/d0^2 = 0.1 (64 us), 0.156 behind, where every 20 steps a ring leaves the box at 46 us."""
+    sphere of the same cell (ratio 10, Y_s = 0.667, R/dx = 5, its auto sound speeds 110 and
+    150 m/s) runs to its reference's d^2/d0^2 = 0.1 (64 us), 0.143 behind, where every 20
+    steps it stops unstable (a liquid particle 59 % under its density at 9.6 us; with the
+    capillary speed's 61 m/s for the liquid, a ring out of the box at 46 us)."""
     c, density = ve.strong_drop_checks(5.0, ["numerics.shepard_every=1"])
     assert abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
     assert 0.0 < c.details["signed"] and c.measured < 0.065
@@ -192,7 +194,7 @@ def test_the_shepard_filter_every_step_holds_the_strong_drops_gas_and_carries_it
     sphere = ve.strong_drop(5.0, overrides=ve.strong_cell("axisymmetric") + ["numerics.shepard_every=1"])
     assert abs(sphere.details["mass_budget"]) < 1e-12 and abs(sphere.details["vapour_budget"]) < 1e-12
     assert 0.0 < sphere.details["signed"] < 0.2
-    with pytest.raises(evapsph.SimulationUnstable, match="left the domain"):
+    with pytest.raises(evapsph.SimulationUnstable, match="density of particle"):
         ve.strong_drop(5.0, overrides=ve.strong_cell("axisymmetric"))
 
 

@@ -44,7 +44,12 @@ number for p_r keeps the gas's auto speed at rho_g c_g^2 >= margin x 2 p_r.
 The liquid is also kept five times stiffer than the gas, rho_l c_l^2 >= 5 rho_g c_g^2: a
 liquid that the gas's pressure compresses as much as the gas itself does not hold its
 surface. Where a drop is dense against its gas the capillary speed gives far more (the
-paper's water drop 52 x, the strong-evaporation cells of ratio 10-833 5.6 x), but the 1 MPa
+paper's water drop 52 x; the strong-evaporation cells of ratio 10-833 5.8-83 x, planar up to
+Y_s = 0.667 and spheres up to 0.35), but where the Stefan outflow sets a fast gas it does
+not: the floor raises the planar cells at Y_s = 0.9 and the sphere cells at 0.667 and 0.9
+(from 1.3-1.7 x; below c_g, at no cost in the step; at R/dx = 5 the sphere at 0.667, ratio
+10, with the filter every step is 0.143 behind its reference against 0.156, and the planar
+drop at 0.9 with the strong-evaporation options 0.095 behind at either speed). The 1 MPa
 heptane sphere (`examples/heptane-sphere.toml`, rho_l/rho_g = 150, c_g = 27 m/s) got
 c_l = 2.9 m/s, 1.7 x, and stopped at 1.0 s, twice, on a liquid particle 55 % over its
 density. Typed by hand (with the options of docs/model.md, "Strong evaporation"), 5 m/s
