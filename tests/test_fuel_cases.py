@@ -24,7 +24,7 @@ def test_the_case_types_only_physical_properties_and_its_options():
 
 @pytest.mark.slow
 def test_the_pressurised_heptane_drop_runs_to_the_end_of_its_linear_stage(tmp_path):
-    """The whole run (about 5 min on one thread): complete at d^2/d0^2 <= 0.1 with budgets at
+    """The whole run (142 s here on two threads): complete at d^2/d0^2 <= 0.1 with budgets at
     round-off, its evaporation constant reported. Measured (R/dx = 7): d^2/d0^2 = 0.1 at
     1.29 s against the reference's 1.34 s, at most 0.051 of d0^2 ahead of the reference
     (the SPH drop evaporates faster once its surface reaches the saturation cap),
