@@ -52,7 +52,7 @@ def test_under_a_clock_the_transport_takes_more_passes_and_a_cool_surface_change
     bit for bit; put at 372 K the pass limit falls by (1 - Y_top)/(1 - Y_bound) and a flow
     step takes more transport passes."""
     sim = Simulation(evapsph.load_config("single-evaporation"))
-    limit0, passes0 = sim.dt_transport, None
+    limit0 = sim.dt_transport
     sim.step()
     assert sim.dt_transport == limit0
     passes0 = sim.transport_plan(sim.K * sim.dt_fixed)[1]

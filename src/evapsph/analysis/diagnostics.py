@@ -56,6 +56,13 @@ def history_row(sim) -> dict[str, float]:
     }
 
 
+def equivalent_d2(m_l: float, rho_l: float, axis: bool) -> float:
+    """The square of the liquid's mass-equivalent diameter: 4 m_l / (pi rho_l) for planar
+    runs (m_l per unit depth), 4 (1.5 m_l / rho_l)^(2/3) for the sphere of an axisymmetric
+    run (m_l per radian: V = 2 pi m_l / rho_l, d = 2 (3 V / (4 pi))^(1/3))."""
+    return 4.0 * (1.5 * m_l / rho_l) ** (2.0 / 3.0) if axis else 4.0 * m_l / (math.pi * rho_l)
+
+
 def transfer_row(sim, liq) -> dict[str, float]:
     """The evaporation columns: liquid and interface temperature, rate, d^2 and budgets.
 
@@ -82,8 +89,7 @@ def transfer_row(sim, liq) -> dict[str, float]:
         "interface_T_max": float(s.T[iface].max()) if evap and iface.any() else nan,
         "interface_Y_mean": float(s.Y[iface].mean()) if evap and iface.any() else nan,
         "evaporation_rate": ring * float(-sim.mdot[liq].sum()),
-        "d2": (4.0 * (1.5 * m_l / sim.cfg.liquid.rho) ** (2.0 / 3.0) if axis
-               else 4.0 * m_l / (math.pi * sim.cfg.liquid.rho)),
+        "d2": equivalent_d2(m_l, sim.cfg.liquid.rho, axis),
         "absorbed_vapour_mass": ring * sim.absorbed_vapour,
         "gas_vapour_mass": ring * float(s.M[s.phase == GAS].sum()),
         "energy_total": ring * sim.energy_total(),

@@ -21,11 +21,10 @@ import time
 from pathlib import Path
 
 from evapsph.config import Config, ConfigError, from_dict, load_config, read_toml, to_toml
-from evapsph.analysis.diagnostics import history_row
+from evapsph.analysis.diagnostics import equivalent_d2, history_row
 from evapsph.io.output import (RunData, RunLock, RunWriter, atomic_write_text, checkpoint_time, load, prepare_directory,
                                read_checkpoint, write_checkpoint, write_status)
 from evapsph.engine.solver import Simulation, SimulationUnstable
-from evapsph.engine.state import LIQUID
 
 
 class Progress:
@@ -357,14 +356,13 @@ class _Loop:
         s = self.sim
         self.last_good = (s.t, s.step_count, s.state.copy())
 
-    def _drop_gone(self) -> bool:
-        """``run.end_d2``: the liquid's d^2/d0^2 (of its mass-equivalent diameter) at or below
-        it ends the run, complete."""
+    def _drop_gone(self, row) -> bool:
+        """``run.end_d2``: the history row's d^2 over the initial liquid's at or below it ends
+        the run, complete."""
         end_d2, sim = self.cfg.run.end_d2, self.sim
-        if not end_d2 or not getattr(sim, "liquid_mass0", 0.0):
+        if not (end_d2 and sim.evaporation):
             return False
-        ratio = float(sim.state.m[sim.state.phase == LIQUID].sum()) / sim.liquid_mass0
-        d2 = ratio ** (2.0 / 3.0) if self.cfg.domain.geometry == "axisymmetric" else ratio
+        d2 = row["d2"] / equivalent_d2(sim.liquid_mass0, self.cfg.liquid.rho, sim.axis)
         if d2 > end_d2:
             return False
         self.ended = f"the drop evaporated to d^2/d0^2 = {d2:.4g} (run.end_d2 = {end_d2:g}) at t = {sim.t:.6g} s"
@@ -395,11 +393,12 @@ class _Loop:
             sim.step(target - sim.t)
             if sim.t >= next_hist * (1 - 1e-12):
                 self._checked()
-                writer.history(history_row(sim))
+                row = history_row(sim)
+                writer.history(row)
                 self.k_hist += 1
                 next_hist = min(self.k_hist * hist_dt, end)
                 self.bar.update(sim.t, sim.step_count)
-                if self._drop_gone():
+                if self._drop_gone(row):
                     if self.writer.frame_times[-1] < sim.t:
                         writer.frame(sim)
                     break

@@ -246,8 +246,8 @@ class Transport:
         any pair's Y* can take). It is set at the start for the initial or wet-bulb Y_s
         (:func:`evapsph.theory.outflow.surface_bound`); a drop that heats past its wet bulb
         toward the saturation cap needs up to (1 - Y_bound)/(1 - cap) times more transport
-        passes (7 for the 1 MPa heptane sphere), and with the start's number its transfer
-        went unstable. A surface at or below the bound leaves every limit as it was."""
+        passes (6.6 for the 1 MPa heptane sphere, wet bulb 0.67, cap 0.95); a strip held at
+        the start's limit went unstable (tests/test_transport_limit.py). A surface at or below the bound leaves every limit as it was."""
         if not math.isfinite(self.diffusion_limit):
             return
         s = self.state

@@ -47,11 +47,11 @@ surface. Where a drop is dense against its gas the capillary speed gives far mor
 paper's water drop 52 x; the strong-evaporation cells of ratio 10-833 5.8-83 x, planar up to
 Y_s = 0.667 and spheres up to 0.35), but where the Stefan outflow sets a fast gas it does
 not: the floor raises the planar cells at Y_s = 0.9 and the sphere cells at 0.667 and 0.9
-(from 1.3-1.7 x; below c_g, at no cost in the step; at R/dx = 5 the sphere at 0.667, ratio
+(from 0.39-1.7 x; below c_g, at no cost in the step; at R/dx = 5 the sphere at 0.667, ratio
 10, with the filter every step is 0.143 behind its reference against 0.156, and the planar
 drop at 0.9 with the strong-evaporation options 0.095 behind at either speed). The 1 MPa
 heptane sphere (`examples/heptane-sphere.toml`, rho_l/rho_g = 150, c_g = 27 m/s) got
-c_l = 2.9 m/s, 1.7 x, and stopped at 1.0 s, twice, on a liquid particle 55 % over its
+c_l = 2.9 m/s, 1.7 x, and stopped at 1.0 s, twice, on a liquid particle 55-68 % over its
 density. Typed by hand (with the options of docs/model.md, "Strong evaporation"), 5 m/s
 (5.2 x) reached d^2/d0^2 = 0.1 twice, 10 m/s (21 x) once of two, and 27 m/s (150 x) stopped at
 0.90 and 0.97 s: a stiffer liquid turns the density noise of merging into larger pressure
