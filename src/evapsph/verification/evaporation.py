@@ -11,13 +11,14 @@ suite calls them with short settings, ``evapsph validate`` with the long ones.
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
 from evapsph.theory import solutions as th
 from evapsph.config import load_config
 from evapsph.engine.geometry import build_particles, mirror_map
-from evapsph.engine.solver import Simulation
+from evapsph.engine.solver import Simulation, SimulationUnstable
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.theory.outflow import case_wet_bulb
 from evapsph.theory.sound_speeds import background_pressure
@@ -265,21 +266,14 @@ def strong_cell(geometry: str = "planar", Y_s: float = 0.667, ratio: float = 10.
     return sets
 
 
-def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20, tolerance: float = 0.02,
-                overrides=()) -> Check:
-    """The strong drop (:data:`STRONG_DROP`, with the open far field) against its 1D reference
-    (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
-    largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the
-    reference reaches ``d2_end``. Measured at the default p_r = 150 Pa: 0.122, 0.071, 0.071 and
-    0.061 at R/dx = 5, 7.5, 10 and 15, the SPH drop behind; with ``numerics.p_ref = "auto"``
-    (2000 Pa) 0.028, 0.015, 0.011 and 0.012, most of it by the gas's compression
-    (:func:`strong_drop_checks`; docs/model.md, "Strong evaporation")."""
+def _strong_life(cfg, d2_end: float, samples: int) -> dict:
+    """Run ``cfg`` beside its 1D reference (:mod:`evapsph.analysis.transient_drop`, the same
+    surface start-up) at ``samples`` times up to where the reference reaches d^2/d0^2 =
+    ``d2_end``. An instability stop ends the run where it happened: the rows so far and
+    its message are kept (``stopped``)."""
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
 
-    dx = 2e-4 / R_over_dx
-    cfg = load_config("single-evaporation", [*STRONG_DROP, f"domain.dx={dx!r}", "domain.far_field_open=true",
-                                             *overrides])
     t_probe = 1e-3  # the reference's life, found on a widening window
     while True:
         probe = transient_drop(cfg, t_end=t_probe, times=np.linspace(0.0, t_probe, 2001))
@@ -290,12 +284,17 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
     t_end = float(np.interp(-d2_end, -rel, probe["t"]))  # rel falls monotonically
     times = np.linspace(0.0, t_end, samples + 1)
     ref = transient_drop(cfg, t_end=t_end, times=times)
+    t0 = time.perf_counter()
     sim = Simulation(cfg)
     rows = [history_row(sim)]
-    excess = 0.0  # the gas's largest density excess from a quarter of the life on (after the start-up)
+    excess, stopped = 0.0, None  # the gas's largest density excess from a quarter of the life on
     for t in times[1:]:
-        sim.advance(float(t))
-        sim.check()
+        try:
+            sim.advance(float(t))
+            sim.check()
+        except SimulationUnstable as err:
+            stopped = str(err)
+            break
         rows.append(history_row(sim))
         if t >= 0.25 * t_end:
             gas = sim.state.phase == GAS
@@ -303,20 +302,168 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
     d2 = np.array([r["d2"] for r in rows])
     d2 /= d2[0]
     ref_d2 = ref["d2"] / ref["d2"][0]
-    diff = d2 - ref_d2
+    return {"times": times, "t_end": t_end, "d2": d2, "ref_d2": ref_d2, "diff": d2 - ref_d2[:len(d2)],
+            "rows": rows, "ref": ref, "sim": sim, "excess": excess, "stopped": stopped,
+            "wall_s": time.perf_counter() - t0}
+
+
+def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20, tolerance: float = 0.02,
+                overrides=()) -> Check:
+    """The strong drop (:data:`STRONG_DROP`, with the open far field) against its 1D reference
+    (:mod:`evapsph.analysis.transient_drop`, the same surface start-up) over its life: the
+    largest deviation of d^2/d0^2 from the reference over ``samples`` times up to where the
+    reference reaches ``d2_end``. Measured at the default p_r = 150 Pa: 0.122, 0.071, 0.071 and
+    0.061 at R/dx = 5, 7.5, 10 and 15, the SPH drop behind; with ``numerics.p_ref = "auto"``
+    (2000 Pa) 0.028, 0.015, 0.011 and 0.012, most of it by the gas's compression
+    (:func:`strong_drop_checks`; docs/model.md, "Strong evaporation")."""
+    dx = 2e-4 / R_over_dx
+    cfg = load_config("single-evaporation", [*STRONG_DROP, f"domain.dx={dx!r}", "domain.far_field_open=true",
+                                             *overrides])
+    life = _strong_life(cfg, d2_end, samples)
+    if life["stopped"]:
+        raise SimulationUnstable(life["stopped"])
+    sim, times, d2, ref_d2, diff = life["sim"], life["times"], life["d2"], life["ref_d2"], life["diff"]
     k = int(np.argmax(np.abs(diff)))
     c = Check(f"strong drop R/dx = {R_over_dx:g}: largest deviation of d^2/d0^2 from the 1D reference, "
               f"to d^2/d0^2 = {d2_end:g}",
               float(abs(diff[k])), 0.0, tolerance, kind="max",
-              details={"at_t": float(times[k]), "signed": float(diff[k]), "t_end": t_end, "steps": sim.step_count,
-                       "particles": sim.state.n, "outlet": sim.outlet, "refinements": sim.refinements,
-                       "mass_budget": sim.mass_error(), "vapour_budget": sim.vapour_error(),
-                       "d2_end": float(d2[-1]), "gas_density_excess": excess})
+              details={"at_t": float(times[k]), "signed": float(diff[k]), "t_end": life["t_end"],
+                       "steps": sim.step_count, "particles": sim.state.n, "outlet": sim.outlet,
+                       "refinements": sim.refinements, "mass_budget": sim.mass_error(),
+                       "vapour_budget": sim.vapour_error(), "d2_end": float(d2[-1]),
+                       "gas_density_excess": life["excess"]})
     c.expected = ("the particles' gas lags the receding surface and the 1D reference's inflowing air "
                   "(docs/model.md, 'Strong evaporation'); a known deficit")
     # a profile panel per resolution: the SPH points beside the reference's line
     c.series = {"t [us]": times * 1e6, "SPH d^2/d0^2": d2, "1D reference d^2/d0^2, exact": ref_d2}
     return c
+
+
+#: The options that carry strong evaporation (docs/model.md, "Strong evaporation"): the
+#: liquid's volume leaves with its evaporated mass, the Shepard filter every 5 steps, and an
+#: artificial viscosity of 0.5 within each phase.
+STRONG_OPTIONS = ('evaporation.phase_change_volume="removed"', "numerics.shepard_every=5",
+                  "numerics.artificial_viscosity=0.5")
+#: The isothermal strong-evaporation matrix: the surface's Y_s, and rho_l / rho_g with
+#: rho_g = 1 kg/m^3 (:func:`strong_cell`).
+MATRIX_Y_S = (0.1, 0.35, 0.667, 0.9)
+MATRIX_RATIOS = (10.0, 100.0, 833.0)
+
+
+def matrix_cell(geometry: str, Y_s: float, ratio: float, R_over_dx: float = 10.0, d2_end: float = 0.1,
+                samples: int = 20, tolerance: float = 0.02) -> Check:
+    """One cell of the strong-evaporation matrix (:func:`strong_cell` with
+    :data:`STRONG_OPTIONS`) against its 1D reference over its life: the largest deviation of
+    d^2/d0^2 from the reference at ``samples`` times up to the reference's ``d2_end``. A run
+    that stops unstable fails the check (the deviation is infinite) and keeps its points to
+    the stop for the figure. The vapour's diffusion time R0^2 / D against the reference's
+    life is in the details (``diffusion_share``): whatever D is, a quasi-steady drop's is
+    ln(1 + B) rho_g / rho_l times a factor of its geometry (2 for a sphere in an unbounded
+    gas; 1.26 for the planar drop in its far field of 4 R to d^2/d0^2 = 0.1)."""
+    dx = 2e-4 / R_over_dx
+    cfg = load_config("single-evaporation", [*STRONG_DROP, f"domain.dx={dx!r}", "domain.far_field_open=true",
+                                             *strong_cell(geometry, Y_s, ratio), *STRONG_OPTIONS])
+    life = _strong_life(cfg, d2_end, samples)
+    sim, times, d2, diff = life["sim"], life["times"], life["d2"], life["diff"]
+    k = int(np.argmax(np.abs(diff)))
+    shape = "sphere" if geometry == "axisymmetric" else "planar"
+    c = Check(f"{shape} Y_s = {Y_s:g}, rho_l/rho_g = {ratio:g}, R/dx = {R_over_dx:g}: largest deviation of "
+              f"d^2/d0^2 from the 1D reference, to d^2/d0^2 = {d2_end:g}",
+              float("inf") if life["stopped"] else float(abs(diff[k])), 0.0, tolerance, kind="max",
+              details={"at_t": float(times[k]), "signed": float(diff[k]), "t_end": life["t_end"],
+                       "steps": sim.step_count, "particles": sim.state.n, "wall_s": life["wall_s"],
+                       "mass_budget": sim.mass_error(), "vapour_budget": sim.vapour_error(),
+                       "diffusion_share": (2e-4 ** 2 / cfg.gas.D) / life["t_end"],
+                       "gas_density_excess": life["excess"],
+                       "grid": (f"{shape}, rho_l/rho_g = {ratio:g}", f"Y_s = {Y_s:g}")})
+    if life["stopped"]:
+        c.details["message"] = life["stopped"]
+    points = np.full(len(times), np.nan)  # the SPH points to the stop, if it stopped
+    points[:len(d2)] = d2
+    c.series = {"t / life": times / life["t_end"], "SPH d^2/d0^2": points,
+                "1D reference d^2/d0^2, exact": life["ref_d2"]}
+    return c
+
+
+def _as_run(sim: Simulation, cfg, until) -> str | None:
+    """Step ``sim`` as ``evapsph run`` does (each step lands on the next history or frame
+    time, checked at each history time) and call ``until(sim)`` at each history time until
+    it returns true; a drop that goes unstable ends it with the message (returned). A
+    strong-evaporation run is sensitive to where its steps land, so this is the case as a
+    user runs it."""
+    end, out_dt, hist_dt = cfg.run.end_time, cfg.run.output_interval, cfg.history_interval
+    k_out = k_hist = 1
+    next_out, next_hist = min(out_dt, end), min(hist_dt, end)
+    try:
+        while sim.t < end * (1 - 1e-12):
+            sim.step(min(next_out, next_hist, end) - sim.t)
+            if sim.t >= next_hist * (1 - 1e-12):
+                sim.check()
+                if until(sim):
+                    return None
+                k_hist += 1
+                next_hist = min(k_hist * hist_dt, end)
+            if sim.t >= next_out * (1 - 1e-12):
+                k_out += 1
+                next_out = min(k_out * out_dt, end)
+    except SimulationUnstable as err:
+        return str(err)
+    return None
+
+
+def fuel_cell(R_over_dx: float = 10.0, d2_end: float = 0.1) -> list[Check]:
+    """The non-isothermal cell of the strong-evaporation matrix: the built-in case
+    ``heptane-drop-pressurised`` (an n-heptane sphere heating from 300 K in nitrogen at 741 K
+    and 1 MPa, rho_l/rho_g about 150, its Y_s rising past 0.9, B past 10) at R0/dx =
+    ``R_over_dx``, stepped as ``evapsph run`` steps it, against its 1D reference at each
+    history time until the drop's d^2/d0^2 (or the reference's) falls to ``d2_end``: the
+    largest deviation of d^2/d0^2 (bound 0.02) and of the interface's mean temperature
+    (the liquid particles with a gas neighbour, against the reference's T_s; bound 1 K)
+    from a tenth of the reference's life on (before it the particles' surface band lags the
+    reference's surface, which jumps at t = 0)."""
+    from evapsph.analysis.diagnostics import history_row
+    from evapsph.analysis.transient_drop import transient_drop
+
+    cfg = load_config("heptane-drop-pressurised", [f"domain.dx={3.5e-4 / R_over_dx!r}"])
+    t_probe = 4.0
+    probe = transient_drop(cfg, t_end=t_probe, times=np.linspace(0.0, t_probe, 4001))
+    rel = probe["d2"] / probe["d2"][0]
+    life = float(np.interp(-d2_end, -rel, probe["t"]))  # rel falls monotonically
+    t0 = time.perf_counter()
+    sim = Simulation(cfg)
+    rows = [history_row(sim)]
+
+    def until(sim):
+        rows.append(history_row(sim))
+        return rows[-1]["d2"] / rows[0]["d2"] <= d2_end or sim.t >= life * (1 - 1e-9)
+
+    stopped = _as_run(sim, cfg, until)
+    wall = time.perf_counter() - t0
+    t = np.array([r["t"] for r in rows])
+    ref = transient_drop(cfg, t_end=float(t[-1]), times=t)
+    d2 = np.array([r["d2"] for r in rows]) / rows[0]["d2"]
+    ref_d2 = ref["d2"] / ref["d2"][0]
+    diff = d2 - ref_d2
+    k = int(np.argmax(np.abs(diff)))
+    T = np.array([r["interface_T_mean"] for r in rows])
+    dT = T - ref["interface_T_mean"]
+    late = t >= 0.1 * life
+    j = int(np.flatnonzero(late)[np.argmax(np.abs(dT[late]))]) if late.any() else 0
+    name = f"heptane sphere at 1 MPa, R/dx = {R_over_dx:g}"
+    details = {"at_t": float(t[k]), "signed": float(diff[k]), "t_end": life, "steps": sim.step_count,
+               "particles": sim.state.n, "wall_s": wall, "mass_budget": sim.mass_error(),
+               "vapour_budget": sim.vapour_error(), "gas_density_excess": float("nan"),
+               "ended_at": float(t[-1]), "d2_end": float(d2[-1])}
+    if stopped:
+        details["message"] = stopped
+    c = Check(f"{name}: largest deviation of d^2/d0^2 from the 1D reference, to d^2/d0^2 = {d2_end:g}",
+              float("inf") if stopped else float(abs(diff[k])), 0.0, 0.02, kind="max", details=details)
+    c.series = {"t [s]": t, "SPH d^2/d0^2": d2, "1D reference d^2/d0^2, exact": ref_d2}
+    h = Check(f"{name}: largest deviation of the interface's mean temperature from the reference's T_s, "
+              "from a tenth of the life on", float("inf") if stopped else float(abs(dT[j])), 0.0, 1.0, "K",
+              kind="max", details={"at_t": float(t[j]), "signed": float(dT[j])})
+    h.series = {"t [s]": t, "SPH interface T mean [K]": T, "1D reference T_s [K], exact": ref["interface_T_mean"]}
+    return [c, h]
 
 
 def strong_drop_checks(R_over_dx: float = 10.0, overrides=()) -> list[Check]:

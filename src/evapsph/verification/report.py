@@ -200,6 +200,20 @@ def group_lines(title: str, checks: list[Check]) -> list[str]:
                          f"{100 * (fp / c.reference - 1):+.2f} % against {100 * (c.measured / c.reference - 1):+.2f} % "
                          f"from the crossings; decay rate {c.details['fit_decay_rate']:.0f} 1/s (a negative rate would be growth)"
                          + (f"; inner liquid's mean D^2_min at the end {d2:.2g} dx^2" if d2 is not None else ""))
+        if "wall_s" in c.details:
+            d = c.details
+            share = (f", R0^2/D {d['diffusion_share']:.3g} of it" if np.isfinite(d.get("diffusion_share", np.nan))
+                     else "")
+            note = (f"- {c.name.split(':')[0]}: {d['steps']} steps, {d['particles']} particles at the end, "
+                    f"{d['wall_s']:.0f} s; the reference's life {d['t_end'] * 1e3:.4g} ms{share}; signed "
+                    f"deviation {d['signed']:+.4f} at {d['at_t'] / d['t_end']:.2f} of it (+: the SPH drop behind); "
+                    f"mass budget {d['mass_budget']:.1e}")
+            if "ended_at" in d:
+                note += f"; ended at {d['ended_at']:.4g} s at d^2/d0^2 = {d['d2_end']:.4f}"
+            if np.isfinite(d.get("gas_density_excess", np.nan)):
+                note += (f"; the gas's largest density excess {100 * d['gas_density_excess']:.1f} % "
+                         "(from a quarter of the life on)")
+            lines.append(note)
         if "radial_measure_h" in c.details:
             lines.append(f"- {c.name.split(':')[0]}: deepest gas by the radial measure "
                          f"{c.details['radial_measure_h']:.3g} h")
@@ -302,12 +316,44 @@ def _evaporation_groups(quick: bool) -> list:
             checks += row
         return checks
 
+    def matrix():
+        checks = [c for geometry in ("planar", "axisymmetric") for ratio in ratios for Y_s in ve.MATRIX_Y_S
+                  for c in guard(f"matrix {geometry} {Y_s:g} {ratio:g}",
+                                 lambda g=geometry, y=Y_s, r=ratio: [ve.matrix_cell(g, y, r, n_matrix)])]
+        return checks
+
+    def matrix_convergence():
+        checks = []
+        for geometry in convergence_geometries:
+            for Y_s in ve.MATRIX_Y_S:
+                row = [c for n in n_convergence
+                       for c in guard(f"matrix {geometry} {Y_s:g} R/dx {n:g}",
+                                      lambda g=geometry, y=Y_s, n=n: [ve.matrix_cell(g, y, 10.0, n)])]
+                for c in row:
+                    c.series = {}
+                ran = [(n, c) for n, c in zip(n_convergence, row) if "message" not in c.details]
+                if ran:  # one panel per cell: its signed deviation against R0/dx
+                    last = ran[-1][1]
+                    ns = np.array([n for n, _ in ran])
+                    last.series = {"R0/dx": ns, "signed deviation of d^2/d0^2 (+: behind)":
+                                   np.array([c.details["signed"] for _, c in ran]),
+                                   "bound +0.02, exact": np.full(len(ns), 0.02),
+                                   "bound -0.02, exact": np.full(len(ns), -0.02)}
+                    last.details["joined"] = True
+                checks += row
+        return checks
+
     dxs = (6e-5, 4e-5, 3e-5) if quick else (6e-5, 4e-5, 3e-5, 2e-5)
     # the matched far field (physics/far_field.py): particles to R_c = 4 R of a far field at 10 R
     matched_4r = ("domain.matched_radius=1.2e-3", "domain.width=1.2e-3")
     # the frozen sphere (axisymmetric) in a far field of 4 R (quick) or 10 R
     far, t_sph = (4.0, 0.05) if quick else (10.0, 0.15)
     sdxs = (6e-5, 4e-5) if quick else (6e-5, 4e-5, 3e-5)
+    # the strong-evaporation matrix: coarse and without the slowest ratio when quick
+    n_matrix, ratios, n_fuel = (5.0, ve.MATRIX_RATIOS[:2], 7.0) if quick else (10.0, ve.MATRIX_RATIOS, 10.0)
+    # its convergence on the cells of rho_l/rho_g = 10
+    n_convergence, convergence_geometries = ((5.0, 7.5, 10.0), ("planar",)) if quick else \
+        ((7.5, 10.0, 15.0), ("planar", "axisymmetric"))
     return [("Heat and species transport", transport),
             ("Frozen drop against the 2D quasi-steady law",
              lambda: convergence("frozen drop", dxs, ve.frozen_drop, "signed rate error vs 2D law [%]")),
@@ -322,9 +368,47 @@ def _evaporation_groups(quick: bool) -> list:
              lambda: near_boiling(quick)),
             ("Moving drop with heat transfer",
              lambda: guard("moving drop", lambda: ve.moving_drop(6e-5 if quick else 4e-5, 0.03, samples=30)[0])),
+            (f"Strong-evaporation matrix against the 1D reference (isothermal planar drops and spheres at R/dx = "
+             f"{n_matrix:g}, rho_l/rho_g = {', '.join(f'{r:g}' for r in ratios)}, with the strong-evaporation "
+             "options)",
+             matrix),
+            (f"Strong-evaporation matrix heating cell (the heptane sphere at 1 MPa against its 1D reference, "
+             f"R/dx = {n_fuel:g}, stepped as `evapsph run` steps it)",
+             lambda: guard("heptane sphere", ve.fuel_cell, n_fuel)),
+            (f"Strong-evaporation matrix convergence (rho_l/rho_g = 10, R/dx = "
+             f"{', '.join(f'{n:g}' for n in n_convergence)}, {' and '.join(convergence_geometries)})",
+             matrix_convergence),
             ("Strong evaporation against the 1D reference (planar, Y_s = 0.67, rho_l/rho_g = 10, the open far field)",
              lambda: [c for n in ((5.0,) if quick else (7.5, 10.0, 15.0))
                       for c in guard(f"strong drop R/dx = {n:g}", lambda n=n: ve.strong_drop_checks(n))])]
+
+
+def _grid_figure(plt, seen: list[dict], owners: list[Check]):
+    """One panel per check at its ``details["grid"]`` = (row, column) labels (or, for a check
+    outside the columns, at its row and ``details["grid_column"]``), each curve
+    against the series' first key (a reference, "... exact", as a line; measured values as
+    points), its panel titled with the check's error or its stop."""
+    rows = list(dict.fromkeys(c.details["grid"][0] for c in owners))
+    cols = list(dict.fromkeys(c.details["grid"][1] for c in owners if "grid_column" not in c.details)) or [""]
+    fig, axes = plt.subplots(len(rows), len(cols), figsize=(3.0 * len(cols), 2.4 * len(rows)), squeeze=False,
+                             sharex=True, sharey=True)
+    for series, c in zip(seen, owners):
+        col = c.details["grid_column"] if "grid_column" in c.details else cols.index(c.details["grid"][1])
+        ax = axes[rows.index(c.details["grid"][0])][col]
+        xk = next(iter(series))
+        for k, v in series.items():
+            if k != xk:
+                ax.plot(series[xk], v, "-" if k.endswith(" exact") else ("o-" if c.details.get("joined") else "o"),
+                        ms=3, label=k)
+        verdict = "stopped" if "message" in c.details else f"{c.error:.3g}, {'pass' if c.passed else 'fail'}"
+        ax.set_title(f"{c.details['grid'][0]}\n{c.details['grid'][1]}: {verdict}", fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel(next(iter(seen[0])))
+    for ax in axes.flat:
+        if not ax.get_lines():
+            ax.set_axis_off()
+    axes.flat[0].legend(fontsize=6)
+    return fig
 
 
 def _plot_group(out: Path, title: str, checks: list[Check]):
@@ -340,7 +424,9 @@ def _plot_group(out: Path, title: str, checks: list[Check]):
             owners.append(c)
     if not seen:
         return None
-    if "t" not in seen[0]:  # profiles: one panel per check, every curve against the first key
+    if all("grid" in c.details for c in owners):  # a matrix of cases: a panel each, rows by columns
+        fig = _grid_figure(plt, seen, owners)
+    elif "t" not in seen[0]:  # profiles: one panel per check, every curve against the first key
         fig, axes = plt.subplots(1, len(seen), figsize=(4.6 * len(seen), 3.4), squeeze=False)
         for ax, series, c in zip(axes[0], seen, owners):
             xk = next(iter(series))
