@@ -11,20 +11,23 @@ from evapsph.verification.checks import Check
 from evapsph.verification.report import _grid_figure, _plot_group, group_lines
 
 #: (geometry, Y_s, rho_l/rho_g): the deviation from the reference measured at R/dx = 5 with
-#: the strong-evaporation options, its sign (+: the SPH drop behind), and a bound above it
+#: the strong-evaporation options, its sign (+: the SPH drop behind), a bound above it
 #: (docs/validation/matrix/report.md; regression bounds at a coarse resolution, not the
-#: matrix's 0.02 at R/dx = 10)
+#: matrix's 0.02 at R/dx = 10), and whether gas gets into the drop (measured: 2.4 h and
+#: 1.0 h deep at Y_s = 0.35, where the weak outflow lets the gas into the liquid the
+#: evaporation thins; none at 0.9)
 FAST_CELLS = {
-    ("planar", 0.35, 10.0): (-0.0478, 0.06),
-    ("planar", 0.9, 10.0): (+0.0952, 0.11),
-    ("axisymmetric", 0.35, 10.0): (-0.0340, 0.045),
+    ("planar", 0.35, 10.0): (-0.0478, 0.06, True),
+    ("planar", 0.9, 10.0): (+0.0952, 0.11, False),
+    ("axisymmetric", 0.35, 10.0): (-0.0340, 0.045, True),
 }
 
 
 @pytest.mark.parametrize("cell", list(FAST_CELLS), ids=lambda c: f"{c[0]}-{c[1]:g}-{c[2]:g}")
 def test_fast_twin_matrix_cells_run_their_life_beside_their_reference(cell):
-    measured, bound = FAST_CELLS[cell]
-    c = ve.matrix_cell(*cell, R_over_dx=5.0)
+    measured, bound, gas_inside = FAST_CELLS[cell]
+    c, whole = ve.matrix_cell(*cell, R_over_dx=5.0)
+    assert (whole.measured > 0.5) == gas_inside, whole.measured
     assert "message" not in c.details, c.details.get("message")
     assert abs(c.details["mass_budget"]) < 1e-12 and abs(c.details["vapour_budget"]) < 1e-12
     assert np.sign(c.details["signed"]) == np.sign(measured)  # the known direction of the deficit
@@ -56,8 +59,8 @@ def test_a_cell_that_stops_fails_and_keeps_its_points_to_the_stop(monkeypatch):
         return real(self)
 
     monkeypatch.setattr(Simulation, "check", stop_at_the_third_sample)
-    c = ve.matrix_cell("planar", 0.667, 10.0, R_over_dx=4.0, samples=6)
-    assert not c.passed and c.measured == float("inf")
+    c, whole = ve.matrix_cell("planar", 0.667, 10.0, R_over_dx=4.0, samples=6)
+    assert not c.passed and c.measured == float("inf") and not whole.passed
     assert "injected" in c.details["message"]
     sph = c.series["SPH d^2/d0^2"]
     assert len(sph) == 7 and np.isfinite(sph[:3]).all() and np.isnan(sph[3:]).all()

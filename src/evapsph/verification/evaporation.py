@@ -266,11 +266,27 @@ def strong_cell(geometry: str = "planar", Y_s: float = 0.667, ratio: float = 10.
     return sets
 
 
-def _strong_life(cfg, d2_end: float, samples: int) -> dict:
+def _deepest_enclosed_gas(sim, cfg) -> float:
+    """The deepest gas particle that the liquid's colour contour encloses, in h
+    (:func:`evapsph.analysis.diagnostics.gas_depths`; a sphere's half plane mirrored across
+    the axis): 0 for a drop in one piece, about 1 h and more where gas has got into it."""
+    from evapsph.analysis.diagnostics import gas_depths
+
+    s = sim.state
+    x, phase, m, rho = s.x, s.phase, s.m, s.rho
+    if sim.axis:
+        x = np.concatenate([x, x * np.array([-1.0, 1.0])])
+        phase, m, rho = (np.concatenate([a, a]) for a in (phase, m, rho))
+    depth = gas_depths(x, phase, m, cfg.domain.dx, rho=rho, h_factor=cfg.domain.h_factor)
+    return float(depth.max(initial=0.0)) / (cfg.domain.h_factor * cfg.domain.dx)
+
+
+def _strong_life(cfg, d2_end: float, samples: int, depth: bool = False) -> dict:
     """Run ``cfg`` beside its 1D reference (:mod:`evapsph.analysis.transient_drop`, the same
     surface start-up) at ``samples`` times up to where the reference reaches d^2/d0^2 =
     ``d2_end``. An instability stop ends the run where it happened: the rows so far and
-    its message are kept (``stopped``)."""
+    its message are kept (``stopped``). ``depth``: the deepest enclosed gas at each sample
+    (:func:`_deepest_enclosed_gas`, ``depths``)."""
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
 
@@ -288,6 +304,7 @@ def _strong_life(cfg, d2_end: float, samples: int) -> dict:
     sim = Simulation(cfg)
     rows = [history_row(sim)]
     excess, stopped = 0.0, None  # the gas's largest density excess from a quarter of the life on
+    depths = [0.0]
     for t in times[1:]:
         try:
             sim.advance(float(t))
@@ -296,6 +313,8 @@ def _strong_life(cfg, d2_end: float, samples: int) -> dict:
             stopped = str(err)
             break
         rows.append(history_row(sim))
+        if depth:
+            depths.append(_deepest_enclosed_gas(sim, cfg))
         if t >= 0.25 * t_end:
             gas = sim.state.phase == GAS
             excess = max(excess, float(np.abs(sim.state.rho[gas] / cfg.gas.rho - 1.0).max()))
@@ -304,7 +323,7 @@ def _strong_life(cfg, d2_end: float, samples: int) -> dict:
     ref_d2 = ref["d2"] / ref["d2"][0]
     return {"times": times, "t_end": t_end, "d2": d2, "ref_d2": ref_d2, "diff": d2 - ref_d2[:len(d2)],
             "rows": rows, "ref": ref, "sim": sim, "excess": excess, "stopped": stopped,
-            "wall_s": time.perf_counter() - t0}
+            "wall_s": time.perf_counter() - t0, "depths": np.array(depths)}
 
 
 def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20, tolerance: float = 0.02,
@@ -351,19 +370,20 @@ MATRIX_RATIOS = (10.0, 100.0, 833.0)
 
 
 def matrix_cell(geometry: str, Y_s: float, ratio: float, R_over_dx: float = 10.0, d2_end: float = 0.1,
-                samples: int = 20, tolerance: float = 0.02) -> Check:
+                samples: int = 20, tolerance: float = 0.02) -> list[Check]:
     """One cell of the strong-evaporation matrix (:func:`strong_cell` with
     :data:`STRONG_OPTIONS`) against its 1D reference over its life: the largest deviation of
-    d^2/d0^2 from the reference at ``samples`` times up to the reference's ``d2_end``. A run
-    that stops unstable fails the check (the deviation is infinite) and keeps its points to
-    the stop for the figure. The vapour's diffusion time R0^2 / D against the reference's
+    d^2/d0^2 from the reference at ``samples`` times up to the reference's ``d2_end``, and
+    whether the drop stays in one piece: the deepest gas its liquid encloses at any sample
+    (:func:`_deepest_enclosed_gas`, bound 1 h as for the capillary cases). A run that stops
+    unstable fails both (infinite) and keeps its points to the stop for the figure. The vapour's diffusion time R0^2 / D against the reference's
     life is in the details (``diffusion_share``): whatever D is, a quasi-steady drop's is
     ln(1 + B) rho_g / rho_l times a factor of its geometry (2 for a sphere in an unbounded
     gas; 1.26 for the planar drop in its far field of 4 R to d^2/d0^2 = 0.1)."""
     dx = 2e-4 / R_over_dx
     cfg = load_config("single-evaporation", [*STRONG_DROP, f"domain.dx={dx!r}", "domain.far_field_open=true",
                                              *strong_cell(geometry, Y_s, ratio), *STRONG_OPTIONS])
-    life = _strong_life(cfg, d2_end, samples)
+    life = _strong_life(cfg, d2_end, samples, depth=True)
     sim, times, d2, diff = life["sim"], life["times"], life["d2"], life["diff"]
     k = int(np.argmax(np.abs(diff)))
     shape = "sphere" if geometry == "axisymmetric" else "planar"
@@ -382,7 +402,12 @@ def matrix_cell(geometry: str, Y_s: float, ratio: float, R_over_dx: float = 10.0
     points[:len(d2)] = d2
     c.series = {"t / life": times / life["t_end"], "SPH d^2/d0^2": points,
                 "1D reference d^2/d0^2, exact": life["ref_d2"]}
-    return c
+    depths = life["depths"]
+    j = int(np.argmax(depths))
+    whole = Check(f"{c.name.split(':')[0]}: deepest gas particle inside the liquid / h (any sample)",
+                  float("inf") if life["stopped"] else float(depths[j]), 0.0, 1.0, "", kind="max",
+                  details={"at_t": float(times[j]), "samples_with_gas_inside": int((depths > 0).sum())})
+    return [c, whole]
 
 
 def _as_run(sim: Simulation, cfg, until) -> str | None:

@@ -319,7 +319,7 @@ def _evaporation_groups(quick: bool) -> list:
     def matrix():
         checks = [c for geometry in ("planar", "axisymmetric") for ratio in ratios for Y_s in ve.MATRIX_Y_S
                   for c in guard(f"matrix {geometry} {Y_s:g} {ratio:g}",
-                                 lambda g=geometry, y=Y_s, r=ratio: [ve.matrix_cell(g, y, r, n_matrix)])]
+                                 lambda g=geometry, y=Y_s, r=ratio: ve.matrix_cell(g, y, r, n_matrix))]
         return checks
 
     def matrix_convergence():
@@ -328,7 +328,7 @@ def _evaporation_groups(quick: bool) -> list:
             for Y_s in ve.MATRIX_Y_S:
                 row = [c for n in n_convergence
                        for c in guard(f"matrix {geometry} {Y_s:g} R/dx {n:g}",
-                                      lambda g=geometry, y=Y_s, n=n: [ve.matrix_cell(g, y, 10.0, n)])]
+                                      lambda g=geometry, y=Y_s, n=n: ve.matrix_cell(g, y, 10.0, n)[:1])]
                 for c in row:
                     c.series = {}
                 ran = [(n, c) for n, c in zip(n_convergence, row) if "message" not in c.details]
