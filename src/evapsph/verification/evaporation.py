@@ -450,9 +450,13 @@ def fuel_cell(R_over_dx: float = 10.0, d2_end: float = 0.1) -> list[Check]:
     from evapsph.analysis.transient_drop import transient_drop
 
     cfg = load_config("heptane-drop-pressurised", [f"domain.dx={3.5e-4 / R_over_dx!r}"])
-    t_probe = 4.0
-    probe = transient_drop(cfg, t_end=t_probe, times=np.linspace(0.0, t_probe, 4001))
-    rel = probe["d2"] / probe["d2"][0]
+    t_probe = 4.0  # the reference's life (1.33 s at R/dx = 7), found on a widening window
+    while True:
+        probe = transient_drop(cfg, t_end=t_probe, times=np.linspace(0.0, t_probe, 4001))
+        rel = probe["d2"] / probe["d2"][0]
+        if rel[-1] <= d2_end:
+            break
+        t_probe *= 2.0
     life = float(np.interp(-d2_end, -rel, probe["t"]))  # rel falls monotonically
     t0 = time.perf_counter()
     sim = Simulation(cfg)

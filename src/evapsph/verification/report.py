@@ -317,10 +317,9 @@ def _evaporation_groups(quick: bool) -> list:
         return checks
 
     def matrix():
-        checks = [c for geometry in ("planar", "axisymmetric") for ratio in ratios for Y_s in ve.MATRIX_Y_S
-                  for c in guard(f"matrix {geometry} {Y_s:g} {ratio:g}",
-                                 lambda g=geometry, y=Y_s, r=ratio: ve.matrix_cell(g, y, r, n_matrix))]
-        return checks
+        return [c for geometry in ("planar", "axisymmetric") for ratio in ratios for Y_s in ve.MATRIX_Y_S
+                for c in guard(f"matrix {geometry} {Y_s:g} {ratio:g}",
+                               lambda g=geometry, y=Y_s, r=ratio: ve.matrix_cell(g, y, r, n_matrix))]
 
     def matrix_convergence():
         checks = []
@@ -384,17 +383,15 @@ def _evaporation_groups(quick: bool) -> list:
 
 
 def _grid_figure(plt, seen: list[dict], owners: list[Check]):
-    """One panel per check at its ``details["grid"]`` = (row, column) labels (or, for a check
-    outside the columns, at its row and ``details["grid_column"]``), each curve
+    """One panel per check at its ``details["grid"]`` = (row, column) labels, each curve
     against the series' first key (a reference, "... exact", as a line; measured values as
     points), its panel titled with the check's error or its stop."""
     rows = list(dict.fromkeys(c.details["grid"][0] for c in owners))
-    cols = list(dict.fromkeys(c.details["grid"][1] for c in owners if "grid_column" not in c.details)) or [""]
+    cols = list(dict.fromkeys(c.details["grid"][1] for c in owners))
     fig, axes = plt.subplots(len(rows), len(cols), figsize=(3.0 * len(cols), 2.4 * len(rows)), squeeze=False,
                              sharex=True, sharey=True)
     for series, c in zip(seen, owners):
-        col = c.details["grid_column"] if "grid_column" in c.details else cols.index(c.details["grid"][1])
-        ax = axes[rows.index(c.details["grid"][0])][col]
+        ax = axes[rows.index(c.details["grid"][0])][cols.index(c.details["grid"][1])]
         xk = next(iter(series))
         for k, v in series.items():
             if k != xk:
