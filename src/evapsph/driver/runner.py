@@ -24,6 +24,7 @@ from evapsph.config import Config, ConfigError, from_dict, load_config, read_tom
 from evapsph.analysis.diagnostics import equivalent_d2, history_row
 from evapsph.io.output import (RunData, RunLock, RunWriter, atomic_write_text, checkpoint_time, load, prepare_directory,
                                read_checkpoint, write_checkpoint, write_status)
+from evapsph.engine.schedule import Schedule
 from evapsph.engine.solver import Simulation, SimulationUnstable
 
 
@@ -331,7 +332,7 @@ class _Loop:
     def __init__(self, sim: Simulation, writer: RunWriter, bar: Progress, cfg: Config, out: Path, counters=None):
         self.sim, self.writer, self.bar, self.cfg, self.out = sim, writer, bar, cfg, out
         self.signals = None
-        self.k_out, self.k_hist = counters if counters else (0, 0)
+        self.schedule = Schedule.of(cfg, *counters) if counters else Schedule.of(cfg)
         self.fresh = counters is None
         self.last_checkpoint_step = -1
         self.last_good = None
@@ -342,7 +343,7 @@ class _Loop:
         """Write the restart point; a state that fails its check is never written."""
         self.sim.guard()
         self.sim.check()
-        extra = dict(self.writer.mark(), k_out=self.k_out, k_hist=self.k_hist)
+        extra = dict(self.writer.mark(), k_out=self.schedule.k_out, k_hist=self.schedule.k_hist)
         self.writer.flush_history()
         write_checkpoint(self.out, self.sim, extra)
         self.last_checkpoint_step = self.sim.step_count
@@ -374,38 +375,27 @@ class _Loop:
             self.writer.frame(self.sim, state=state, t=t, step=step)
 
     def run(self) -> None:
-        sim, writer, cfg = self.sim, self.writer, self.cfg
-        end = cfg.run.end_time
-        out_dt = cfg.run.output_interval
-        hist_dt = cfg.history_interval
+        sim, writer, cfg, schedule = self.sim, self.writer, self.cfg, self.schedule
         max_steps = cfg.run.max_steps
         every = cfg.run.checkpoint_interval
         if self.fresh:
             self._checked()
             writer.history(history_row(sim))
             writer.frame(sim)
-            self.k_out = self.k_hist = 1
         self.last_check_wall = time.monotonic()
-        next_out = min(self.k_out * out_dt, end)
-        next_hist = min(self.k_hist * hist_dt, end)
-        while sim.t < end * (1 - 1e-12):
-            target = min(next_out, next_hist, end)
-            sim.step(target - sim.t)
-            if sim.t >= next_hist * (1 - 1e-12):
+        while schedule.running(sim.t):
+            sim.step(schedule.target() - sim.t)
+            if schedule.history_due(sim.t):
                 self._checked()
                 row = history_row(sim)
                 writer.history(row)
-                self.k_hist += 1
-                next_hist = min(self.k_hist * hist_dt, end)
                 self.bar.update(sim.t, sim.step_count)
                 if self._drop_gone(row):
                     if self.writer.frame_times[-1] < sim.t:
                         writer.frame(sim)
                     break
-            if sim.t >= next_out * (1 - 1e-12):
+            if schedule.frame_due(sim.t):
                 writer.frame(sim)
-                self.k_out += 1
-                next_out = min(self.k_out * out_dt, end)
             if max_steps and sim.step_count >= max_steps:
                 self._checked()
                 writer.history(history_row(sim))

@@ -18,6 +18,7 @@ import numpy as np
 from evapsph.theory import solutions as th
 from evapsph.config import load_config
 from evapsph.engine.geometry import build_particles, mirror_map
+from evapsph.engine.schedule import Schedule
 from evapsph.engine.solver import Simulation, SimulationUnstable
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.theory.outflow import case_wet_bulb
@@ -266,6 +267,20 @@ def strong_cell(geometry: str = "planar", Y_s: float = 0.667, ratio: float = 10.
     return sets
 
 
+def _reference_life(cfg, d2_end: float, t_probe: float = 1e-3, samples: int = 2001, widen: float = 4.0) -> float:
+    """When the 1D reference of ``cfg`` reaches d^2/d0^2 = ``d2_end``: its history on
+    ``samples`` times over a window from ``t_probe``, widened ``widen`` times until it gets
+    there, interpolated (d^2 falls monotonically)."""
+    from evapsph.analysis.transient_drop import transient_drop
+
+    while True:
+        probe = transient_drop(cfg, t_end=t_probe, times=np.linspace(0.0, t_probe, samples))
+        rel = probe["d2"] / probe["d2"][0]
+        if rel[-1] <= d2_end:
+            return float(np.interp(-d2_end, -rel, probe["t"]))
+        t_probe *= widen
+
+
 def _deepest_enclosed_gas(sim, cfg) -> float:
     """The deepest gas particle that the liquid's colour contour encloses, in h
     (:func:`evapsph.analysis.diagnostics.gas_depths`; a sphere's half plane mirrored across
@@ -290,14 +305,7 @@ def _strong_life(cfg, d2_end: float, samples: int, depth: bool = False) -> dict:
     from evapsph.analysis.diagnostics import history_row
     from evapsph.analysis.transient_drop import transient_drop
 
-    t_probe = 1e-3  # the reference's life, found on a widening window
-    while True:
-        probe = transient_drop(cfg, t_end=t_probe, times=np.linspace(0.0, t_probe, 2001))
-        rel = probe["d2"] / probe["d2"][0]
-        if rel[-1] <= d2_end:
-            break
-        t_probe *= 4.0
-    t_end = float(np.interp(-d2_end, -rel, probe["t"]))  # rel falls monotonically
+    t_end = _reference_life(cfg, d2_end)
     times = np.linspace(0.0, t_end, samples + 1)
     ref = transient_drop(cfg, t_end=t_end, times=times)
     t0 = time.perf_counter()
@@ -376,8 +384,9 @@ def matrix_cell(geometry: str, Y_s: float, ratio: float, R_over_dx: float = 10.0
     d^2/d0^2 from the reference at ``samples`` times up to the reference's ``d2_end``, and
     whether the drop stays in one piece: the deepest gas its liquid encloses at any sample
     (:func:`_deepest_enclosed_gas`, bound 1 h as for the capillary cases). A run that stops
-    unstable fails both (infinite) and keeps its points to the stop for the figure. The vapour's diffusion time R0^2 / D against the reference's
-    life is in the details (``diffusion_share``): whatever D is, a quasi-steady drop's is
+    unstable fails both (infinite) and keeps its points to the stop for the figure. The
+    vapour's diffusion time R0^2 / D against the reference's life is in the details
+    (``diffusion_share``): whatever D is, a quasi-steady drop's is
     ln(1 + B) rho_g / rho_l times a factor of its geometry (2 for a sphere in an unbounded
     gas; 1.26 for the planar drop in its far field of 4 R to d^2/d0^2 = 0.1)."""
     dx = 2e-4 / R_over_dx
@@ -393,7 +402,7 @@ def matrix_cell(geometry: str, Y_s: float, ratio: float, R_over_dx: float = 10.0
               details={"at_t": float(times[k]), "signed": float(diff[k]), "t_end": life["t_end"],
                        "steps": sim.step_count, "particles": sim.state.n, "wall_s": life["wall_s"],
                        "mass_budget": sim.mass_error(), "vapour_budget": sim.vapour_error(),
-                       "diffusion_share": (2e-4 ** 2 / cfg.gas.D) / life["t_end"],
+                       "diffusion_share": (cfg.droplets[0].radius ** 2 / cfg.gas.D) / life["t_end"],
                        "gas_density_excess": life["excess"],
                        "grid": (f"{shape}, rho_l/rho_g = {ratio:g}", f"Y_s = {Y_s:g}")})
     if life["stopped"]:
@@ -411,26 +420,20 @@ def matrix_cell(geometry: str, Y_s: float, ratio: float, R_over_dx: float = 10.0
 
 
 def _as_run(sim: Simulation, cfg, until) -> str | None:
-    """Step ``sim`` as ``evapsph run`` does (each step lands on the next history or frame
-    time, checked at each history time) and call ``until(sim)`` at each history time until
-    it returns true; a drop that goes unstable ends it with the message (returned). A
-    strong-evaporation run is sensitive to where its steps land, so this is the case as a
-    user runs it."""
-    end, out_dt, hist_dt = cfg.run.end_time, cfg.run.output_interval, cfg.history_interval
-    k_out = k_hist = 1
-    next_out, next_hist = min(out_dt, end), min(hist_dt, end)
+    """Step ``sim`` as ``evapsph run`` does (:class:`evapsph.engine.schedule.Schedule`: each
+    step lands on the next history or frame time, checked at each history time) and call
+    ``until(sim)`` at each history time until it returns true; a drop that goes unstable
+    ends it with the message (returned). A strong-evaporation run is sensitive to where its
+    steps land, so this is the case as a user runs it."""
+    schedule = Schedule.of(cfg)
     try:
-        while sim.t < end * (1 - 1e-12):
-            sim.step(min(next_out, next_hist, end) - sim.t)
-            if sim.t >= next_hist * (1 - 1e-12):
+        while schedule.running(sim.t):
+            sim.step(schedule.target() - sim.t)
+            if schedule.history_due(sim.t):
                 sim.check()
                 if until(sim):
                     return None
-                k_hist += 1
-                next_hist = min(k_hist * hist_dt, end)
-            if sim.t >= next_out * (1 - 1e-12):
-                k_out += 1
-                next_out = min(k_out * out_dt, end)
+            schedule.frame_due(sim.t)
     except SimulationUnstable as err:
         return str(err)
     return None
@@ -450,14 +453,7 @@ def fuel_cell(R_over_dx: float = 10.0, d2_end: float = 0.1) -> list[Check]:
     from evapsph.analysis.transient_drop import transient_drop
 
     cfg = load_config("heptane-drop-pressurised", [f"domain.dx={3.5e-4 / R_over_dx!r}"])
-    t_probe = 4.0  # the reference's life (1.33 s at R/dx = 7), found on a widening window
-    while True:
-        probe = transient_drop(cfg, t_end=t_probe, times=np.linspace(0.0, t_probe, 4001))
-        rel = probe["d2"] / probe["d2"][0]
-        if rel[-1] <= d2_end:
-            break
-        t_probe *= 2.0
-    life = float(np.interp(-d2_end, -rel, probe["t"]))  # rel falls monotonically
+    life = _reference_life(cfg, d2_end, t_probe=4.0, samples=4001, widen=2.0)  # 1.33 s at R/dx = 7
     t0 = time.perf_counter()
     sim = Simulation(cfg)
     rows = [history_row(sim)]
@@ -481,8 +477,7 @@ def fuel_cell(R_over_dx: float = 10.0, d2_end: float = 0.1) -> list[Check]:
     name = f"heptane sphere at 1 MPa, R/dx = {R_over_dx:g}"
     details = {"at_t": float(t[k]), "signed": float(diff[k]), "t_end": life, "steps": sim.step_count,
                "particles": sim.state.n, "wall_s": wall, "mass_budget": sim.mass_error(),
-               "vapour_budget": sim.vapour_error(), "gas_density_excess": float("nan"),
-               "ended_at": float(t[-1]), "d2_end": float(d2[-1])}
+               "vapour_budget": sim.vapour_error(), "ended_at": float(t[-1]), "d2_end": float(d2[-1])}
     if stopped:
         details["message"] = stopped
     c = Check(f"{name}: largest deviation of d^2/d0^2 from the 1D reference, to d^2/d0^2 = {d2_end:g}",
