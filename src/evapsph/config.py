@@ -190,6 +190,11 @@ class Numerics(_Section):
         "but compresses vapour-laden gas, and at a low c_g its step can be unstable; docs/model.md)")
     shepard_every: int = _f(20, "steps", "same-phase Shepard filter interval (0 = off)", ge=0)
     xsph_eps: float = _f(0.05, "-", "XSPH coefficient of eq. 21", ge=0, le=1)
+    shifting: float = _f(
+        0.0, "-", "particle shifting beta: each step dr = -beta h^2 (dt / dt_acoustic) grad C, C = sum_j V_j W_ij, "
+        "at most 0.1 dx (physics/shifting.py; 0 = off, the paper)", ge=0, le=1)
+    shifting_phases: Literal["liquid", "fluid"] = _f(
+        "fluid", "-", "whom shifting moves: both fluids' particles or the liquid's only (C over every neighbour)")
     pressure_average: Literal["volume", "density"] = _f(
         "volume", "-", "pair pressure of eq. 4: V_i^2 p_i + V_j^2 p_j (Hu & Adams 2006) or the density-weighted p~_ij (docs/model.md)")
     viscosity: Literal["laplacian", "full"] = _f(

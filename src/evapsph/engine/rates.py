@@ -49,6 +49,7 @@ from evapsph.physics.open_far_field import exchange_pair
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.physics.properties import pair_conductivity, pair_viscosity
 from evapsph.physics.saturation import latent_heat
+from evapsph.physics.shifting import capped_shift, concentration_gradient_pair
 from evapsph.physics.surface_tension import csf_acceleration, curvature_pair, normal_pair
 from evapsph.physics.xsph import xsph_pair
 
@@ -448,6 +449,49 @@ def _kinematic_pass(AXIS):
     return kinematic_pass
 
 
+def _shifting_pass(AXIS):
+    @njit(cache=True, parallel=True)
+    def shifting_pass(rows, fl, which, coef, max_move, shift):
+        """Particle shifting (:mod:`evapsph.physics.shifting`): ``shift`` = -coef grad C (coef =
+        beta h^2 dt / dt_a, capped at ``max_move``) on the liquid's particles (``which`` 1) or
+        both fluids' (2), zero elsewhere and on a particle with a wall neighbour; C sums every
+        neighbour, mirror images included."""
+        start = rows.start
+        end = rows.end
+        nbr = rows.nbr
+        g = rows.g
+        x = fl.x
+        V = fl.V
+        phase = fl.phase
+        for i in prange(V.size):
+            ph = phase[i]
+            if ph == BOUNDARY or (which == 1 and ph != LIQUID):
+                shift[i, 0] = 0.0
+                shift[i, 1] = 0.0
+                continue
+            xi = x[i, 0]
+            yi = x[i, 1]
+            gx = 0.0
+            gy = 0.0
+            walled = False
+            for k in range(start[i], end[i]):
+                if g[k] == 0.0:  # listed but beyond the support (the Verlet skin)
+                    continue
+                j, sj = entry(nbr[k], AXIS)
+                if phase[j] == BOUNDARY:
+                    walled = True
+                    break
+                a, b = concentration_gradient_pair(V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1])
+                gx += a
+                gy += b
+            if walled:  # by a wall (an open far field lets out what moves into it): not moved
+                shift[i, 0] = 0.0
+                shift[i, 1] = 0.0
+            else:
+                shift[i, 0], shift[i, 1] = capped_shift(coef, gx, gy, max_move)
+    return shifting_pass
+
+
 def _transport_pass(AXIS):
     @njit(cache=True, parallel=True)
     def transport_pass(rows, fl, corr, model, local, exchange, out):
@@ -753,7 +797,7 @@ def hoop_curvature_pass(rows, fl, normal, unit_normal, w0, kappa):
 #: weight (with the decode in every pair the planar step cost 1.1 x more,
 #: benchmarks/README.md), and the axisymmetric one decodes the mirror images
 _FACTORIES = (_normals_pass, _curvature_pass, _smooth_curvature_pass, _force_pass, _marangoni_pass, _kinematic_pass,
-              _transport_pass, _surface_band_pass, _radiation_pass)
+              _transport_pass, _surface_band_pass, _radiation_pass, _shifting_pass)
 PLANAR = SimpleNamespace(**{f.__name__[1:]: f(False) for f in _FACTORIES})
 AXISYMMETRIC = SimpleNamespace(**{f.__name__[1:]: f(True) for f in _FACTORIES}, hoop_curvature_pass=hoop_curvature_pass)
 
@@ -761,5 +805,5 @@ AXISYMMETRIC = SimpleNamespace(**{f.__name__[1:]: f(True) for f in _FACTORIES}, 
 def passes(axisymmetric: bool) -> SimpleNamespace:
     """The pair passes for a geometry: ``normals_pass``, ``curvature_pass``,
     ``smooth_curvature_pass``, ``force_pass``, ``marangoni_pass``, ``kinematic_pass``, ``transport_pass``,
-    ``surface_band_pass``, ``radiation_pass`` (and, axisymmetric, ``hoop_curvature_pass``)."""
+    ``surface_band_pass``, ``radiation_pass``, ``shifting_pass`` (and, axisymmetric, ``hoop_curvature_pass``)."""
     return AXISYMMETRIC if axisymmetric else PLANAR
