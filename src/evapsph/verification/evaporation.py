@@ -148,7 +148,8 @@ def frozen_sphere(dx: float = 4e-5, far_field: float = 10.0, t_end: float = 0.15
     """The frozen drop as a sphere (axisymmetric) inside a Dirichlet far field at R_inf =
     ``far_field`` R: its steady rate against 4 pi rho_g D ln(1+B) / (1/R - 1/R_inf), with R
     the radius of the sphere of the liquid's lattice volume. Measured with R_inf = 10 R at
-    0.15 s: +0.40 / +0.15 / +0.04 % at dx = 0.06 / 0.04 / 0.03 mm (docs/axisymmetric.md)."""
+    0.15 s: +1.51 / +1.27 / +1.25 % at dx = 0.06 / 0.04 / 0.03 mm (docs/validation/report.md),
+    not yet steady there (at 0.04 mm the walls absorb 3.2 % less than the drop gives)."""
     R0 = 3e-4
     R_inf = far_field * R0
     cfg = load_config("frozen-evaporation-axisymmetric", [
