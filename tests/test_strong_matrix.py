@@ -121,3 +121,30 @@ def test_the_heating_cell_steps_as_evapsph_run_steps(tmp_path):
     assert naive.step_count != h["step"][-1] or history_row(naive)["d2"] != h["d2"][-1]
     for key in ("t", "d2", "interface_T_mean", "step"):
         assert np.array_equal(np.array([r[key] for r in rows]), h[key], equal_nan=True), key
+
+
+@pytest.mark.parametrize("every, still", [(0, True), (5, False)])
+def test_the_weak_cells_drop_comes_apart_without_evaporation_under_the_shepard_filter(every, still):
+    """Why the weak-outflow cells lead: their drop (rho_l/rho_g = 10, sigma = 0.0728 N/m,
+    R/dx = 5) comes apart without any mass transfer, once the same-phase Shepard filter
+    runs. Without the filter the drop stays at rest (measured: largest speed 0.013 m/s at
+    92 us, 0.003 m/s at 185 us, 0.001 m/s at 370 us); filtered every 5 steps (the strong
+    options) it moves at 0.22 m/s at 92 us and 1.4 m/s at 185 us, with gas 1.6 h inside it
+    (every 20 steps: 2.5 m/s and 1.8 h by 370 us; docs/model.md, "Strong evaporation")."""
+    from evapsph.analysis.diagnostics import gas_depths
+    from evapsph.config import load_config
+    from evapsph.physics.phases import BOUNDARY
+
+    cfg = load_config("single-evaporation", [*ve.STRONG_DROP, "domain.dx=4e-5", "domain.far_field_open=true",
+                                             *ve.strong_cell("planar", 0.1, 10.0), *ve.STRONG_OPTIONS,
+                                             "evaporation.mass_transfer=false", f"numerics.shepard_every={every}"])
+    sim = Simulation(cfg)
+    sim.advance(1.85e-4)
+    s = sim.state
+    speed = float(np.abs(s.v[s.phase != BOUNDARY]).max())
+    depth = float(gas_depths(s.x, s.phase, s.m, cfg.domain.dx, rho=s.rho, h_factor=cfg.domain.h_factor).max())
+    h = cfg.domain.h_factor * cfg.domain.dx
+    if still:
+        assert speed < 0.01 and depth == 0.0
+    else:
+        assert speed > 0.3 and depth > 0.5 * h
