@@ -127,7 +127,8 @@ def test_the_heating_cell_steps_as_evapsph_run_steps(tmp_path):
 def test_the_weak_cells_drop_comes_apart_without_evaporation_under_the_shepard_filter(every, still):
     """Why the weak-outflow cells lead: their drop (rho_l/rho_g = 10, sigma = 0.0728 N/m,
     R/dx = 5) comes apart without any mass transfer, once the same-phase Shepard filter
-    runs. Without the filter the drop stays at rest (measured: largest speed 0.013 m/s at
+    runs, with the balanced cross-phase pressure (the default; the strong options take the
+    plain one, with which it stays at rest). Without the filter the drop stays at rest (measured: largest speed 0.013 m/s at
     92 us, 0.003 m/s at 185 us, 0.001 m/s at 370 us); filtered every 5 steps (the strong
     options) it moves at 0.22 m/s at 92 us and 1.4 m/s at 185 us, with gas 1.6 h inside it
     (every 20 steps: 2.5 m/s and 1.8 h by 370 us; docs/model.md, "Strong evaporation")."""
@@ -136,8 +137,10 @@ def test_the_weak_cells_drop_comes_apart_without_evaporation_under_the_shepard_f
     from evapsph.physics.phases import BOUNDARY
 
     cfg = load_config("single-evaporation", [*ve.STRONG_DROP, "domain.dx=4e-5", "domain.far_field_open=true",
-                                             *ve.strong_cell("planar", 0.1, 10.0), *ve.STRONG_OPTIONS,
-                                             "evaporation.mass_transfer=false", f"numerics.shepard_every={every}"])
+                                             *ve.strong_cell("planar", 0.1, 10.0),
+                                             'evaporation.phase_change_volume="removed"',
+                                             "numerics.artificial_viscosity=0.5", "evaporation.mass_transfer=false",
+                                             f"numerics.shepard_every={every}"])
     sim = Simulation(cfg)
     sim.advance(1.85e-4)
     s = sim.state

@@ -368,10 +368,13 @@ def strong_drop(R_over_dx: float = 10.0, d2_end: float = 0.1, samples: int = 20,
 
 
 #: The options that carry strong evaporation (docs/model.md, "Strong evaporation"): the
-#: liquid's volume leaves with its evaporated mass, the Shepard filter every 5 steps, and an
-#: artificial viscosity of 0.5 within each phase.
+#: liquid's volume leaves with its evaporated mass, the Shepard filter every 5 steps, an
+#: artificial viscosity of 0.5 within each phase, the plain cross-phase pressure (the
+#: balanced one's rest does not survive the filter at a low density ratio) and particle
+#: shifting (beta = 0.1, both fluids: it closes the gap the gas leaves before the surface).
 STRONG_OPTIONS = ('evaporation.phase_change_volume="removed"', "numerics.shepard_every=5",
-                  "numerics.artificial_viscosity=0.5")
+                  "numerics.artificial_viscosity=0.5", 'numerics.cross_phase_pressure="plain"',
+                  "numerics.shifting=0.1")
 #: The isothermal strong-evaporation matrix: the surface's Y_s, and rho_l / rho_g with
 #: rho_g = 1 kg/m^3 (:func:`strong_cell`).
 MATRIX_Y_S = (0.1, 0.35, 0.667, 0.9)
