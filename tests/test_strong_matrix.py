@@ -13,13 +13,13 @@ from evapsph.verification.report import _grid_figure, _plot_group, group_lines
 #: (geometry, Y_s, rho_l/rho_g): the deviation from the reference measured at R/dx = 5 with
 #: the strong-evaporation options, its sign (+: the SPH drop behind), a bound above it
 #: (docs/validation/matrix/report.md; regression bounds at a coarse resolution, not the
-#: matrix's 0.02 at R/dx = 10), and whether gas gets into the drop (measured: 2.4 h and
-#: 1.0 h deep at Y_s = 0.35, where the weak outflow lets the gas into the liquid the
-#: evaporation thins; none at 0.9)
+#: matrix's 0.02 at R/dx = 10), and whether gas gets into the drop (none since the strong
+#: options take the plain cross-phase pressure: with the balanced one the Shepard filter
+#: took the weak-outflow drops apart, 2.4 h and 1.0 h deep at Y_s = 0.35)
 FAST_CELLS = {
-    ("planar", 0.35, 10.0): (-0.0478, 0.06, True),
-    ("planar", 0.9, 10.0): (+0.0952, 0.11, False),
-    ("axisymmetric", 0.35, 10.0): (-0.0340, 0.045, True),
+    ("planar", 0.35, 10.0): (+0.0364, 0.045, False),
+    ("planar", 0.9, 10.0): (+0.0337, 0.045, False),
+    ("axisymmetric", 0.35, 10.0): (+0.0315, 0.04, False),
 }
 
 
