@@ -168,7 +168,7 @@ def test_every_per_particle_array_is_in_the_registry():
     for case, sets in [("single-evaporation-axisymmetric", ["domain.dx=1e-4", "liquid.emissivity=0.5",
                                                              "liquid.sigma_T=-1e-4"]),
                        ("single-evaporation", [*STRONG_DROP, "domain.dx=5e-5", "domain.far_field_open=true",
-                                               "numerics.gradient_correction=true"])]:
+                                               "numerics.gradient_correction=true", "numerics.shifting=0.1"])]:
         sim = Simulation(load_config(case, sets))
         n = sim.state.n
 
@@ -180,4 +180,5 @@ def test_every_per_particle_array_is_in_the_registry():
         placeholders = set() if sim.axis else {"ring_radius", "hoop"}  # one row in planar runs
         placeholders |= set() if sim.variable_properties else {"k_local", "D_local", "mu_local"}  # one row: the phases' k, D
         placeholders |= set() if sim.marangoni else {"sigma_local", "acc_marangoni"}  # one row: a constant sigma
+        placeholders |= set() if sim.shifting else {"shift"}  # one row: no particle shifting
         assert held == (set(PER_PARTICLE) | set(PER_PARTICLE_RECORDS)) - placeholders
