@@ -180,5 +180,5 @@ def test_every_per_particle_array_is_in_the_registry():
         placeholders = set() if sim.axis else {"ring_radius", "hoop"}  # one row in planar runs
         placeholders |= set() if sim.variable_properties else {"k_local", "D_local", "mu_local"}  # one row: the phases' k, D
         placeholders |= set() if sim.marangoni else {"sigma_local", "acc_marangoni"}  # one row: a constant sigma
-        placeholders |= set() if sim.shifting else {"shift"}  # one row: no particle shifting
+        placeholders |= set() if sim.shifting else {"grad_c"}  # one row: no particle shifting
         assert held == (set(PER_PARTICLE) | set(PER_PARTICLE_RECORDS)) - placeholders

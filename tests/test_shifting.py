@@ -7,22 +7,31 @@ import pytest
 import evapsph
 from evapsph.engine.neighbours import entry
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
-from evapsph.physics.shifting import SHIFT_MAX, SHIFT_PHASES
+from evapsph.physics.shifting import SHIFT_MAX, SHIFT_PHASES, shift_positions
 from evapsph.verification import evaporation as ve
 
 
 def _shift(case, beta, phases="liquid", shrink=None, sets=()):
+    """A case's kinematic pass with shifting on (``shrink``: a particle that gave up 90 % of
+    its volume first, as with phase_change_volume "removed"); its moves by :func:`moves`."""
     sim = evapsph.Simulation(evapsph.load_config(case, [f"numerics.shifting={beta}",
                                                         f'numerics.shifting_phases="{phases}"', *sets]))
     sim.refresh_neighbours()
     if shrink is not None:
-        sim.V[shrink] *= 0.1  # a particle that gave up 90 % of its volume (phase_change_volume "removed")
-    # the coefficient of a full acoustic step, beta h^2
-    coef = sim.shift_coefficient(sim.limits["acoustic"])
-    assert coef == pytest.approx(beta * sim.h ** 2, rel=1e-15)
-    sim.passes.shifting_pass(sim.neighbours.rows, sim.fields(), SHIFT_PHASES[phases], coef,
-                             SHIFT_MAX * sim.cfg.domain.dx, sim.shift)
+        sim.V[shrink] *= 0.1
+    assert sim.shifting == SHIFT_PHASES[phases]
+    sim._kinematics()
     return sim
+
+
+def moves(sim):
+    """The move of each particle in a full acoustic step (coefficient beta h^2), as the drift
+    applies it (physics.shifting.shift_positions)."""
+    coef = sim.shift_coefficient(sim.limits["acoustic"])
+    assert coef == pytest.approx(sim.cfg.numerics.shifting * sim.h ** 2, rel=1e-15)
+    x = np.zeros_like(sim.grad_c)
+    shift_positions(x, sim.grad_c, coef, SHIFT_MAX * sim.cfg.domain.dx)
+    return x
 
 
 def _centre_liquid(sim):
@@ -36,20 +45,20 @@ def test_a_uniform_lattice_does_not_shift_and_the_shift_is_minus_beta_h2_grad_c(
     sim = _shift("static-droplet", 0.1, "fluid")
     dx = sim.cfg.domain.dx
     # the drop, the gas and the walls fill one lattice: grad C vanishes (to round-off of dx)
-    assert np.abs(sim.shift).max() < 1e-12 * dx
+    assert np.abs(moves(sim)).max() < 1e-12 * dx
     # by a shrunken particle: the pass is -beta h^2 sum_j V_j grad W_ij, summed here in Python
     i = _centre_liquid(sim)
     sim = _shift("static-droplet", 0.1, "fluid", shrink=i)
     s, rows = sim.state, sim.neighbours.rows
-    moved = np.flatnonzero(np.abs(sim.shift).max(axis=1) > 1e-6 * dx)
+    moved = np.flatnonzero(np.abs(moves(sim)).max(axis=1) > 1e-6 * dx)
     assert moved.size >= 8 and i not in moved  # its neighbours move, it does not (symmetry)
     for k in moved:
         grad = np.zeros(2)
         for e in range(rows.start[k], rows.end[k]):
             j, _ = entry(rows.nbr[e], False)
             grad += sim.V[j] * rows.g[e] * (s.x[k] - s.x[j])
-        assert sim.shift[k] == pytest.approx(-0.1 * sim.h ** 2 * grad, rel=1e-9, abs=1e-12 * dx)
-    assert np.all(sim.shift[s.phase == BOUNDARY] == 0.0)
+        assert moves(sim)[k] == pytest.approx(-0.1 * sim.h ** 2 * grad, rel=1e-9, abs=1e-12 * dx)
+    assert np.all(moves(sim)[s.phase == BOUNDARY] == 0.0)
 
 
 def test_a_particle_by_a_wall_is_not_moved():
@@ -67,7 +76,7 @@ def test_a_particle_by_a_wall_is_not_moved():
     w = wall[np.argmin([np.hypot(*(fluid_x - s.x[i]).T).min() for i in wall])]
     sim = _shift("static-droplet", 0.1, "fluid", shrink=w)
     assert walled.sum() > 10
-    assert np.all(sim.shift[walled] == 0.0) and np.abs(sim.shift).max() < 1e-12 * dx
+    assert np.all(moves(sim)[walled] == 0.0) and np.abs(moves(sim)).max() < 1e-12 * dx
 
 
 @pytest.mark.parametrize("case", ["static-droplet", "static-droplet-axisymmetric"])
@@ -76,30 +85,30 @@ def test_the_neighbours_of_a_shrunken_particle_move_into_its_room_by_at_most_a_t
     i = _centre_liquid(base)
     sim = _shift(case, 0.1, "fluid", shrink=i)
     s, dx = sim.state, sim.cfg.domain.dx
-    moved = sim.shift - base.shift
+    moved = moves(sim) - moves(base)
     r = s.x[i] - s.x
     d = np.hypot(*r.T)
     near = (d > 0.5 * dx) & (d < 1.5 * dx) & (s.phase != BOUNDARY)
     assert near.sum() >= 4
     toward = (moved[near] * r[near]).sum(axis=1) / d[near]
     assert np.all(toward > 0.0)  # each nearest neighbour moves toward the room
-    assert np.hypot(*sim.shift.T).max() <= SHIFT_MAX * dx * (1 + 1e-12)
+    assert np.hypot(*moves(sim).T).max() <= SHIFT_MAX * dx * (1 + 1e-12)
     # five times the beta: five times the move, up to the cap
     big = _shift(case, 0.5, "fluid", shrink=i)
-    five = np.minimum(5.0 * np.hypot(*sim.shift.T), SHIFT_MAX * dx)
-    assert np.hypot(*big.shift.T) == pytest.approx(five, rel=1e-9, abs=1e-12 * dx)
+    five = np.minimum(5.0 * np.hypot(*moves(sim).T), SHIFT_MAX * dx)
+    assert np.hypot(*moves(big).T) == pytest.approx(five, rel=1e-9, abs=1e-12 * dx)
 
 
 def test_liquid_shifting_moves_no_gas_particle():
     sim = _shift("static-droplet", 0.1, "liquid")
     s = sim.state
-    assert np.all(sim.shift[s.phase != LIQUID] == 0.0)
+    assert np.all(moves(sim)[s.phase != LIQUID] == 0.0)
     i = _centre_liquid(sim)
     sim = _shift("static-droplet", 0.1, "liquid", shrink=i)
-    assert np.abs(sim.shift[s.phase == LIQUID]).max() > 0.0
+    assert np.abs(moves(sim)[s.phase == LIQUID]).max() > 0.0
     fluid = _shift("static-droplet", 0.1, "fluid", shrink=i)
     liq = s.phase == LIQUID
-    assert np.array_equal(sim.shift[liq], fluid.shift[liq])
+    assert np.array_equal(moves(sim)[liq], moves(fluid)[liq])
 
 
 def test_off_it_moves_nothing_and_on_it_keeps_the_budgets_of_a_strong_drop():
@@ -112,7 +121,7 @@ def test_off_it_moves_nothing_and_on_it_keeps_the_budgets_of_a_strong_drop():
         sim.advance(5e-6)
         runs[beta] = sim
     off, on = runs[0.0], runs[0.1]
-    assert off.shift.shape == (1, 2)
+    assert off.grad_c.shape == (1, 2) and off.shifting == 0
     assert not np.array_equal(off.state.x, on.state.x)
     assert abs(on.mass_error()) < 1e-12 and abs(on.vapour_error()) < 1e-12
     s = on.state

@@ -14,7 +14,8 @@ geometry's set (the passes below by name).
    gradient of :mod:`evapsph.physics.gradient_correction`, its L_i summed with the kernel refresh),
    artificial stress (eqs. 17-19, same phase, :mod:`evapsph.physics.artificial_stress`);
 4. :func:`kinematic_pass` -- after the kick, with the new velocities:
-   continuity (eq. 3, :mod:`evapsph.physics.continuity`) and XSPH (eq. 21, :mod:`evapsph.physics.xsph`);
+   continuity (eq. 3, :mod:`evapsph.physics.continuity`) and XSPH (eq. 21, :mod:`evapsph.physics.xsph`),
+   and with particle shifting its concentration gradient (:mod:`evapsph.physics.shifting`);
 5. :func:`transport_pass` -- heat and mass transfer (evaporation only; its Laplacian
    normalisation c_i is summed with the kernel refresh, :mod:`evapsph.engine.neighbours`): conduction and
    the latent-heat sink (eq. 5, :mod:`evapsph.physics.energy`), gas-liquid and gas-gas transfer
@@ -49,7 +50,7 @@ from evapsph.physics.open_far_field import exchange_pair
 from evapsph.physics.phases import BOUNDARY, GAS, LIQUID
 from evapsph.physics.properties import pair_conductivity, pair_viscosity
 from evapsph.physics.saturation import latent_heat
-from evapsph.physics.shifting import capped_shift, concentration_gradient_pair
+from evapsph.physics.shifting import concentration_gradient_pair
 from evapsph.physics.surface_tension import csf_acceleration, curvature_pair, normal_pair
 from evapsph.physics.xsph import xsph_pair
 
@@ -408,8 +409,12 @@ def _marangoni_pass(AXIS):
 
 def _kinematic_pass(AXIS):
     @njit(cache=True, parallel=True)
-    def kinematic_pass(rows, fl, xsph_eps, drho, xsph):
-        """Density rate (eq. 3) and the XSPH position-velocity correction (eq. 21)."""
+    def kinematic_pass(rows, fl, xsph_eps, shifting, drho, xsph, grad_c):
+        """Density rate (eq. 3) and the XSPH position-velocity correction (eq. 21); with
+        ``shifting`` (:data:`evapsph.physics.shifting.SHIFT_PHASES`: 1 the liquid, 2 both
+        fluids; 0 off, ``grad_c`` untouched) the concentration gradient grad C of particle
+        shifting on the particles it moves, zero on the others and on a particle with a wall
+        in its support."""
         start = rows.start
         end = rows.end
         nbr = rows.nbr
@@ -420,6 +425,7 @@ def _kinematic_pass(AXIS):
         rho = fl.rho
         m = fl.m
         V = fl.V
+        phase = fl.phase
         for i in prange(rho.size):
             rho_i = rho[i]
             vix = v[i, 0]
@@ -429,67 +435,39 @@ def _kinematic_pass(AXIS):
             dr = 0.0
             xx = 0.0
             xy = 0.0
+            ph = phase[i]
+            shifted = shifting != 0 and ph != BOUNDARY and (shifting == 2 or ph == LIQUID)
+            gcx = 0.0
+            gcy = 0.0
             for k in range(start[i], end[i]):
                 if g[k] == 0.0 and w[k] == 0.0:  # listed but beyond the support (the Verlet skin)
                     continue
                 j, sj = entry(nbr[k], AXIS)
                 uijx = vix - sj * v[j, 0]
                 uijy = viy - v[j, 1]
+                rx = xi - sj * x[j, 0]
+                ry = yi - x[j, 1]
                 # continuity takes u_i - (u_j, s v_j): toward a mirror image (s = -1) that is
                 # u_i + u_j' (u_j' = (-u_j, v_j)), the conjugate of the ring-weighted pressure's
                 # signed weight (physics.axisymmetric); for a particle, u_ij
-                dr += density_rate_pair(rho_i, V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1],
-                                        vix - v[j, 0], viy - sj * v[j, 1])
+                dr += density_rate_pair(rho_i, V[j], g[k], rx, ry, vix - v[j, 0], viy - sj * v[j, 1])
                 cx, cy = xsph_pair(xsph_eps, m[j], rho_i, rho[j], w[k], uijx, uijy)
                 xx += cx
                 xy += cy
+                if shifted and g[k] != 0.0:
+                    if phase[j] == BOUNDARY:  # an open far field lets out what moves into its walls
+                        shifted = False
+                    else:
+                        a, b = concentration_gradient_pair(V[j], g[k], rx, ry)
+                        gcx += a
+                        gcy += b
             drho[i] = dr
             xsph[i, 0] = xx
             xsph[i, 1] = xy
+            if shifting != 0:
+                grad_c[i, 0] = gcx if shifted else 0.0
+                grad_c[i, 1] = gcy if shifted else 0.0
     return kinematic_pass
-
-
-def _shifting_pass(AXIS):
-    @njit(cache=True, parallel=True)
-    def shifting_pass(rows, fl, which, coef, max_move, shift):
-        """Particle shifting (:mod:`evapsph.physics.shifting`): ``shift`` = -coef grad C (coef =
-        beta h^2 dt / dt_a, capped at ``max_move``) on the liquid's particles (``which`` 1) or
-        both fluids' (2), zero elsewhere and on a particle with a wall neighbour; C sums every
-        neighbour, mirror images included."""
-        start = rows.start
-        end = rows.end
-        nbr = rows.nbr
-        g = rows.g
-        x = fl.x
-        V = fl.V
-        phase = fl.phase
-        for i in prange(V.size):
-            ph = phase[i]
-            if ph == BOUNDARY or (which == 1 and ph != LIQUID):
-                shift[i, 0] = 0.0
-                shift[i, 1] = 0.0
-                continue
-            xi = x[i, 0]
-            yi = x[i, 1]
-            gx = 0.0
-            gy = 0.0
-            walled = False
-            for k in range(start[i], end[i]):
-                if g[k] == 0.0:  # listed but beyond the support (the Verlet skin)
-                    continue
-                j, sj = entry(nbr[k], AXIS)
-                if phase[j] == BOUNDARY:
-                    walled = True
-                    break
-                a, b = concentration_gradient_pair(V[j], g[k], xi - sj * x[j, 0], yi - x[j, 1])
-                gx += a
-                gy += b
-            if walled:  # by a wall (an open far field lets out what moves into it): not moved
-                shift[i, 0] = 0.0
-                shift[i, 1] = 0.0
-            else:
-                shift[i, 0], shift[i, 1] = capped_shift(coef, gx, gy, max_move)
-    return shifting_pass
 
 
 def _transport_pass(AXIS):
@@ -797,7 +775,7 @@ def hoop_curvature_pass(rows, fl, normal, unit_normal, w0, kappa):
 #: weight (with the decode in every pair the planar step cost 1.1 x more,
 #: benchmarks/README.md), and the axisymmetric one decodes the mirror images
 _FACTORIES = (_normals_pass, _curvature_pass, _smooth_curvature_pass, _force_pass, _marangoni_pass, _kinematic_pass,
-              _transport_pass, _surface_band_pass, _radiation_pass, _shifting_pass)
+              _transport_pass, _surface_band_pass, _radiation_pass)
 PLANAR = SimpleNamespace(**{f.__name__[1:]: f(False) for f in _FACTORIES})
 AXISYMMETRIC = SimpleNamespace(**{f.__name__[1:]: f(True) for f in _FACTORIES}, hoop_curvature_pass=hoop_curvature_pass)
 
@@ -805,5 +783,5 @@ AXISYMMETRIC = SimpleNamespace(**{f.__name__[1:]: f(True) for f in _FACTORIES}, 
 def passes(axisymmetric: bool) -> SimpleNamespace:
     """The pair passes for a geometry: ``normals_pass``, ``curvature_pass``,
     ``smooth_curvature_pass``, ``force_pass``, ``marangoni_pass``, ``kinematic_pass``, ``transport_pass``,
-    ``surface_band_pass``, ``radiation_pass``, ``shifting_pass`` (and, axisymmetric, ``hoop_curvature_pass``)."""
+    ``surface_band_pass``, ``radiation_pass`` (and, axisymmetric, ``hoop_curvature_pass``)."""
     return AXISYMMETRIC if axisymmetric else PLANAR

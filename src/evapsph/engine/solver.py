@@ -38,7 +38,7 @@ from evapsph.physics.momentum import pair_table
 from evapsph.engine.rates import passes
 from evapsph.physics.axisymmetric import hoop_density_rate, hoop_viscous, reflect_at_axis
 from evapsph.physics.shepard import shepard_filter
-from evapsph.physics.shifting import SHIFT_MAX, SHIFT_PHASES
+from evapsph.physics.shifting import SHIFT_MAX, SHIFT_PHASES, shift_positions
 from evapsph.physics.wall_pressure import fluid_wall_pressure
 from evapsph.engine.state import BOUNDARY, LIQUID, Particles, PhaseTable
 from evapsph.engine.timestep import fixed_limits, force_limit, max_acceleration
@@ -104,9 +104,9 @@ class Simulation(Transport, Topology, Restart, Audits):
         self.acc = np.zeros((n, 2))
         self.drho = np.zeros(n)
         self.xsph = np.zeros((n, 2))
-        # particle shifting (physics/shifting.py)
-        self.shifting = num.shifting > 0.0
-        self.shift = np.zeros((n, 2) if num.shifting else (1, 2))
+        # particle shifting (physics/shifting.py): whom it moves (0: off) and its grad C
+        self.shifting = SHIFT_PHASES[num.shifting_phases] if num.shifting > 0.0 else 0
+        self.grad_c = np.zeros((n, 2) if self.shifting else (1, 2))
         self._rho_tmp = np.empty(n)
         self.csf_on = bool(num.surface_tension and cfg.liquid.sigma > 0)
         self.eta2 = (num.eta * self.h) ** 2
@@ -373,8 +373,8 @@ class Simulation(Transport, Topology, Restart, Audits):
         """Continuity and XSPH with the kicked velocities (eqs. 3, 21; the hoop term of
         continuity in axisymmetric runs)."""
         s, nl = self.state, self.neighbours
-        self.passes.kinematic_pass(nl.rows, self.fields(m=self.areal_mass), self.cfg.numerics.xsph_eps, self.drho,
-                                   self.xsph)
+        self.passes.kinematic_pass(nl.rows, self.fields(m=self.areal_mass), self.cfg.numerics.xsph_eps, self.shifting,
+                                   self.drho, self.xsph, self.grad_c)
         if self.axis:
             hoop_density_rate(s.x, s.v, s.rho, self.V, s.phase, self.hoop, self.drho)
 
@@ -384,14 +384,9 @@ class Simulation(Transport, Topology, Restart, Audits):
 
     def _drift(self, dt: float) -> None:
         s = self.state
-        if self.shifting:
-            # particle shifting on this step's neighbour rows and positions (the volumes of its start)
-            num = self.cfg.numerics
-            self.passes.shifting_pass(self.neighbours.rows, self.fields(), SHIFT_PHASES[num.shifting_phases],
-                                      self.shift_coefficient(dt), SHIFT_MAX * self.cfg.domain.dx, self.shift)
         drift(dt, s.x, s.v, s.rho, s.phase, self.drho, self.xsph)
-        if self.shifting:
-            s.x += self.shift
+        if self.shifting:  # down grad C from the kinematic pass (this step's rows and positions)
+            shift_positions(s.x, self.grad_c, self.shift_coefficient(dt), SHIFT_MAX * self.cfg.domain.dx)
         if self.axis:
             reflect_at_axis(s.x, s.v, s.phase)
 

@@ -19,7 +19,7 @@ from evapsph.physics.open_far_field import leaving
 #: one came from (:meth:`Topology._reindex`; one-row placeholders,
 #: as planar runs keep for the ring radius and the hoop sums, stay as they are)
 PER_PARTICLE = ("V", "areal_mass", "ring_radius", "hoop", "colour", "cbar", "normal", "colour_gradient",
-                "unit_normal", "kappa", "kappa_raw", "acc", "acc_st", "L", "drho", "xsph", "shift", "_rho_tmp",
+                "unit_normal", "kappa", "kappa_raw", "acc", "acc_st", "L", "drho", "xsph", "grad_c", "_rho_tmp",
                 "qdot", "mdot", "mrho", "vdot", "hv_used", "dT", "interface", "ptr", "lap_corr",
                 "surface_area", "qrad", "band", "band_share", "k_local", "D_local",
                 "mu_local", "sigma_local", "acc_marangoni")

@@ -23,12 +23,12 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from numba import njit, prange
 
 #: the largest move of one step, in dx
 SHIFT_MAX = 0.1
 
-#: ``numerics.shifting_phases`` as the pass takes it: 1 the liquid only, 2 both fluids
+#: ``numerics.shifting_phases`` as the kinematic pass takes it: 1 the liquid only, 2 both fluids (0: off)
 SHIFT_PHASES = {"liquid": 1, "fluid": 2}
 
 
@@ -48,3 +48,13 @@ def capped_shift(coef, gx, gy, max_move):
         sx *= max_move / mag
         sy *= max_move / mag
     return sx, sy
+
+
+@njit(cache=True, parallel=True)
+def shift_positions(x, grad_c, coef, max_move):
+    """Move each particle by :func:`capped_shift` of its grad C (zero where it is not moved;
+    the gradient comes from the kinematic pass, engine/rates.py)."""
+    for i in prange(x.shape[0]):
+        sx, sy = capped_shift(coef, grad_c[i, 0], grad_c[i, 1], max_move)
+        x[i, 0] += sx
+        x[i, 1] += sy
