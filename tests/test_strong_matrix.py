@@ -123,15 +123,19 @@ def test_the_heating_cell_steps_as_evapsph_run_steps(tmp_path):
         assert np.array_equal(np.array([r[key] for r in rows]), h[key], equal_nan=True), key
 
 
-@pytest.mark.parametrize("every, still", [(0, True), (5, False)])
-def test_the_weak_cells_drop_comes_apart_without_evaporation_under_the_shepard_filter(every, still):
+@pytest.mark.parametrize("every, pressure, still", [(0, "balanced", 0.01), (5, "balanced", None),
+                                                    (5, "plain", 0.03)])
+def test_the_weak_cells_drop_comes_apart_without_evaporation_under_the_shepard_filter(every, pressure, still):
     """Why the weak-outflow cells lead: their drop (rho_l/rho_g = 10, sigma = 0.0728 N/m,
     R/dx = 5) comes apart without any mass transfer, once the same-phase Shepard filter
     runs, with the balanced cross-phase pressure (the default; the strong options take the
     plain one, with which it stays at rest). Without the filter the drop stays at rest (measured: largest speed 0.013 m/s at
     92 us, 0.003 m/s at 185 us, 0.001 m/s at 370 us); filtered every 5 steps (the strong
     options) it moves at 0.22 m/s at 92 us and 1.4 m/s at 185 us, with gas 1.6 h inside it
-    (every 20 steps: 2.5 m/s and 1.8 h by 370 us; docs/model.md, "Strong evaporation")."""
+    (every 20 steps: 2.5 m/s and 1.8 h by 370 us; docs/model.md, "Strong evaporation").
+    With the plain cross-phase pressure the filtered drop stays at rest (0.041 m/s at 92 us,
+    0.015 m/s at 185 us, 0.005 m/s at 370 us). ``still``: the bound on its largest speed at
+    185 us, or None where it comes apart."""
     from evapsph.analysis.diagnostics import gas_depths
     from evapsph.config import load_config
     from evapsph.physics.phases import BOUNDARY
@@ -140,14 +144,15 @@ def test_the_weak_cells_drop_comes_apart_without_evaporation_under_the_shepard_f
                                              *ve.strong_cell("planar", 0.1, 10.0),
                                              'evaporation.phase_change_volume="removed"',
                                              "numerics.artificial_viscosity=0.5", "evaporation.mass_transfer=false",
-                                             f"numerics.shepard_every={every}"])
+                                             f"numerics.shepard_every={every}",
+                                             f'numerics.cross_phase_pressure="{pressure}"'])
     sim = Simulation(cfg)
     sim.advance(1.85e-4)
     s = sim.state
     speed = float(np.abs(s.v[s.phase != BOUNDARY]).max())
     depth = float(gas_depths(s.x, s.phase, s.m, cfg.domain.dx, rho=s.rho, h_factor=cfg.domain.h_factor).max())
     h = cfg.domain.h_factor * cfg.domain.dx
-    if still:
-        assert speed < 0.01 and depth == 0.0
+    if still is not None:
+        assert speed < still and depth == 0.0
     else:
         assert speed > 0.3 and depth > 0.5 * h
